@@ -1,0 +1,1 @@
+hesa_library(common SOURCES schema.cpp)

@@ -1,0 +1,99 @@
+// The config schema: one field list per struct, bound to the struct's members. Modules describe
+// their own config structs here (pure: no YAML); config/ loads a YAML file against the tree,
+// docs/config.md and `hesa config schema` are generated from the same tree, so they cannot
+// drift apart (CONVENTIONS.md, "Config").
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hesa::schema {
+
+enum class Type : std::uint8_t { kReal, kInteger, kBool, kChoice, kString };
+
+struct Field {
+  std::string key;
+  Type type = Type::kReal;
+  std::string description;  ///< one line
+  bool required = false;    ///< safety keys: required, never default-filled (SAFETY.md)
+  bool safety = false;      ///< named in SAFETY.md
+  double min = 0.0;         ///< inclusive, kReal and kInteger
+  double max = 0.0;         ///< inclusive
+  std::vector<std::string> choices;  ///< kChoice
+  // Exactly one target is set, matching type.
+  double* real = nullptr;
+  std::int64_t* integer = nullptr;
+  bool* boolean = nullptr;
+  std::size_t* choice = nullptr;  ///< index into choices
+  std::string* string = nullptr;
+  // Default as text (documentation) plus the typed default, applied when the key is absent.
+  std::optional<double> default_number;
+  std::optional<bool> default_bool;
+  std::optional<std::size_t> default_choice;
+  std::optional<std::string> default_string;
+};
+
+/// A pair of keys in the same section whose values must satisfy first < second.
+struct Ordering {
+  std::string lower_key;
+  std::string upper_key;
+};
+
+class Section {
+ public:
+  Section() = default;
+  Section(std::string key, std::string description)
+      : key_(std::move(key)), description_(std::move(description)) {}
+
+  /// A nested section. `present`, when given, makes it optional: it receives whether the file
+  /// had the section; when null the section is required.
+  Section& section(std::string key, std::string description, bool* present = nullptr);
+
+  /// A real number in [min, max]; without a default it is required.
+  Field& real(std::string key, double& target, double min, double max, std::string description,
+              std::optional<double> default_value = std::nullopt);
+  Field& integer(std::string key, std::int64_t& target, std::int64_t min, std::int64_t max,
+                 std::string description,
+                 std::optional<std::int64_t> default_value = std::nullopt);
+  Field& boolean(std::string key, bool& target, std::string description,
+                 std::optional<bool> default_value = std::nullopt);
+  Field& choice(std::string key, std::size_t& target, std::vector<std::string> choices,
+                std::string description, std::optional<std::size_t> default_index = std::nullopt);
+  Field& string(std::string key, std::string& target, std::string description,
+                std::optional<std::string> default_value = std::nullopt);
+
+  /// A safety key (SAFETY.md): required, no default. Returns the field for chaining.
+  Field& safety_real(std::string key, double& target, double min, double max,
+                     std::string description);
+
+  /// Requires value(lower_key) < value(upper_key) (both reals in this section).
+  void require_less(std::string lower_key, std::string upper_key);
+
+  const std::string& key() const noexcept { return key_; }
+  const std::string& description() const noexcept { return description_; }
+  bool optional() const noexcept { return present_ != nullptr; }
+  bool* present_target() const noexcept { return present_; }
+  const std::vector<Field>& fields() const noexcept { return fields_; }
+  std::vector<Field>& fields() noexcept { return fields_; }
+  const std::vector<Section>& sections() const noexcept { return sections_; }
+  std::vector<Section>& sections() noexcept { return sections_; }
+  const std::vector<Ordering>& orderings() const noexcept { return orderings_; }
+
+  const Field* find_field(const std::string& key) const noexcept;
+  const Section* find_section(const std::string& key) const noexcept;
+
+ private:
+  std::string key_;
+  std::string description_;
+  bool* present_ = nullptr;
+  std::vector<Field> fields_;
+  std::vector<Section> sections_;  // std::vector: references returned by section() are only
+                                   // valid until the next section() call on the same parent.
+  std::vector<Ordering> orderings_;
+};
+
+}  // namespace hesa::schema

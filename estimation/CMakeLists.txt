@@ -1,0 +1,1 @@
+hesa_library(estimation SOURCES DEPS hesa::common)

@@ -1,0 +1,1 @@
+hesa_library(safety SOURCES DEPS hesa::common)

@@ -1,0 +1,1 @@
+hesa_library(sim SOURCES DEPS hesa::common)

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(unit)
+add_subdirectory(integration)
+if(HESA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(HESA_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+# The pure folders never include a Linux, Fast DDS or YAML header (DESIGN.md); their targets
+# only get Eigen's include path, and this test fails the moment such an include appears.
+add_test(NAME pure_folders_include_no_platform_headers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pure_includes.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(pure_folders_include_no_platform_headers PROPERTIES LABELS "unit")

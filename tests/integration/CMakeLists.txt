@@ -1,0 +1,1 @@
+# Integration tests (replay, sim scenarios) are added by the issues that build those parts.

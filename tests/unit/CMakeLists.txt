@@ -1,0 +1,1 @@
+hesa_test(test_common SOURCES test_common.cpp DEPS hesa::common LABELS unit)
