@@ -1,5 +1,7 @@
-// How `hesa` subcommands are wired: each apps/cmd_*.cpp registers its subcommand(s) and the
-// function that runs it. Exceptions from parts are caught once, in main.cpp.
+// How `hesa` subcommands are wired. Each apps/cmd_*.cpp registers itself with
+// HESA_REGISTER_COMMAND; the subcommand contract that is not built yet is listed in main.cpp
+// and answers "not implemented yet" with exit 2. Exceptions from parts are caught once, in
+// main.cpp.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -21,13 +23,20 @@ struct Command {
 };
 using Commands = std::vector<Command>;
 
-/// Registers a subcommand that is part of the command contract but not built yet: it says so
-/// plainly and exits 2 (it never pretends to work).
-void add_pending(CLI::App& parent, Commands& commands, const std::string& name,
-                 const std::string& description, const std::string& issue);
+using RegisterFn = void (*)(CLI::App& root, Commands& commands);
 
-// One per apps/cmd_*.cpp.
-void register_config_commands(CLI::App& root, Commands& commands);
-void register_pending_commands(CLI::App& root, Commands& commands);
+struct Registration {
+  const char* name;  ///< the top-level subcommand (or group) it adds
+  RegisterFn fn;
+};
+std::vector<Registration>& registry();
+
+struct Registrar {
+  Registrar(const char* name, RegisterFn fn) { registry().push_back({name, fn}); }
+};
+
+/// Registers `fn`, which adds the top-level subcommand or group `name`.
+#define HESA_REGISTER_COMMAND(name, fn) \
+  static const ::hesa::app::Registrar hesa_registrar_##fn{name, &fn}
 
 }  // namespace hesa::app

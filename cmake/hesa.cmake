@@ -1,9 +1,18 @@
-# hesa_library(name SOURCES ... DEPS ... PRIVATE_DEPS ...): the library target of one folder,
-# `hesa::<name>`. A folder with no sources yet is an INTERFACE library.
+# hesa_library(name DIR dir DEPS ... PRIVATE_DEPS ... [EXCLUDE regex]): the library target of one
+# folder, `hesa::<name>`, built from every .cpp below DIR (globbed, so adding a file needs no
+# CMake edit). A folder with no sources yet is an INTERFACE library.
 function(hesa_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  if(ARG_SOURCES)
-    add_library(hesa_${name} STATIC ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "" "DIR;EXCLUDE" "DEPS;PRIVATE_DEPS;EXTRA_SOURCES" ${ARGN})
+  if(NOT ARG_DIR)
+    set(ARG_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${ARG_DIR}/*.cpp)
+  if(ARG_EXCLUDE)
+    list(FILTER sources EXCLUDE REGEX "${ARG_EXCLUDE}")
+  endif()
+  list(APPEND sources ${ARG_EXTRA_SOURCES})
+  if(sources)
+    add_library(hesa_${name} STATIC ${sources})
     target_link_libraries(hesa_${name} PUBLIC hesa_pure_base ${ARG_DEPS}
                                         PRIVATE hesa::warnings ${ARG_PRIVATE_DEPS})
     set_target_properties(hesa_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -14,17 +23,30 @@ function(hesa_library name)
   add_library(hesa::${name} ALIAS hesa_${name})
 endfunction()
 
-# hesa_test(name SOURCES ... DEPS ... LABELS ...): a GoogleTest executable registered with ctest.
+# hesa_test(name SOURCES ... DEPS ... LABELS ... [TIMEOUT s]): a GoogleTest executable whose
+# tests are registered with ctest one by one.
 function(hesa_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE hesa::warnings GTest::gtest GTest::gtest_main ${ARG_DEPS})
+  target_link_libraries(${name} PRIVATE hesa::warnings GTest::gtest GTest::gmock
+                        GTest::gtest_main ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE
     HESA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HESA_BINARY_DIR="${PROJECT_BINARY_DIR}"
     HESA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+# Adds every immediate subfolder of the current folder that has a CMakeLists.txt.
+function(hesa_add_subfolders)
+  file(GLOB children CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+  list(SORT children)
+  foreach(child ${children})
+    get_filename_component(dir ${child} DIRECTORY)
+    add_subdirectory(${dir})
+  endforeach()
 endfunction()

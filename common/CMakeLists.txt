@@ -1,1 +1,1 @@
-hesa_library(common SOURCES schema.cpp)
+hesa_library(common DEPS Eigen3::Eigen)

@@ -1,3 +1,3 @@
 find_package(yaml-cpp REQUIRED)
 # The only user of the YAML library.
-hesa_library(config SOURCES DEPS hesa::common PRIVATE_DEPS yaml-cpp)
+hesa_library(config DEPS hesa::common PRIVATE_DEPS yaml-cpp)

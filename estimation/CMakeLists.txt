@@ -1,1 +1,1 @@
-hesa_library(estimation SOURCES DEPS hesa::common)
+hesa_library(estimation DEPS hesa::common)

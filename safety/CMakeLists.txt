@@ -1,1 +1,1 @@
-hesa_library(safety SOURCES DEPS hesa::common)
+hesa_library(safety DEPS hesa::common)

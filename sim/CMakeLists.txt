@@ -1,1 +1,1 @@
-hesa_library(sim SOURCES DEPS hesa::common)
+hesa_library(sim DEPS hesa::common hesa::estimation hesa::drivers)

@@ -9,3 +9,4 @@ function(hesa_bench name)
     HESA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HESA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endfunction()
+hesa_add_subfolders()

@@ -1,1 +1,2 @@
-# Integration tests (replay, sim scenarios) are added by the issues that build those parts.
+# Integration tests (replay, sim scenarios, kernel-path tests), one subfolder per area.
+hesa_add_subfolders()
