@@ -1,0 +1,314 @@
+#include "estimation/orientation_filter.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "common/units.hpp"
+
+namespace hesa::estimation {
+
+namespace {
+
+/// The one field list of OrientationFilterConfig: describe() and validate() both read it.
+struct RealKey {
+  const char* key;
+  double OrientationFilterConfig::*member;
+  double min;
+  double max;
+  const char* description;
+};
+
+constexpr RealKey kKeys[] = {
+    {"accel_time_constant_s", &OrientationFilterConfig::accel_time_constant_s, 0.05, 100.0,
+     "tilt correction: time constant of the low-pass on the specific force (inertial frame)"},
+    {"accel_trust_time_constant_s", &OrientationFilterConfig::accel_trust_time_constant_s, 0.0,
+     10.0, "accel trust: time constant of the low-passed deviation of |a| from 1 g (0: none)"},
+    {"accel_trust_full_m_s2", &OrientationFilterConfig::accel_trust_full_m_s2, 0.0, 50.0,
+     "accel trust: low-passed deviation from 1 g below this means full trust"},
+    {"accel_trust_zero_m_s2", &OrientationFilterConfig::accel_trust_zero_m_s2, 0.01, 100.0,
+     "accel trust: low-passed deviation at or above this means none (linear in between)"},
+    {"init_time_s", &OrientationFilterConfig::init_time_s, 0.0, 10.0,
+     "initialisation from gravity: the specific force is averaged over this long"},
+    {"rest_filter_time_constant_s", &OrientationFilterConfig::rest_filter_time_constant_s, 0.01,
+     10.0, "rest detector: time constant of its low-passes"},
+    {"rest_gyro_threshold_rad_s", &OrientationFilterConfig::rest_gyro_threshold_rad_s, 0.0001, 1.0,
+     "rest detector: RMS gyro deviation from its low-pass below this"},
+    {"rest_accel_threshold_m_s2", &OrientationFilterConfig::rest_accel_threshold_m_s2, 0.001, 10.0,
+     "rest detector: RMS accel deviation from its low-pass below this"},
+    {"rest_gyro_bias_max_rad_s", &OrientationFilterConfig::rest_gyro_bias_max_rad_s, 0.0001, 1.0,
+     "rest detector: low-passed gyro (the bias, if at rest) below this"},
+    {"rest_min_time_s", &OrientationFilterConfig::rest_min_time_s, 0.05, 60.0,
+     "rest detector: conditions held this long mean rest"},
+    {"bias_time_constant_s", &OrientationFilterConfig::bias_time_constant_s, 0.05, 100.0,
+     "at rest the gyro bias estimate follows the gyro with this time constant"},
+    {"nominal_time_step_s", &OrientationFilterConfig::nominal_time_step_s, 1e-5, 0.1,
+     "time step the coefficients are first computed for (others recompute them)"},
+    {"max_time_step_s", &OrientationFilterConfig::max_time_step_s, 1e-4, 1.0,
+     "a sample whose time step is outside (0, this] is ignored and flagged"},
+    {"norm_error_limit", &OrientationFilterConfig::norm_error_limit, 1e-9, 0.5,
+     "S24: quaternion norm error that flags the orientation invalid"},
+    {"gravity_plausible_deviation_m_s2", &OrientationFilterConfig::gravity_plausible_deviation_m_s2,
+     0.1, 9.0, "S24: low-passed specific force further than this from 1 g flags it invalid"},
+    {"gyro_saturation_rad_s", &OrientationFilterConfig::gyro_saturation_rad_s, 0.0, 200.0,
+     "a gyro axis at or above this is flagged saturated (0: not checked)"},
+    {"accel_saturation_m_s2", &OrientationFilterConfig::accel_saturation_m_s2, 0.0, 2000.0,
+     "an accel axis at or above this is saturated and not used for tilt (0: not checked)"},
+};
+
+constexpr std::uint32_t bit(OrientationFlag f) noexcept { return static_cast<std::uint32_t>(f); }
+
+}  // namespace
+
+void describe(schema::Section& section, OrientationFilterConfig& config) {
+  const OrientationFilterConfig defaults{};
+  for (const auto& k : kKeys) {
+    section.real(k.key, config.*k.member, k.min, k.max, k.description, defaults.*k.member);
+  }
+  section.require_less("accel_trust_full_m_s2", "accel_trust_zero_m_s2");
+}
+
+void validate(const OrientationFilterConfig& config) {
+  for (const auto& k : kKeys) {
+    const double v = config.*k.member;
+    if (!(v >= k.min && v <= k.max)) {
+      throw std::invalid_argument("orientation." + std::string(k.key) + " = " + std::to_string(v) +
+                                  " is outside [" + std::to_string(k.min) + ", " +
+                                  std::to_string(k.max) + "]; set it within the range");
+    }
+  }
+  if (!(config.accel_trust_full_m_s2 < config.accel_trust_zero_m_s2)) {
+    throw std::invalid_argument(
+        "orientation.accel_trust_full_m_s2 must be below orientation.accel_trust_zero_m_s2");
+  }
+}
+
+OrientationFilter::OrientationFilter(const OrientationFilterConfig& config) : config_(config) {
+  validate(config_);
+  accel_trust_inverse_span_ = 1.0 / (config_.accel_trust_zero_m_s2 - config_.accel_trust_full_m_s2);
+  prepare_coefficients(config_.nominal_time_step_s);
+}
+
+OrientationFilter::Biquad OrientationFilter::butterworth_lowpass(double time_constant_s,
+                                                                 double dt_s) noexcept {
+  // Second-order Butterworth, cut-off f_c = 1/(2π τ), bilinear transform with prewarping:
+  // K = tan(π f_c dt) = tan(dt / (2τ)).
+  constexpr double kSqrt2 = 1.4142135623730951;
+  const double k = std::tan(0.5 * dt_s / time_constant_s);
+  const double k2 = k * k;
+  const double norm = 1.0 / (1.0 + kSqrt2 * k + k2);
+  Biquad c;
+  c.b0 = k2 * norm;
+  c.b1 = 2.0 * c.b0;
+  c.b2 = c.b0;
+  c.a1 = 2.0 * (k2 - 1.0) * norm;
+  c.a2 = (1.0 - kSqrt2 * k + k2) * norm;
+  return c;
+}
+
+void OrientationFilter::prepare_coefficients(double dt_s) noexcept {
+  coefficient_dt_s_ = dt_s;
+  accel_lowpass_ = butterworth_lowpass(config_.accel_time_constant_s, dt_s);
+  // First-order low-passes: α = dt / (τ + dt), stable for every dt, ≈ 1 − e^(−dt/τ) for dt ≪ τ.
+  rest_alpha_ = dt_s / (config_.rest_filter_time_constant_s + dt_s);
+  trust_alpha_ = dt_s / (config_.accel_trust_time_constant_s + dt_s);
+  bias_alpha_ = dt_s / (config_.bias_time_constant_s + dt_s);
+}
+
+// rt-safe
+void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
+                               double dt_s) noexcept {
+  OrientationFilterState& s = state_;
+  std::uint32_t flags = s.initialised ? 0u : bit(OrientationFlag::kNotInitialised);
+  if (!gyro_rad_s.allFinite() || !accel_m_s2.allFinite()) {
+    s.flags = flags | bit(OrientationFlag::kInputNonFinite);
+    ++s.ignored_samples;
+    return;
+  }
+  const bool first = !s.initialised;
+  if (!(dt_s > 0.0 && dt_s <= config_.max_time_step_s) && !first) {
+    s.flags = flags | bit(OrientationFlag::kBadTimeStep);
+    ++s.ignored_samples;
+    return;
+  }
+  if (first)
+    dt_s = std::isfinite(dt_s) && dt_s > 0.0 && dt_s <= config_.max_time_step_s
+               ? dt_s
+               : config_.nominal_time_step_s;
+  if (dt_s != coefficient_dt_s_) prepare_coefficients(dt_s);
+
+  // Input checks: saturation, and the trust given to the specific force.
+  if (config_.gyro_saturation_rad_s > 0.0 &&
+      gyro_rad_s.cwiseAbs().maxCoeff() >= config_.gyro_saturation_rad_s) {
+    flags |= bit(OrientationFlag::kGyroSaturated);
+  }
+  const double deviation_m_s2 = std::abs(accel_m_s2.norm() - kStandardGravity_m_s2);
+  const double deviation_lowpass_m_s2 =
+      first ? deviation_m_s2
+            : s.accel_deviation_lowpass_m_s2 +
+                  trust_alpha_ * (deviation_m_s2 - s.accel_deviation_lowpass_m_s2);
+  double weight = 1.0;
+  if (deviation_lowpass_m_s2 > config_.accel_trust_full_m_s2) {
+    weight =
+        deviation_lowpass_m_s2 >= config_.accel_trust_zero_m_s2
+            ? 0.0
+            : (config_.accel_trust_zero_m_s2 - deviation_lowpass_m_s2) * accel_trust_inverse_span_;
+    flags |= bit(OrientationFlag::kAccelDistrusted);
+  }
+  if (config_.accel_saturation_m_s2 > 0.0 &&
+      accel_m_s2.cwiseAbs().maxCoeff() >= config_.accel_saturation_m_s2) {
+    flags |= bit(OrientationFlag::kAccelSaturated);
+    weight = 0.0;
+  }
+
+  // 1. Rest detector on the raw signals; the bias follows the gyro while at rest.
+  Vec3 rest_gyro = s.rest_gyro_lowpass_rad_s;
+  Vec3 rest_accel = s.rest_accel_lowpass_m_s2;
+  double gyro_dev_sq = s.rest_gyro_deviation_sq;
+  double accel_dev_sq = s.rest_accel_deviation_sq;
+  double rest_elapsed_s = s.rest_elapsed_s;
+  Vec3 bias = s.gyro_bias_rad_s;
+  if (first) {
+    rest_gyro = gyro_rad_s;
+    rest_accel = accel_m_s2;
+    gyro_dev_sq = 0.0;
+    accel_dev_sq = 0.0;
+    rest_elapsed_s = 0.0;
+  } else {
+    rest_gyro += rest_alpha_ * (gyro_rad_s - rest_gyro);
+    rest_accel += rest_alpha_ * (accel_m_s2 - rest_accel);
+    gyro_dev_sq += rest_alpha_ * ((gyro_rad_s - rest_gyro).squaredNorm() - gyro_dev_sq);
+    accel_dev_sq += rest_alpha_ * ((accel_m_s2 - rest_accel).squaredNorm() - accel_dev_sq);
+    const double gyro_threshold_sq =
+        config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s;
+    const bool still =
+        (gyro_rad_s - rest_gyro).squaredNorm() < gyro_threshold_sq &&
+        gyro_dev_sq < config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s &&
+        accel_dev_sq < config_.rest_accel_threshold_m_s2 * config_.rest_accel_threshold_m_s2 &&
+        rest_gyro.squaredNorm() <
+            config_.rest_gyro_bias_max_rad_s * config_.rest_gyro_bias_max_rad_s &&
+        (flags & bit(OrientationFlag::kGyroSaturated)) == 0;
+    rest_elapsed_s = still ? rest_elapsed_s + dt_s : 0.0;
+  }
+  const bool at_rest = rest_elapsed_s >= config_.rest_min_time_s;
+  if (at_rest) bias += bias_alpha_ * (gyro_rad_s - bias);
+
+  // 2. Strapdown integration of the bias-corrected rate: q ← q ⊗ exp(ω dt / 2).
+  Quat sensor_to_inertial = s.sensor_to_inertial;
+  if (!first) {
+    const Vec3 rate_rad_s = gyro_rad_s - bias;
+    const double rate_norm = rate_rad_s.norm();
+    const double half_angle = 0.5 * rate_norm * dt_s;
+    Quat step;
+    if (half_angle > 1e-9) {
+      const double k = std::sin(half_angle) / rate_norm;
+      step = Quat(std::cos(half_angle), k * rate_rad_s.x(), k * rate_rad_s.y(), k * rate_rad_s.z());
+    } else {
+      const Vec3 v = (0.5 * dt_s) * rate_rad_s;
+      step = Quat(1.0, v.x(), v.y(), v.z());
+    }
+    sensor_to_inertial = sensor_to_inertial * step;
+  }
+  const double norm_error = std::abs(sensor_to_inertial.norm() - 1.0);
+  if (norm_error > config_.norm_error_limit) flags |= bit(OrientationFlag::kNormError);
+  sensor_to_inertial.normalize();
+
+  // 3. The specific force in the inertial frame, low-passed (initially: averaged).
+  const Vec3 accel_inertial = sensor_to_inertial * accel_m_s2;
+  Vec3 lowpass = s.accel_lowpass_in_inertial_m_s2;
+  Vec3 memory1 = s.accel_filter_memory1;
+  Vec3 memory2 = s.accel_filter_memory2;
+  double init_elapsed_s = s.init_elapsed_s;
+  std::uint64_t init_samples = s.init_samples;
+  const Biquad& c = accel_lowpass_;
+  if (first || init_elapsed_s < config_.init_time_s) {
+    // Initialisation from gravity: a running mean of the (trusted) samples, the filter held in
+    // steady state at it, so the tilt is right from the first sample and converges as 1/√N.
+    if (first) {
+      lowpass = accel_inertial;
+      init_elapsed_s = 0.0;
+      init_samples = weight > 0.0 ? 1 : 0;
+    } else if (weight > 0.0) {
+      ++init_samples;
+      lowpass += (accel_inertial - lowpass) / static_cast<double>(init_samples);
+    }
+    init_elapsed_s += first ? 0.0 : dt_s;
+    memory1 = (1.0 - c.b0) * lowpass;
+    memory2 = (c.b2 - c.a2) * lowpass;
+  } else {
+    const Vec3 input = weight * accel_inertial + (1.0 - weight) * lowpass;
+    const Vec3 output = c.b0 * input + memory1;
+    memory1 = c.b1 * input - c.a1 * output + memory2;
+    memory2 = c.b2 * input - c.a2 * output;
+    lowpass = output;
+  }
+
+  // 4. Tilt correction: rotate the low-passed specific force, seen in the world, exactly onto
+  // world +z (the smallest rotation, about a horizontal axis).
+  Quat inertial_to_world = s.inertial_to_world;
+  const double lowpass_norm = lowpass.norm();
+  if (lowpass_norm > 1e-6) {
+    const Vec3 v = (inertial_to_world * lowpass) / lowpass_norm;
+    const double w2 = 0.5 * (1.0 + v.z());
+    Quat correction;
+    if (w2 > 1e-12) {
+      const double w = std::sqrt(w2);
+      const double h = 0.5 / w;
+      correction = Quat(w, h * v.y(), -h * v.x(), 0.0);
+    } else {
+      correction = Quat(0.0, 1.0, 0.0, 0.0);  // upside down: half turn about x
+    }
+    inertial_to_world = correction * inertial_to_world;
+    inertial_to_world.normalize();
+  }
+  Quat sensor_to_world = inertial_to_world * sensor_to_inertial;
+  sensor_to_world.normalize();
+
+  const bool finite =
+      sensor_to_world.coeffs().allFinite() && sensor_to_inertial.coeffs().allFinite() &&
+      inertial_to_world.coeffs().allFinite() && bias.allFinite() && lowpass.allFinite() &&
+      std::isfinite(deviation_lowpass_m_s2) && memory1.allFinite() && memory2.allFinite() &&
+      rest_gyro.allFinite() && rest_accel.allFinite() && std::isfinite(gyro_dev_sq) &&
+      std::isfinite(accel_dev_sq);
+  if (!finite) {
+    s.flags = flags | bit(OrientationFlag::kStateNonFinite);
+    ++s.ignored_samples;
+    return;
+  }
+
+  // Commit.
+  const double gravity_m_s2 = lowpass_norm;
+  if (std::abs(gravity_m_s2 - kStandardGravity_m_s2) > config_.gravity_plausible_deviation_m_s2) {
+    flags |= bit(OrientationFlag::kGravityImplausible);
+  }
+  flags &= ~bit(OrientationFlag::kNotInitialised);
+  s.sensor_to_world = sensor_to_world;
+  // Third row of R(q): R^T·z, world up in sensor axes.
+  const double qw = sensor_to_world.w(), qx = sensor_to_world.x(), qy = sensor_to_world.y(),
+               qz = sensor_to_world.z();
+  s.up_in_sensor =
+      Vec3(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy));
+  s.gyro_bias_rad_s = bias;
+  s.at_rest = at_rest;
+  s.initialised = true;
+  s.flags = flags;
+  s.accel_weight = weight;
+  s.gravity_lowpass_m_s2 = gravity_m_s2;
+  s.norm_error = norm_error;
+  ++s.accepted_samples;
+  s.sensor_to_inertial = sensor_to_inertial;
+  s.inertial_to_world = inertial_to_world;
+  s.accel_lowpass_in_inertial_m_s2 = lowpass;
+  s.accel_filter_memory1 = memory1;
+  s.accel_filter_memory2 = memory2;
+  s.init_elapsed_s = init_elapsed_s;
+  s.init_samples = init_samples;
+  s.rest_gyro_lowpass_rad_s = rest_gyro;
+  s.rest_accel_lowpass_m_s2 = rest_accel;
+  s.rest_gyro_deviation_sq = gyro_dev_sq;
+  s.rest_accel_deviation_sq = accel_dev_sq;
+  s.rest_elapsed_s = rest_elapsed_s;
+  s.accel_deviation_lowpass_m_s2 = deviation_lowpass_m_s2;
+}
+
+}  // namespace hesa::estimation
