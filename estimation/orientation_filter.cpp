@@ -24,6 +24,9 @@ constexpr RealKey kKeys[] = {
      "tilt correction: time constant of the low-pass on the specific force (inertial frame)"},
     {"accel_trust_time_constant_s", &OrientationFilterConfig::accel_trust_time_constant_s, 0.0,
      10.0, "accel trust: time constant of the low-passed deviation of |a| from 1 g (0: none)"},
+    {"accel_trust_attack_time_constant_s",
+     &OrientationFilterConfig::accel_trust_attack_time_constant_s, 0.0, 10.0,
+     "accel trust: time constant while the deviation rises (an envelope: fast attack)"},
     {"accel_trust_full_m_s2", &OrientationFilterConfig::accel_trust_full_m_s2, 0.0, 50.0,
      "accel trust: low-passed deviation from 1 g below this means full trust"},
     {"accel_trust_zero_m_s2", &OrientationFilterConfig::accel_trust_zero_m_s2, 0.01, 100.0,
@@ -112,6 +115,7 @@ void OrientationFilter::prepare_coefficients(double dt_s) noexcept {
   // First-order low-passes: α = dt / (τ + dt), stable for every dt, ≈ 1 − e^(−dt/τ) for dt ≪ τ.
   rest_alpha_ = dt_s / (config_.rest_filter_time_constant_s + dt_s);
   trust_alpha_ = dt_s / (config_.accel_trust_time_constant_s + dt_s);
+  trust_attack_alpha_ = dt_s / (config_.accel_trust_attack_time_constant_s + dt_s);
   bias_alpha_ = dt_s / (config_.bias_time_constant_s + dt_s);
 }
 
@@ -146,7 +150,9 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   const double deviation_lowpass_m_s2 =
       first ? deviation_m_s2
             : s.accel_deviation_lowpass_m_s2 +
-                  trust_alpha_ * (deviation_m_s2 - s.accel_deviation_lowpass_m_s2);
+                  (deviation_m_s2 > s.accel_deviation_lowpass_m_s2 ? trust_attack_alpha_
+                                                                   : trust_alpha_) *
+                      (deviation_m_s2 - s.accel_deviation_lowpass_m_s2);
   double weight = 1.0;
   if (deviation_lowpass_m_s2 > config_.accel_trust_full_m_s2) {
     weight =
@@ -235,7 +241,7 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     init_elapsed_s += first ? 0.0 : dt_s;
     memory1 = (1.0 - c.b0) * lowpass;
     memory2 = (c.b2 - c.a2) * lowpass;
-  } else {
+  } else if (weight > 0.0) {  // weight 0: the filter holds (a biquad fed its own output would not)
     const Vec3 input = weight * accel_inertial + (1.0 - weight) * lowpass;
     const Vec3 output = c.b0 * input + memory1;
     memory1 = c.b1 * input - c.a1 * output + memory2;

@@ -23,11 +23,14 @@ struct OrientationFilterConfig {
   /// Accelerometer trust: the deviation of |specific force| from 1 g, low-passed with this time
   /// constant (so a whole movement or impact episode is weighted alike; a per-sample weight
   /// would censor one side of the acceleration cycle and bias the gravity estimate) ...
-  double accel_trust_time_constant_s = 0.5;
+  double accel_trust_time_constant_s = 1.0;
+  /// ... rising with this (shorter) time constant, so trust drops quickly at an impact and
+  /// returns slowly: an envelope of the deviation ...
+  double accel_trust_attack_time_constant_s = 0.05;
   /// ... below this means full trust ...
-  double accel_trust_full_m_s2 = 10.0;
+  double accel_trust_full_m_s2 = 15.0;
   /// ... at or beyond this no trust (linear in between). Impacts, walking heel strikes.
-  double accel_trust_zero_m_s2 = 30.0;
+  double accel_trust_zero_m_s2 = 40.0;
   /// Duration of the initial averaging of the specific force (initialisation from gravity).
   double init_time_s = 1.0;
   /// Rest detector: time constant of the low-passes of gyro, accel and their squared deviations.
@@ -153,6 +156,7 @@ class OrientationFilter {
   Biquad accel_lowpass_;
   double rest_alpha_ = 0.0;
   double trust_alpha_ = 0.0;
+  double trust_attack_alpha_ = 0.0;
   double bias_alpha_ = 0.0;
   OrientationFilterState state_;
 };

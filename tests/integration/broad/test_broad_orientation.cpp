@@ -15,7 +15,8 @@ struct Band {
   double min_deg;
   double max_deg;
 };
-// Measured with the default config (BENCHMARKS.md, "Estimation"): 0.460, 1.044, 0.496, 0.342.
+// Measured with the default config (BENCHMARKS.md, "Estimation"): 0.460, 1.044, 0.629, 0.330 (mean
+// 0.616).
 constexpr Band kBands[] = {{"02_undisturbed_slow_rotation_B", 0.25, 0.80},
                            {"07_undisturbed_fast_rotation_B", 0.60, 1.50},
                            {"15_undisturbed_fast_translation_A", 0.25, 0.90},

@@ -1,0 +1,415 @@
+// OrientationFilter: closed-form cases, invariants, split/restore, bad inputs, and the static
+// heading drift on synthetic signals (issue 3, "Orientation filter").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "common/schema.hpp"
+#include "common/units.hpp"
+#include "estimation/inclination_error.hpp"
+#include "estimation/orientation_filter.hpp"
+
+namespace hesa::estimation {
+namespace {
+
+constexpr double kG = kStandardGravity_m_s2;
+const Vec3 kUp = Vec3::UnitZ();
+
+/// Specific force measured by a resting sensor with orientation q (sensor→world).
+Vec3 resting_accel(const Quat& sensor_to_world) { return sensor_to_world.conjugate() * (kG * kUp); }
+
+/// Rotation angle of q (rad, in [0, π]).
+double angle_rad(const Quat& q) { return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())); }
+
+/// Heading (rad) of a sensor→world orientation: yaw of the sensor x axis projected on the
+/// horizontal plane (fine for the small tilts used here).
+double heading_rad(const Quat& q) {
+  const Vec3 x = q * Vec3::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+double wrap_rad(double a) { return std::remainder(a, 2.0 * kPi); }
+
+bool has(const OrientationFilter& f, OrientationFlag flag) {
+  return has_flag(f.state().flags, flag);
+}
+
+TEST(OrientationFilter, BeforeTheFirstSampleItIsFlaggedNotInitialisedAndIdentity) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  EXPECT_FALSE(f.state().initialised);
+  EXPECT_TRUE(has(f, OrientationFlag::kNotInitialised));
+  EXPECT_NE(f.state().flags & kOrientationInvalidFlags, 0u);
+  EXPECT_DOUBLE_EQ(f.state().sensor_to_world.w(), 1.0);
+}
+
+TEST(OrientationFilter, StaticTiltIsExactFromTheFirstSampleAndStaysExact) {
+  const Quat tilts[] = {Quat(Eigen::AngleAxisd(0.3, Vec3(1, 2, 0).normalized())),
+                        Quat(Eigen::AngleAxisd(1.2, Vec3(0, 1, 0))),
+                        Quat(Eigen::AngleAxisd(kPi / 2, Vec3(1, 0, 0))),
+                        Quat(Eigen::AngleAxisd(2.5, Vec3(1, -1, 0).normalized())),
+                        Quat(Eigen::AngleAxisd(kPi, Vec3(0, 1, 0)))};  // upside down
+  for (const Quat& truth : tilts) {
+    OrientationFilter f{OrientationFilterConfig{}};
+    const Vec3 accel = resting_accel(truth);
+    f.update(Vec3::Zero(), accel, 0.01);
+    EXPECT_TRUE(f.state().initialised);
+    EXPECT_EQ(f.state().flags, 0u);
+    EXPECT_LT(inclination_error_rad(f.state().sensor_to_world, truth), 1e-9);
+    EXPECT_LT((f.state().up_in_sensor - accel / kG).norm(), 1e-9);
+    for (int i = 0; i < 2000; ++i) f.update(Vec3::Zero(), accel, 0.01);
+    EXPECT_LT(inclination_error_rad(f.state().sensor_to_world, truth), 1e-9);
+    EXPECT_NEAR(f.state().sensor_to_world.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(f.state().gravity_lowpass_m_s2, kG, 1e-9);
+    EXPECT_TRUE(f.state().at_rest);
+  }
+}
+
+// A tilted sensor turning about the world vertical at a constant rate: body rate and specific
+// force are constant; the estimate must equal Rz(ω t)·q(0) exactly (up to rounding).
+TEST(OrientationFilter, ConstantRateAboutTheVerticalMatchesTheAnalyticQuaternion) {
+  const Quat q0(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized()));
+  const double rate_rad_s = 2.0;
+  const Vec3 gyro = q0.conjugate() * (rate_rad_s * kUp);
+  const Vec3 accel = resting_accel(q0);
+  OrientationFilter f{OrientationFilterConfig{}};
+  const double dt = 0.002;
+  f.update(gyro, accel, dt);
+  const Quat start = f.state().sensor_to_world;
+  EXPECT_LT(inclination_error_rad(start, q0), 1e-9);
+  const int n = 5000;  // 10 s, 20 rad
+  for (int i = 1; i <= n; ++i) f.update(gyro, accel, dt);
+  const Quat expected = Quat(Eigen::AngleAxisd(rate_rad_s * n * dt, kUp)) * start;
+  EXPECT_LT(angle_rad(expected.conjugate() * f.state().sensor_to_world), 1e-9);
+  EXPECT_FALSE(f.state().at_rest);
+  EXPECT_LT(f.state().gyro_bias_rad_s.norm(), 1e-12);
+}
+
+// Tumbling about a horizontal body axis with the consistent specific force: strapdown
+// integration and tilt correction agree, the inclination stays exact, with variable dt too.
+TEST(OrientationFilter, ConstantRateTumblingWithJitteredTimeStepsStaysExact) {
+  const Vec3 body_rate(0.0, 1.5, 0.5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(0.5e-3, 1.5e-3);
+  OrientationFilter f{OrientationFilterConfig{}};
+  Quat truth = Quat::Identity();
+  f.update(body_rate, resting_accel(truth), 1e-3);
+  double worst = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const double dt = jitter(rng);
+    const double angle = body_rate.norm() * dt;
+    truth = truth * Quat(Eigen::AngleAxisd(angle, body_rate.normalized()));
+    f.update(body_rate, resting_accel(truth), dt);
+    worst = std::max(worst, inclination_error_rad(f.state().sensor_to_world, truth));
+  }
+  EXPECT_LT(worst, 1e-8);
+}
+
+struct NoisyStatic {
+  Vec3 bias_rad_s{deg_to_rad(0.8), deg_to_rad(-0.5), deg_to_rad(0.3)};
+  double gyro_noise_rad_s = deg_to_rad(0.25);  // thesis Tables 2.9/2.10: σ² ≈ 0.063 (°/s)²
+  double accel_noise_m_s2 = 0.19;              // σ² ≈ 0.036 (m/s²)²
+  std::mt19937 rng{42};
+  std::normal_distribution<double> unit{0.0, 1.0};
+  Vec3 noise(double sigma) { return sigma * Vec3(unit(rng), unit(rng), unit(rng)); }
+};
+
+TEST(OrientationFilter, GyroBiasConvergesAtRest) {
+  NoisyStatic s;
+  const Quat truth(Eigen::AngleAxisd(0.2, Vec3(1, 0, 0)));
+  OrientationFilter f{OrientationFilterConfig{}};
+  const double dt = 0.001;
+  for (int i = 0; i < 20000; ++i) {  // 20 s
+    f.update(s.bias_rad_s + s.noise(s.gyro_noise_rad_s),
+             resting_accel(truth) + s.noise(s.accel_noise_m_s2), dt);
+  }
+  EXPECT_TRUE(f.state().at_rest);
+  EXPECT_LT(rad_to_deg((f.state().gyro_bias_rad_s - s.bias_rad_s).norm()), 0.05);
+  EXPECT_LT(rad_to_deg(inclination_error_rad(f.state().sensor_to_world, truth)), 0.2);
+}
+
+TEST(OrientationFilter, MovementIsNotRestAndFreezesTheBias) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  const Vec3 bias(0.01, 0.0, 0.0);
+  for (int i = 0; i < 5000; ++i) f.update(bias, Vec3(0, 0, kG), 0.001);
+  ASSERT_TRUE(f.state().at_rest);
+  const Vec3 learned = f.state().gyro_bias_rad_s;
+  Quat truth = Quat::Identity();
+  for (int i = 0; i < 3000; ++i) {  // a 3 s swing at up to 1 rad/s
+    const Vec3 rate(0.0, std::sin(i * 0.002), 0.0);
+    truth = truth * Quat(Eigen::AngleAxisd(rate.norm() * 0.001, rate.normalized()));
+    f.update(rate + bias, resting_accel(truth), 0.001);
+    if (i > 100) {
+      EXPECT_FALSE(f.state().at_rest) << i;
+    }
+  }
+  // Only the onset of the swing, before the detector sees it, leaks in: < 0.03 °/s.
+  EXPECT_LT((f.state().gyro_bias_rad_s - learned).norm(), deg_to_rad(0.03));
+}
+
+// Heading drift of a static device (Done means: ≤ 0.5 °/h, goal ≤ 0.1 °/h) on a synthetic hour
+// at 100 Hz: white noise, static bias and a first-order Markov drifting bias (thesis Tables
+// 2.9–2.12). The generator engineer's static log replaces this signal later.
+TEST(OrientationFilter, StaticHeadingDriftOverOneSyntheticHourIsBelowTheGoal) {
+  NoisyStatic s;
+  const double dt = 0.01;
+  const double phi = 0.9998;  // Markov φ per sample (Table 2.11/2.12 range)
+  const double markov_sigma_w = deg_to_rad(0.002);
+  Vec3 markov = Vec3::Zero();
+  const Quat truth(Eigen::AngleAxisd(0.1, Vec3(0, 1, 0)));
+  OrientationFilter f{OrientationFilterConfig{}};
+  double heading_start = 0.0;
+  const int settle = 6000;  // 60 s
+  const int n = settle + 360000;
+  for (int i = 0; i < n; ++i) {
+    markov = phi * markov + s.noise(markov_sigma_w);
+    f.update(s.bias_rad_s + markov + s.noise(s.gyro_noise_rad_s),
+             resting_accel(truth) + s.noise(s.accel_noise_m_s2), dt);
+    if (i == settle) heading_start = heading_rad(f.state().sensor_to_world);
+  }
+  const double drift_deg_h =
+      std::abs(rad_to_deg(wrap_rad(heading_rad(f.state().sensor_to_world) - heading_start)));
+  std::printf("static heading drift over 1 h (synthetic): %.4f deg/h\n", drift_deg_h);
+  EXPECT_LE(drift_deg_h, 0.1);
+  EXPECT_TRUE(f.state().at_rest);
+}
+
+TEST(OrientationFilter, UnitNormAndFiniteOverRandomInputs) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> gyro(-30.0, 30.0);
+  std::uniform_real_distribution<double> accel(-80.0, 80.0);
+  std::uniform_real_distribution<double> step(1e-4, 0.05);
+  OrientationFilter f{OrientationFilterConfig{}};
+  for (int i = 0; i < 100000; ++i) {
+    f.update(Vec3(gyro(rng), gyro(rng), gyro(rng)), Vec3(accel(rng), accel(rng), accel(rng)),
+             step(rng));
+    const auto& st = f.state();
+    ASSERT_NEAR(st.sensor_to_world.norm(), 1.0, 1e-12) << i;
+    ASSERT_TRUE(st.sensor_to_world.coeffs().allFinite()) << i;
+    ASSERT_NEAR(st.up_in_sensor.norm(), 1.0, 1e-12) << i;
+    ASSERT_TRUE(st.gyro_bias_rad_s.allFinite()) << i;
+    ASSERT_FALSE(has_flag(st.flags, OrientationFlag::kNormError)) << i;
+  }
+  EXPECT_EQ(f.state().ignored_samples, 0u);
+}
+
+TEST(OrientationFilter, SplitRunWithRestoredStateEqualsTheContinuousRun) {
+  NoisyStatic s;
+  std::vector<Vec3> gyro, accel;
+  std::vector<double> dts;
+  std::uniform_real_distribution<double> jitter(0.8e-3, 1.2e-3);
+  for (int i = 0; i < 20000; ++i) {  // rest, then movement, then rest
+    const double w = (i > 6000 && i < 14000) ? 2.0 * std::sin(i * 0.003) : 0.0;
+    gyro.push_back(s.bias_rad_s + Vec3(w, 0.5 * w, 0) + s.noise(s.gyro_noise_rad_s));
+    accel.push_back(Vec3(0.3 * w, 0, kG) + s.noise(s.accel_noise_m_s2));
+    dts.push_back(jitter(s.rng));
+  }
+  OrientationFilter whole{OrientationFilterConfig{}};
+  for (std::size_t i = 0; i < gyro.size(); ++i) whole.update(gyro[i], accel[i], dts[i]);
+  for (std::size_t split :
+       {std::size_t{1}, std::size_t{500}, std::size_t{7000}, std::size_t{15000}}) {
+    OrientationFilter first{OrientationFilterConfig{}};
+    for (std::size_t i = 0; i < split; ++i) first.update(gyro[i], accel[i], dts[i]);
+    OrientationFilter second{OrientationFilterConfig{}};
+    second.set_state(first.state());
+    for (std::size_t i = split; i < gyro.size(); ++i) second.update(gyro[i], accel[i], dts[i]);
+    EXPECT_EQ(second.state().sensor_to_world.coeffs(), whole.state().sensor_to_world.coeffs())
+        << split;
+    EXPECT_EQ(second.state().gyro_bias_rad_s, whole.state().gyro_bias_rad_s) << split;
+    EXPECT_EQ(second.state().at_rest, whole.state().at_rest) << split;
+  }
+}
+
+TEST(OrientationFilter, S24_NonFiniteInputIsIgnoredAndFlaggedNeverNaNOut) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  for (int i = 0; i < 100; ++i) f.update(Vec3(0.1, 0, 0), Vec3(0, 1, kG), 0.01);
+  const OrientationFilterState before = f.state();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Vec3 bad_inputs[] = {Vec3(nan, 0, 0), Vec3(0, inf, 0), Vec3(0, 0, -inf)};
+  for (const Vec3& bad : bad_inputs) {
+    f.update(bad, Vec3(0, 0, kG), 0.01);
+    EXPECT_TRUE(has(f, OrientationFlag::kInputNonFinite));
+    f.update(Vec3::Zero(), bad, 0.01);
+    EXPECT_TRUE(has(f, OrientationFlag::kInputNonFinite));
+    EXPECT_EQ(f.state().sensor_to_world.coeffs(), before.sensor_to_world.coeffs());
+  }
+  EXPECT_EQ(f.state().ignored_samples, before.ignored_samples + 6);
+  f.update(Vec3(0.1, 0, 0), Vec3(0, 1, kG), 0.01);  // the next good sample is used again
+  EXPECT_EQ(f.state().flags, 0u);
+  EXPECT_EQ(f.state().accepted_samples, before.accepted_samples + 1);
+}
+
+TEST(OrientationFilter, S24_NaNBeforeTheFirstGoodSampleKeepsItUninitialised) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  f.update(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()), Vec3(0, 0, kG), 0.01);
+  EXPECT_TRUE(has(f, OrientationFlag::kInputNonFinite));
+  EXPECT_TRUE(has(f, OrientationFlag::kNotInitialised));
+  EXPECT_TRUE(f.state().sensor_to_world.coeffs().allFinite());
+}
+
+TEST(OrientationFilter, S19_BadTimeStepsAreIgnoredAndFlagged) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  const Quat q = f.state().sensor_to_world;
+  for (double dt : {0.0, -0.01, 5.0, std::numeric_limits<double>::quiet_NaN(),
+                    std::numeric_limits<double>::infinity()}) {
+    f.update(Vec3(1, 0, 0), Vec3(0, 0, kG), dt);
+    EXPECT_TRUE(has(f, OrientationFlag::kBadTimeStep)) << dt;
+    EXPECT_EQ(f.state().sensor_to_world.coeffs(), q.coeffs()) << dt;
+  }
+}
+
+TEST(OrientationFilter, S24_GarbageInputNeverProducesNaN) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  const Vec3 garbage[] = {Vec3::Constant(1e300), Vec3::Constant(-1e300), Vec3(1e-300, 0, 0),
+                          Vec3::Zero(), Vec3::Constant(std::numeric_limits<double>::max())};
+  for (const Vec3& g : garbage) {
+    for (const Vec3& a : garbage) {
+      f.update(g, a, 0.01);
+      ASSERT_TRUE(f.state().sensor_to_world.coeffs().allFinite());
+      ASSERT_NEAR(f.state().sensor_to_world.norm(), 1.0, 1e-12);
+      ASSERT_TRUE(f.state().up_in_sensor.allFinite());
+      ASSERT_TRUE(f.state().gyro_bias_rad_s.allFinite());
+    }
+  }
+  f.update(Vec3::Constant(1e300), Vec3(0, 0, kG), 0.01);  // ω·dt overflows the integration
+  EXPECT_TRUE(has(f, OrientationFlag::kStateNonFinite));
+  // Zero specific force for a long time (free fall, a dead accelerometer): gravity implausible.
+  for (int i = 0; i < 2000; ++i) f.update(Vec3::Zero(), Vec3::Zero(), 0.01);
+  EXPECT_TRUE(has(f, OrientationFlag::kGravityImplausible));
+  EXPECT_NE(f.state().flags & kOrientationInvalidFlags, 0u);
+  EXPECT_TRUE(f.state().sensor_to_world.coeffs().allFinite());
+}
+
+TEST(OrientationFilter, S22_SaturatedChannelsAreFlaggedAndSaturatedAccelIsNotUsed) {
+  OrientationFilterConfig c;
+  c.gyro_saturation_rad_s = deg_to_rad(500.0);
+  c.accel_saturation_m_s2 = 4.0 * kG;
+  OrientationFilter f{c};
+  for (int i = 0; i < 300; ++i) f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  f.update(Vec3(deg_to_rad(500.0), 0, 0), Vec3(0, 0, kG), 1e-4);
+  EXPECT_TRUE(has(f, OrientationFlag::kGyroSaturated));
+  const Quat q = f.state().sensor_to_world;
+  for (int i = 0; i < 300; ++i) f.update(Vec3::Zero(), Vec3(4.0 * kG, 0, 0), 0.01);
+  EXPECT_TRUE(has(f, OrientationFlag::kAccelSaturated));
+  EXPECT_EQ(f.state().accel_weight, 0.0);
+  EXPECT_LT(angle_rad(q.conjugate() * f.state().sensor_to_world), 1e-12);  // tilt unchanged
+}
+
+// Reduced trust far from 1 g: a resting sensor pushed sideways at 5 g for 1.5 s (a crash, a
+// sustained impact): with the default trust the tilt barely moves; with full trust it is pulled
+// far towards the false vertical.
+TEST(OrientationFilter, SustainedSpecificForceFarFromOneGHasReducedTrust) {
+  auto run = [](const OrientationFilterConfig& c, bool* distrusted) {
+    OrientationFilter f{c};
+    for (int i = 0; i < 3000; ++i) f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.001);
+    for (int i = 0; i < 1500; ++i) {
+      f.update(Vec3::Zero(), Vec3(5.0 * kG, 0, kG), 0.001);
+      if (has(f, OrientationFlag::kAccelDistrusted)) *distrusted = true;
+    }
+    return rad_to_deg(inclination_error_rad(f.state().sensor_to_world, Quat::Identity()));
+  };
+  bool distrusted = false;
+  const double with_trust_deg = run(OrientationFilterConfig{}, &distrusted);
+  EXPECT_TRUE(distrusted);
+  OrientationFilterConfig trusting;
+  trusting.accel_trust_full_m_s2 = 49.0;
+  trusting.accel_trust_zero_m_s2 = 50.0;
+  bool unused = false;
+  const double full_trust_deg = run(trusting, &unused);
+  EXPECT_FALSE(unused);
+  std::printf("tilt after 1.5 s at 5 g sideways: %.2f deg (full trust: %.2f deg)\n", with_trust_deg,
+              full_trust_deg);
+  EXPECT_LT(with_trust_deg, 0.5 * full_trust_deg);
+  EXPECT_GT(full_trust_deg, 10.0);
+}
+
+TEST(OrientationFilter, S24_NormErrorOfARestoredStateIsFlaggedAndRenormalised) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  OrientationFilterState s = f.state();
+  s.sensor_to_inertial.coeffs() *= 1.1;
+  f.set_state(s);
+  f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  EXPECT_TRUE(has(f, OrientationFlag::kNormError));
+  EXPECT_NEAR(f.state().norm_error, 0.1, 1e-9);
+  EXPECT_NEAR(f.state().sensor_to_world.norm(), 1.0, 1e-12);
+  f.update(Vec3::Zero(), Vec3(0, 0, kG), 0.01);
+  EXPECT_FALSE(has(f, OrientationFlag::kNormError));
+}
+
+TEST(OrientationFilterConfig, DescribeListsEveryKeyWithTheStructDefaults) {
+  OrientationFilterConfig c;
+  c.accel_time_constant_s = 99.0;  // describe() fills defaults into the target
+  schema::Section s("orientation", "orientation filter");
+  describe(s, c);
+  EXPECT_EQ(s.fields().size(), 18u);
+  const OrientationFilterConfig defaults{};
+  EXPECT_EQ(c.accel_time_constant_s, defaults.accel_time_constant_s);
+  for (const auto& field : s.fields()) {
+    EXPECT_FALSE(field.required) << field.key;
+    ASSERT_TRUE(field.default_number.has_value()) << field.key;
+    EXPECT_GE(*field.default_number, field.min) << field.key;
+    EXPECT_LE(*field.default_number, field.max) << field.key;
+  }
+  ASSERT_NE(s.find_field("rest_gyro_threshold_rad_s"), nullptr);
+  EXPECT_EQ(s.orderings().size(), 1u);
+}
+
+TEST(OrientationFilterConfig, InvalidValuesAreRefusedNamingTheKey) {
+  OrientationFilterConfig c;
+  c.accel_time_constant_s = -1.0;
+  try {
+    OrientationFilter f{c};
+    FAIL() << "accepted a negative time constant";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("orientation.accel_time_constant_s"), std::string::npos);
+  }
+  OrientationFilterConfig order;
+  order.accel_trust_full_m_s2 = 20.0;
+  order.accel_trust_zero_m_s2 = 10.0;
+  EXPECT_THROW(OrientationFilter{order}, std::invalid_argument);
+  OrientationFilterConfig nan;
+  nan.rest_min_time_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(OrientationFilter{nan}, std::invalid_argument);
+}
+
+TEST(InclinationError, IsTheTiltPartOfTheWorldFrameErrorAndIgnoresHeading) {
+  const Quat truth(Eigen::AngleAxisd(0.7, Vec3(0.3, -1, 0.2).normalized()));
+  // A pure heading difference of the world frames: zero inclination error.
+  const Quat turned = Quat(Eigen::AngleAxisd(2.5, kUp)) * truth;
+  EXPECT_LT(inclination_error_rad(turned, truth), 1e-12);
+  // A tilt of the world by 3° about a horizontal axis, plus any heading: 3°.
+  const Quat tilted = Quat(Eigen::AngleAxisd(-1.0, kUp)) *
+                      Quat(Eigen::AngleAxisd(deg_to_rad(3.0), Vec3(1, 1, 0).normalized())) * truth;
+  EXPECT_NEAR(rad_to_deg(inclination_error_rad(tilted, truth)), 3.0, 1e-9);
+  // Equals the angle between the two "up in sensor" vectors.
+  const Vec3 up_a = tilted.conjugate() * kUp;
+  const Vec3 up_b = truth.conjugate() * kUp;
+  EXPECT_NEAR(inclination_error_rad(tilted, truth), std::acos(up_a.dot(up_b)), 1e-9);
+  // A rotation about the *sensor* z axis is not a heading change when the sensor is tilted.
+  const Quat body_turn = truth * Quat(Eigen::AngleAxisd(0.5, kUp));
+  EXPECT_GT(inclination_error_rad(body_turn, truth), 0.01);
+  EXPECT_TRUE(std::isnan(
+      inclination_error_rad(Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0), truth)));
+}
+
+TEST(InclinationScore, IsTheRmsOverScoredFiniteSamples) {
+  InclinationScore s;
+  const Quat id = Quat::Identity();
+  EXPECT_TRUE(std::isnan(s.rms_deg()));
+  EXPECT_TRUE(s.add(Quat(Eigen::AngleAxisd(deg_to_rad(3.0), Vec3::UnitX())), id));
+  EXPECT_TRUE(s.add(Quat(Eigen::AngleAxisd(deg_to_rad(4.0), Vec3::UnitY())), id));
+  EXPECT_FALSE(s.add(Quat(Eigen::AngleAxisd(1.0, Vec3::UnitX())), id, false));
+  EXPECT_FALSE(s.add(id, Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0)));
+  EXPECT_EQ(s.count(), 2u);
+  EXPECT_NEAR(s.rms_deg(), std::sqrt((9.0 + 16.0) / 2.0), 1e-9);
+  EXPECT_NEAR(s.max_deg(), 4.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace hesa::estimation
