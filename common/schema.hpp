@@ -4,16 +4,21 @@
 // drift apart (CONVENTIONS.md, "Config").
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace hesa::schema {
 
-enum class Type : std::uint8_t { kReal, kInteger, kBool, kChoice, kString };
+/// kTriple: three reals given as a YAML sequence `[x, y, z]`, each in [min, max].
+enum class Type : std::uint8_t { kReal, kInteger, kBool, kChoice, kString, kTriple };
+
+using Triple = std::array<double, 3>;
 
 struct Field {
   std::string key;
@@ -24,17 +29,20 @@ struct Field {
   double min = 0.0;         ///< inclusive, kReal and kInteger
   double max = 0.0;         ///< inclusive
   std::vector<std::string> choices;  ///< kChoice
+  std::vector<std::int64_t> allowed_integers;  ///< kInteger: when not empty, the only values
   // Exactly one target is set, matching type.
   double* real = nullptr;
   std::int64_t* integer = nullptr;
   bool* boolean = nullptr;
   std::size_t* choice = nullptr;  ///< index into choices
   std::string* string = nullptr;
+  Triple* triple = nullptr;
   // Default as text (documentation) plus the typed default, applied when the key is absent.
   std::optional<double> default_number;
   std::optional<bool> default_bool;
   std::optional<std::size_t> default_choice;
   std::optional<std::string> default_string;
+  std::optional<Triple> default_triple;
 };
 
 /// A pair of keys in the same section whose values must satisfy first < second.
@@ -65,6 +73,13 @@ class Section {
                 std::string description, std::optional<std::size_t> default_index = std::nullopt);
   Field& string(std::string key, std::string& target, std::string description,
                 std::optional<std::string> default_value = std::nullopt);
+  /// An integer that must be one of `allowed` (e.g. a range setting {2, 4, 8, 16}).
+  Field& integer_of(std::string key, std::int64_t& target, std::vector<std::int64_t> allowed,
+                    std::string description,
+                    std::optional<std::int64_t> default_value = std::nullopt);
+  /// Three reals, each in [min, max], written `[x, y, z]`.
+  Field& triple(std::string key, Triple& target, double min, double max,
+                std::string description, std::optional<Triple> default_value = std::nullopt);
 
   /// A safety key (SAFETY.md): required, no default. Returns the field for chaining.
   Field& safety_real(std::string key, double& target, double min, double max,
@@ -95,5 +110,25 @@ class Section {
                                    // valid until the next section() call on the same parent.
   std::vector<Ordering> orderings_;
 };
+
+/// The unit of a key, parsed from its name suffix (CONVENTIONS.md: every physical quantity
+/// carries its unit in its name): "torque_max_nm" -> "Nm", "ramp_time_s" -> "s". Empty for a
+/// dimensionless key (a count, a ratio, a choice).
+std::string unit_of(std::string_view key);
+
+/// "real", "integer", "bool", "choice", "string", "triple of reals".
+std::string type_name(const Field& field);
+
+/// What the field accepts, in words: "real in [0, 60] Nm", "one of {a, b}", "true or false".
+std::string allowed_text(const Field& field);
+
+/// The default as YAML text ("4", "true", "vcan0", "[180, 0, 0]"), or "" when required.
+std::string default_text(const Field& field);
+
+/// A number as the schema writes it: shortest text that reads back to the same double.
+std::string format_number(double value);
+
+/// "[180, 0, 0]".
+std::string format_triple(const Triple& triple);
 
 }  // namespace hesa::schema

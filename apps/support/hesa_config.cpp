@@ -1,0 +1,131 @@
+#include "apps/support/hesa_config.hpp"
+
+#include <vector>
+
+#include "config/loader.hpp"
+
+namespace hesa {
+
+namespace {
+
+template <std::size_t N>
+std::vector<std::string> names(const std::array<const char*, N>& list) {
+  return {list.begin(), list.end()};
+}
+
+void describe(schema::Section& s, WearerConfig& c) {
+  s.real("mass_kg", c.mass_kg, 30.0, 150.0, "body mass of the wearer");
+  s.real("height_m", c.height_m, 1.2, 2.1, "standing height of the wearer");
+}
+
+void describe(schema::Section& s, ControlConfig& c) {
+  s.integer("rate_hz", c.rate_hz, 100, 2000, "control loop rate (the tick period T = 1/rate_hz)",
+            500);
+}
+
+void describe(schema::Section& s, ImuDeviceConfig& c) {
+  s.choice("source", c.source_index, names(kImuSourceNames),
+           "where the samples come from: the built-in simulator, a yIMU on a serial port, or "
+           "MPU6050 chips on an i2c-dev bus",
+           0);
+  s.integer_of("chips", c.chips, {1, 2}, "number of MPU6050 chips on the device (2 = dual-chip)",
+               2);
+  s.integer_of("accel_range_g", c.accel_range_g, {2, 4, 8, 16},
+               "accelerometer full scale (+/- this many g)", 4);
+  s.integer_of("gyro_range_dps", c.gyro_range_dps, {250, 500, 1000, 2000},
+               "gyroscope full scale (+/- this many deg/s)", 500);
+  s.triple("chip2_rotation_xyz_deg", c.chip2_rotation_xyz_deg, -180.0, 180.0,
+           "mounting of chip 2 relative to chip 1: intrinsic rotations about x, y, z",
+           schema::Triple{180.0, 0.0, 0.0});
+  s.string("serial_port", c.serial_port, "serial device of the yIMU (source: serial)",
+           std::string("/dev/ttyUSB0"));
+  s.integer_of("serial_baud_rate_bps", c.serial_baud_rate_bps,
+               {115200, 230400, 460800, 500000, 921600, 1000000, 1500000, 2000000},
+               "serial line rate (source: serial)", 921600);
+  s.string("i2c_bus", c.i2c_bus, "i2c-dev bus of the chips (source: i2c)",
+           std::string("/dev/i2c-1"));
+  s.integer_of("i2c_chip1_address", c.i2c_chip1_address, {0x68, 0x69},
+               "7-bit i2c address of chip 1 (MPU6050: 0x68 = 104 with AD0 low; source: i2c)",
+               0x68);
+  s.integer_of("i2c_chip2_address", c.i2c_chip2_address, {0x68, 0x69},
+               "7-bit i2c address of chip 2 (0x69 = 105 with AD0 high; source: i2c)", 0x69);
+}
+
+void describe(schema::Section& s, DevicesConfig& c) {
+  for (std::size_t i = 0; i < kDeviceCount; ++i) {
+    ImuDeviceConfig& d = c.device[i];
+    const std::string name(kDeviceNames[i]);
+    describe(s.section(name, "the " + name + " yIMU (optional: absent means not fitted)",
+                       &d.present),
+             d);
+  }
+}
+
+void describe(schema::Section& s, ActuatorConfig& c) {
+  s.choice("protocol", c.protocol_index, names(kActuatorProtocolNames),
+           "drive protocol: the built-in simulated drive, CubeMars AK MIT mode, or CANopen "
+           "CiA 402",
+           0);
+  s.integer("can_node_id", c.can_node_id, 1, 127, "CAN node id of the drive");
+  s.real("gear_ratio", c.gear_ratio, 1.0, 100.0,
+         "reduction from motor to output (e.g. 9 for an AK80-9)");
+  s.integer_of("direction", c.direction, {-1, 1},
+               "sign from positive drive torque to positive hip flexion (check with the S10 "
+               "sign check)");
+  s.real("zero_offset_deg", c.zero_offset_deg, -180.0, 180.0,
+         "drive output angle at the calibrated hip zero", 0.0);
+  s.choice("model", c.model_index, names(kActuatorModelNames),
+           "drive model (its torque, speed and temperature ranges)");
+}
+
+void describe(schema::Section& s, ActuatorsConfig& c) {
+  s.string("can_interface", c.can_interface, "SocketCAN interface of the drives",
+           std::string("vcan0"));
+  for (std::size_t i = 0; i < kSideCount; ++i) {
+    ActuatorConfig& a = c.hip[i];
+    const std::string name = std::string(kSideNames[i]) + "_hip";
+    describe(s.section(name, "the " + name + " drive (optional: absent means not fitted)",
+                       &a.present),
+             a);
+  }
+}
+
+void describe(schema::Section& s, TelemetryConfig& c) {
+  s.boolean("enabled", c.enabled, "publish telemetry over DDS", true);
+  s.integer("domain_id", c.domain_id, 0, 232, "DDS domain id", 0);
+  s.choice("transport", c.transport_index, names(kTelemetryTransportNames),
+           "shared memory and loopback only, or opt into the network", 0);
+}
+
+void describe(schema::Section& s, RecordingConfig& c) {
+  s.boolean("enabled", c.enabled, "record a raw log of every run", false);
+  s.string("directory", c.directory, "directory of the recordings (relative: to the working "
+           "directory)", std::string("recordings"));
+}
+
+}  // namespace
+
+void describe(schema::Section& root, HesaConfig& c) {
+  root.integer("hesa_config_version", c.hesa_config_version, kHesaConfigVersion,
+               kHesaConfigVersion, "version of the device-file format this file is written for");
+  // One line per section. A module's section: describe(root.section("<name>", "<what>",
+  // &c.<name>_present), c.<name>); with the module's own describe(Section&, XConfig&).
+  describe(root.section("wearer", "the person wearing the exoskeleton"), c.wearer);
+  describe(root.section("control", "the control loop", &c.control_present), c.control);
+  describe(root.section("devices", "the yIMU devices (formats.md device names)"), c.devices);
+  describe(root.section("safety", "the supervisor's limits (SAFETY.md): every key required"),
+           c.safety);
+  describe(root.section("actuators", "the hip drives", &c.actuators_present), c.actuators);
+  describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
+  describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
+}
+
+HesaConfig load_hesa_config(const std::string& path) {
+  HesaConfig c;
+  schema::Section root;
+  describe(root, c);
+  config::load_file(path, root);
+  return c;
+}
+
+}  // namespace hesa

@@ -1,0 +1,129 @@
+// The device file as one struct: every section of config/hesa.yaml, and describe(), the one
+// schema of the whole file (docs/config.md and `hesa config schema` are generated from it).
+//
+// Adding a module's section is one line in describe() (apps/support/hesa_config.cpp) plus its
+// member here; see docs/config.md, "Adding a section".
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "common/body.hpp"
+#include "common/schema.hpp"
+#include "safety/safety_config.hpp"
+
+namespace hesa {
+
+/// The only device-file version this build reads.
+inline constexpr std::int64_t kHesaConfigVersion = 1;
+
+struct WearerConfig {
+  double mass_kg = 0.0;   ///< required
+  double height_m = 0.0;  ///< required
+};
+
+struct ControlConfig {
+  std::int64_t rate_hz = 500;
+};
+
+/// Where a yIMU device's samples come from. The order is the order of kImuSourceNames.
+enum class ImuSource : std::size_t { kSimulated = 0, kSerial = 1, kI2c = 2 };
+inline constexpr std::array<const char*, 3> kImuSourceNames = {"simulated", "serial", "i2c"};
+
+struct ImuDeviceConfig {
+  bool present = false;           ///< the file has this device
+  std::size_t source_index = 0;   ///< index into kImuSourceNames; read it with source()
+  std::int64_t chips = 2;         ///< 1 or 2 MPU6050 chips
+  std::int64_t accel_range_g = 4;       ///< full scale, ±g: 2, 4, 8 or 16
+  std::int64_t gyro_range_dps = 500;    ///< full scale, ±°/s: 250, 500, 1000 or 2000
+  /// Chip 2's axes relative to chip 1's, intrinsic x-y-z rotation angles (formats.md: default
+  /// 180° about x, so y and z oppose).
+  schema::Triple chip2_rotation_xyz_deg{180.0, 0.0, 0.0};
+  std::string serial_port = "/dev/ttyUSB0";
+  std::int64_t serial_baud_rate_bps = 921600;
+  std::string i2c_bus = "/dev/i2c-1";
+  std::int64_t i2c_chip1_address = 0x68;
+  std::int64_t i2c_chip2_address = 0x69;
+
+  ImuSource source() const noexcept { return static_cast<ImuSource>(source_index); }
+};
+
+struct DevicesConfig {
+  std::array<ImuDeviceConfig, kDeviceCount> device;  ///< indexed by index(DeviceId)
+  const ImuDeviceConfig& operator[](DeviceId id) const noexcept { return device[index(id)]; }
+  ImuDeviceConfig& operator[](DeviceId id) noexcept { return device[index(id)]; }
+};
+
+enum class ActuatorProtocol : std::size_t { kSimulated = 0, kAkMit = 1, kCia402 = 2 };
+inline constexpr std::array<const char*, 3> kActuatorProtocolNames = {"simulated", "ak_mit",
+                                                                      "cia402"};
+enum class ActuatorModel : std::size_t { kAk80_9 = 0, kAk60_6 = 1, kAk70_10 = 2, kAk10_9 = 3 };
+inline constexpr std::array<const char*, 4> kActuatorModelNames = {"ak80_9", "ak60_6",
+                                                                   "ak70_10", "ak10_9"};
+
+struct ActuatorConfig {
+  bool present = false;           ///< the file has this actuator
+  std::size_t protocol_index = 0; ///< index into kActuatorProtocolNames; read it with protocol()
+  std::int64_t can_node_id = 0;   ///< required
+  double gear_ratio = 0.0;        ///< required, output turns per motor turn inverted (e.g. 9)
+  std::int64_t direction = 0;     ///< required, +1 or -1: sign from drive torque to hip flexion
+  double zero_offset_deg = 0.0;   ///< drive position that is the calibrated hip zero
+  std::size_t model_index = 0;    ///< index into kActuatorModelNames; read it with model()
+
+  ActuatorProtocol protocol() const noexcept {
+    return static_cast<ActuatorProtocol>(protocol_index);
+  }
+  ActuatorModel model() const noexcept { return static_cast<ActuatorModel>(model_index); }
+};
+
+struct ActuatorsConfig {
+  std::string can_interface = "vcan0";
+  std::array<ActuatorConfig, kSideCount> hip;  ///< indexed by index(Side)
+};
+
+enum class TelemetryTransport : std::size_t { kShmAndLoopback = 0, kNetwork = 1 };
+inline constexpr std::array<const char*, 2> kTelemetryTransportNames = {"shm_and_loopback",
+                                                                        "network"};
+
+struct TelemetryConfig {
+  bool enabled = true;
+  std::int64_t domain_id = 0;
+  std::size_t transport_index = 0;  ///< index into kTelemetryTransportNames
+  TelemetryTransport transport() const noexcept {
+    return static_cast<TelemetryTransport>(transport_index);
+  }
+};
+
+struct RecordingConfig {
+  bool enabled = false;
+  std::string directory = "recordings";
+};
+
+/// The whole device file. describe() binds pointers into it: do not copy or move a HesaConfig
+/// while its schema tree is in use (copying the loaded values afterwards is fine).
+struct HesaConfig {
+  std::int64_t hesa_config_version = 0;
+  WearerConfig wearer;
+  bool control_present = false;  ///< `<section>_present`: the file had the optional section
+  ControlConfig control;
+  DevicesConfig devices;
+  SafetyConfig safety;
+  bool actuators_present = false;
+  ActuatorsConfig actuators;
+  bool telemetry_present = false;
+  TelemetryConfig telemetry;
+  bool recording_present = false;
+  RecordingConfig recording;
+  // Sections of later modules go here, each with its `bool <name>_present` when optional.
+};
+
+/// Adds every section of the device file to `root`, bound to `config`.
+void describe(schema::Section& root, HesaConfig& config);
+
+/// Loads a device file (config/loader.hpp's strict rules) into a fresh HesaConfig. Throws
+/// hesa::config::ConfigError.
+HesaConfig load_hesa_config(const std::string& path);
+
+}  // namespace hesa
