@@ -1,0 +1,206 @@
+#include "controller/assist_strategy.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/units.hpp"
+#include "controller/assist_profiles.hpp"
+
+namespace hesa::controller {
+
+void describe(schema::Section& s, AssistConfig& c) {
+  s.choice("strategy", c.strategy,
+           {"zero", "hesa_phase", "spline_profile", "delayed_feedback", "bench"},
+           "assist strategy (zero = transparent)", 0);
+  s.choice("torque_unit", c.torque_unit, {"nm", "nm_per_kg"},
+           "unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass", 1);
+  s.real("ramp_in_s", c.ramp_in_s, 0.5, 10.0,
+         "S5: ramp from zero on every entry to assist and every parameter change", 1.0);
+  s.real("ramp_out_s", c.ramp_out_s, 0.05, 5.0, "ramp to zero when assistance is withdrawn",
+         0.3);
+  s.real("min_phase_confidence", c.min_phase_confidence, 0.0, 1.0,
+         "gait phase confidence below which phase strategies give zero torque", 0.6);
+  s.boolean("bench_mode", c.bench_mode,
+            "allow bench profiles (constant, sine, chirp); never on a wearer", false);
+
+  auto& h = s.section("hesa_phase", "tau = peak * (sin 2pi(phase - shift) + r2 sin 4pi(...))");
+  h.real("peak_torque", c.hesa_phase.peak_torque, 0.0, 30.0, "peak torque, in torque_unit",
+         0.08);
+  h.real("phase_shift", c.hesa_phase.phase_shift, 0.0, 1.0,
+         "cycle fraction: flexion torque peaks at phase_shift + 0.25", 0.35);
+  h.real("second_harmonic_ratio", c.hesa_phase.second_harmonic_ratio, -1.0, 1.0,
+         "relative amplitude of the second harmonic", 0.0);
+  h.real("second_harmonic_shift", c.hesa_phase.second_harmonic_shift, 0.0, 1.0,
+         "cycle fraction shift of the second harmonic", 0.0);
+
+  auto& p = s.section("spline_profile", "extension and flexion bursts over the gait cycle");
+  auto& sp = c.spline_profile;
+  p.real("extension_onset", sp.extension_onset, 0.0, 1.0, "extension burst start, cycle", 0.90);
+  p.real("extension_peak", sp.extension_peak, 0.0, 1.0, "extension burst peak, cycle", 0.05);
+  p.real("extension_offset", sp.extension_offset, 0.0, 1.0, "extension burst end, cycle", 0.30);
+  p.real("extension_peak_torque", sp.extension_peak_torque, 0.0, 30.0,
+         "extension burst magnitude, in torque_unit", 0.10);
+  p.real("flexion_onset", sp.flexion_onset, 0.0, 1.0, "flexion burst start, cycle", 0.45);
+  p.real("flexion_peak", sp.flexion_peak, 0.0, 1.0, "flexion burst peak, cycle", 0.60);
+  p.real("flexion_offset", sp.flexion_offset, 0.0, 1.0, "flexion burst end, cycle", 0.80);
+  p.real("flexion_peak_torque", sp.flexion_peak_torque, 0.0, 30.0,
+         "flexion burst magnitude, in torque_unit", 0.08);
+
+  auto& d = s.section("delayed_feedback", "tau_R = k y(t - dt), tau_L = -k y(t - dt)");
+  d.real("gain", c.delayed_feedback.gain, 0.0, 30.0, "kappa, in torque_unit", 0.15);
+  d.real("delay_s", c.delayed_feedback.delay_s, 0.0, 1.0, "delay of the feedback", 0.25);
+
+  auto& b = s.section("bench", "bench profiles (bench_mode only)");
+  b.choice("profile", c.bench.profile, {"constant", "sine", "chirp"}, "bench torque profile", 0);
+  b.real("amplitude_nm", c.bench.amplitude_nm, 0.0, 10.0, "amplitude", 1.0);
+  b.real("offset_nm", c.bench.offset_nm, -10.0, 10.0, "constant part", 0.0);
+  b.real("frequency_hz", c.bench.frequency_hz, 0.01, 50.0, "sine frequency, chirp start", 1.0);
+  b.real("chirp_end_frequency_hz", c.bench.chirp_end_frequency_hz, 0.01, 100.0,
+         "chirp end frequency", 10.0);
+  b.real("chirp_duration_s", c.bench.chirp_duration_s, 0.1, 600.0, "chirp sweep time", 10.0);
+  b.real("torque_max_nm", c.bench.torque_max_nm, 0.1, 5.0,
+         "bench mode's own torque limit (below the safety limit)", 3.0);
+}
+
+std::string validate(const AssistConfig& c, double safety_ramp_time_s) {
+  const auto kind = static_cast<StrategyKind>(c.strategy);
+  if (kind == StrategyKind::kBench && !c.bench_mode) {
+    return "assist.strategy is 'bench' but assist.bench_mode is false: bench profiles are "
+           "only allowed in bench mode";
+  }
+  if (c.ramp_in_s < safety_ramp_time_s) {
+    return "assist.ramp_in_s (" + std::to_string(c.ramp_in_s) +
+           " s) is shorter than safety.ramp_time_s (" + std::to_string(safety_ramp_time_s) +
+           " s, S5)";
+  }
+  return {};
+}
+
+AssistController::AssistController(const AssistConfig& config, double mass_kg, double dt_s)
+    : active_{config, config}, pending_(config), mass_kg_(mass_kg), dt_s_(dt_s) {}
+
+double AssistController::max_delay_s() const noexcept {
+  return static_cast<double>(AssistState::kDelayCapacity - 1) * dt_s_;
+}
+
+double AssistController::scale(const AssistConfig& c) const noexcept {
+  return static_cast<TorqueUnit>(c.torque_unit) == TorqueUnit::kNmPerKg ? mass_kg_ : 1.0;
+}
+
+void AssistController::request_parameters(const AssistConfig& next) noexcept {
+  pending_ = next;
+  state_.pending = {true, true};
+}
+
+AssistController::RawTorque AssistController::raw_torque(
+    Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept {
+  const auto& c = active_[index(side)];
+  const auto& leg = legs[index(side)];
+  const double k = scale(c);
+  const auto kind = static_cast<StrategyKind>(c.strategy);
+  const bool phase_ok =
+      leg.phase_valid && leg.walking && leg.phase_confidence >= c.min_phase_confidence;
+  switch (kind) {
+    case StrategyKind::kZero:
+      return {0.0, true};
+    case StrategyKind::kHesaPhase: {
+      if (!phase_ok) return {0.0, false};
+      const auto& h = c.hesa_phase;
+      return {k * h.peak_torque * phase_oscillator_shape(leg.gait_phase, h.phase_shift,
+                                                         h.second_harmonic_ratio,
+                                                         h.second_harmonic_shift),
+              true};
+    }
+    case StrategyKind::kSplineProfile: {
+      if (!phase_ok) return {0.0, false};
+      const auto& sp = c.spline_profile;
+      const double ext = burst_shape(leg.gait_phase, sp.extension_onset, sp.extension_peak,
+                                     sp.extension_offset);
+      const double flex =
+          burst_shape(leg.gait_phase, sp.flexion_onset, sp.flexion_peak, sp.flexion_offset);
+      return {k * (flex * sp.flexion_peak_torque - ext * sp.extension_peak_torque), true};
+    }
+    case StrategyKind::kDelayedFeedback: {
+      const auto& l = legs[index(Side::kLeft)];
+      const auto& r = legs[index(Side::kRight)];
+      const bool ok = l.present && r.present && l.angles_valid && r.angles_valid &&
+                      (l.walking || r.walking);
+      if (!ok) return {0.0, false};
+      const double tau = k * c.delayed_feedback.gain * delayed_y;
+      return {side == Side::kRight ? tau : -tau, true};
+    }
+    case StrategyKind::kBench: {
+      if (!c.bench_mode) return {0.0, false};
+      const auto& b = c.bench;
+      const double t = state_.bench_time_s;
+      double tau = b.offset_nm;
+      switch (static_cast<BenchProfile>(b.profile)) {
+        case BenchProfile::kConstant:
+          tau += b.amplitude_nm;
+          break;
+        case BenchProfile::kSine:
+          tau += b.amplitude_nm * std::sin(2.0 * kPi * b.frequency_hz * t);
+          break;
+        case BenchProfile::kChirp: {
+          const double tt = std::fmod(t, b.chirp_duration_s);
+          const double rate = (b.chirp_end_frequency_hz - b.frequency_hz) / b.chirp_duration_s;
+          tau += b.amplitude_nm *
+                 std::sin(2.0 * kPi * (b.frequency_hz * tt + 0.5 * rate * tt * tt));
+          break;
+        }
+      }
+      return {std::clamp(tau, -b.torque_max_nm, b.torque_max_nm), true};
+    }
+  }
+  return {0.0, false};
+}
+
+void AssistController::step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
+                            std::array<double, kSideCount>& torque_nm) noexcept {
+  // Delayed-feedback history (always recorded, so a switch to it has a filled delay line).
+  const auto& l = legs[index(Side::kLeft)];
+  const auto& r = legs[index(Side::kRight)];
+  const double y = (l.angles_valid && r.angles_valid)
+                       ? std::sin(r.hip_flexion_rad) - std::sin(l.hip_flexion_rad)
+                       : 0.0;
+  state_.delay_line[state_.delay_head] = y;
+  state_.delay_head = (state_.delay_head + 1) % AssistState::kDelayCapacity;
+  state_.delay_filled = std::min(state_.delay_filled + 1, AssistState::kDelayCapacity);
+  state_.bench_time_s = enabled ? state_.bench_time_s + dt_s_ : 0.0;
+
+  for (std::size_t i = 0; i < kSideCount; ++i) {
+    const auto side = static_cast<Side>(i);
+    // New parameters at this leg's stride boundary, or at once while its gain is zero.
+    if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) {
+      active_[i] = pending_;
+      state_.pending[i] = false;
+      state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
+    }
+    const auto& c = active_[i];
+    const auto delay_ticks = static_cast<std::size_t>(
+        std::clamp(std::lround(c.delayed_feedback.delay_s / dt_s_), 0L,
+                   static_cast<long>(AssistState::kDelayCapacity - 1)));
+    double delayed = 0.0;
+    if (state_.delay_filled > delay_ticks) {
+      const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay_ticks) %
+                             AssistState::kDelayCapacity;
+      delayed = state_.delay_line[at];
+    }
+    const RawTorque rt = legs[i].present ? raw_torque(side, legs, delayed) : RawTorque{};
+    const double raw = rt.torque;
+    const bool active = enabled && rt.available && std::isfinite(raw);
+    if (!enabled || !legs[i].present || !std::isfinite(raw)) {
+      state_.gain[i] = 0.0;  // withdrawn: re-entry ramps in from zero (S5)
+    } else if (active) {
+      state_.gain[i] = std::min(1.0, state_.gain[i] + dt_s_ / c.ramp_in_s);
+    } else {
+      // The strategy cannot assist (phase unknown, not walking): its torque is zero at once
+      // (the supervisor's rate limit S4 bounds the drop) and the gain ramps out, so that a
+      // return of the phase within ramp_out_s resumes smoothly, and from zero after that.
+      state_.gain[i] = std::max(0.0, state_.gain[i] - dt_s_ / c.ramp_out_s);
+    }
+    torque_nm[i] = active ? state_.gain[i] * raw : 0.0;
+  }
+}
+
+}  // namespace hesa::controller

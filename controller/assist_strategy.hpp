@@ -1,0 +1,144 @@
+// The hip-assist strategies (issue 4) and the per-leg logic around them: ramps in and out (S5),
+// parameter changes at a stride boundary (S5), zero torque whenever the phase is unknown.
+//
+//   zero               transparent: 0 Nm
+//   hesa_phase         τ = A·f(gait phase)   (ASU HeSA phase-oscillator controller)
+//   spline_profile     an extension burst and a flexion burst, each onset/peak/offset in % of
+//                      the gait cycle and a peak torque (Harvard / Stanford hip studies)
+//   delayed_feedback   τ_R = κ·y(t − Δt), τ_L = −κ·y(t − Δt), y = sin q_R − sin q_L
+//                      (Samsung GEMS, Lim et al. 2019): needs no phase estimator
+//   bench              constant, sine or chirp, only with bench_mode and its own lower limit
+//
+// The strategy never limits for safety: the supervisor does that after it (S1–S9).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "common/body.hpp"
+#include "common/schema.hpp"
+
+namespace hesa::controller {
+
+enum class StrategyKind : std::size_t {
+  kZero = 0,
+  kHesaPhase = 1,
+  kSplineProfile = 2,
+  kDelayedFeedback = 3,
+  kBench = 4
+};
+enum class TorqueUnit : std::size_t { kNm = 0, kNmPerKg = 1 };
+enum class BenchProfile : std::size_t { kConstant = 0, kSine = 1, kChirp = 2 };
+
+struct HesaPhaseConfig {
+  double peak_torque = 0.08;        ///< in torque_unit
+  double phase_shift = 0.35;        ///< cycle fraction: + torque peaks at shift + 0.25
+  double second_harmonic_ratio = 0.0;
+  double second_harmonic_shift = 0.0;
+};
+
+struct SplineProfileConfig {
+  double extension_onset = 0.90;  ///< cycle fractions; 0 = heel strike
+  double extension_peak = 0.05;
+  double extension_offset = 0.30;
+  double extension_peak_torque = 0.10;  ///< magnitude, applied in the extension direction
+  double flexion_onset = 0.45;
+  double flexion_peak = 0.60;
+  double flexion_offset = 0.80;
+  double flexion_peak_torque = 0.08;    ///< magnitude, applied in the flexion direction
+};
+
+struct DelayedFeedbackConfig {
+  double gain = 0.15;    ///< κ, in torque_unit
+  double delay_s = 0.25; ///< Δt
+};
+
+struct BenchConfig {
+  std::size_t profile = 0;  ///< BenchProfile
+  double amplitude_nm = 1.0;
+  double offset_nm = 0.0;
+  double frequency_hz = 1.0;       ///< sine; chirp start
+  double chirp_end_frequency_hz = 10.0;
+  double chirp_duration_s = 10.0;
+  double torque_max_nm = 3.0;      ///< bench mode's own lower limit
+};
+
+struct AssistConfig {
+  std::size_t strategy = 0;  ///< StrategyKind
+  std::size_t torque_unit = 1;  ///< TorqueUnit
+  double ramp_in_s = 1.0;    ///< S5: ramp from zero on every entry and parameter change
+  double ramp_out_s = 0.3;   ///< ramp to zero when assistance is withdrawn
+  double min_phase_confidence = 0.6;
+  bool bench_mode = false;
+  HesaPhaseConfig hesa_phase;
+  SplineProfileConfig spline_profile;
+  DelayedFeedbackConfig delayed_feedback;
+  BenchConfig bench;
+};
+void describe(schema::Section& section, AssistConfig& config);
+
+/// Cross-key checks the schema cannot express; returns an empty string when valid, else a
+/// message naming the keys (start-up only).
+std::string validate(const AssistConfig& config, double safety_ramp_time_s);
+
+/// What the strategy needs of one leg each tick.
+struct LegAssistInput {
+  bool present = false;
+  bool angles_valid = false;
+  double hip_flexion_rad = 0.0;
+  bool phase_valid = false;
+  double gait_phase = 0.0;
+  double phase_confidence = 0.0;
+  bool walking = false;
+  bool heel_strike = false;  ///< this tick is that leg's stride boundary
+};
+
+struct AssistState {
+  std::array<double, kSideCount> gain{};  ///< ramp factors [0, 1]
+  std::array<bool, kSideCount> pending{};  ///< a parameter change waits for this leg's stride
+  double bench_time_s = 0.0;
+  static constexpr std::size_t kDelayCapacity = 2048;
+  std::array<double, kDelayCapacity> delay_line{};  ///< y history for delayed feedback
+  std::size_t delay_head = 0;
+  std::size_t delay_filled = 0;
+};
+
+class AssistController {
+ public:
+  /// `mass_kg` scales Nm/kg; `dt_s` is the control period.
+  AssistController(const AssistConfig& config, double mass_kg, double dt_s);
+
+  /// rt-safe. `enabled`: the mode is assist (the supervisor's decision of the previous tick
+  /// and the operator's request). Writes the desired torque per side (Nm, + flexion).
+  void step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
+            std::array<double, kSideCount>& torque_nm) noexcept;
+
+  /// Queues new parameters; each leg takes them at its next stride boundary (or at once while
+  /// it assists with zero gain), then ramps in again (S5). Not rt-safe on a different strategy
+  /// (no allocation either way: the config is plain data).
+  void request_parameters(const AssistConfig& next) noexcept;
+
+  /// Which config each leg runs now (tests and telemetry).
+  const AssistConfig& active(Side side) const noexcept { return active_[index(side)]; }
+  const AssistState& state() const noexcept { return state_; }
+  double max_delay_s() const noexcept;
+
+ private:
+  struct RawTorque {
+    double torque = 0.0;
+    bool available = false;  ///< the strategy can assist this leg now (phase known, …)
+  };
+  RawTorque raw_torque(Side side, const std::array<LegAssistInput, kSideCount>& legs,
+                       double delayed_y) const noexcept;
+  double scale(const AssistConfig& c) const noexcept;
+
+  std::array<AssistConfig, kSideCount> active_;
+  AssistConfig pending_;
+  double mass_kg_;
+  double dt_s_;
+  AssistState state_;
+};
+
+}  // namespace hesa::controller

@@ -1,0 +1,81 @@
+#include "estimation/adaptive_oscillator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/units.hpp"
+
+namespace hesa::estimation {
+
+void describe(schema::Section& s, AdaptiveOscillatorConfig& c) {
+  s.integer("harmonics", c.harmonics, 1, static_cast<std::int64_t>(kMaxOscillatorHarmonics),
+            "number of harmonic oscillators learning the hip trajectory", 3);
+  s.real("phase_gain", c.phase_gain, 0.1, 100.0, "coupling gain of the phases (nu_phi)", 12.0);
+  s.real("frequency_gain", c.frequency_gain, 0.1, 100.0,
+         "adaptation gain of the frequency (nu_omega)", 12.0);
+  s.real("amplitude_gain", c.amplitude_gain, 0.1, 100.0,
+         "adaptation gain of the amplitudes (nu_a)", 4.0);
+  s.real("initial_frequency_hz", c.initial_frequency_hz, 0.3, 2.0,
+         "stride frequency the oscillators start from", 0.9);
+  s.real("min_frequency_hz", c.min_frequency_hz, 0.1, 1.0, "lowest stride frequency", 0.3);
+  s.real("max_frequency_hz", c.max_frequency_hz, 1.0, 4.0, "highest stride frequency", 2.0);
+  s.require_less("min_frequency_hz", "max_frequency_hz");
+}
+
+AdaptiveOscillator::AdaptiveOscillator(const AdaptiveOscillatorConfig& config)
+    : config_(config),
+      n_(static_cast<std::size_t>(
+          std::clamp<std::int64_t>(config.harmonics, 1, kMaxOscillatorHarmonics))),
+      min_omega_rad_s_(2.0 * kPi * config.min_frequency_hz),
+      max_omega_rad_s_(2.0 * kPi * config.max_frequency_hz) {
+  reset();
+}
+
+void AdaptiveOscillator::reset() noexcept {
+  state_ = AdaptiveOscillatorState{};
+  state_.omega_rad_s = 2.0 * kPi * config_.initial_frequency_hz;
+  for (std::size_t i = 0; i < n_; ++i) state_.amplitude_rad[i] = 0.01;
+}
+
+double AdaptiveOscillator::fundamental_phase() const noexcept {
+  return state_.phase_rad[0] / (2.0 * kPi);
+}
+
+void AdaptiveOscillator::update(double q, double dt_s) noexcept {
+  if (!std::isfinite(q) || !(dt_s > 0.0)) return;
+  auto& s = state_;
+  double sum_a = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) sum_a += std::abs(s.amplitude_rad[i]);
+  sum_a = std::max(sum_a, 1e-3);
+  const double e = q - s.estimate_rad;
+  s.error_rad = e;
+  const double coupling = e / sum_a;
+  const double omega_step = config_.frequency_gain * coupling * std::cos(s.phase_rad[0]);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double harmonic = static_cast<double>(i + 1);
+    const double phase_rate =
+        harmonic * s.omega_rad_s + config_.phase_gain * coupling * std::cos(s.phase_rad[i]);
+    const double sin_phase = std::sin(s.phase_rad[i]);
+    s.amplitude_rad[i] += dt_s * config_.amplitude_gain * e * sin_phase;
+    s.phase_rad[i] = std::fmod(s.phase_rad[i] + dt_s * phase_rate, 2.0 * kPi);
+    if (s.phase_rad[i] < 0.0) s.phase_rad[i] += 2.0 * kPi;
+  }
+  s.offset_rad += dt_s * config_.amplitude_gain * e;
+  s.omega_rad_s = std::clamp(s.omega_rad_s + dt_s * omega_step, min_omega_rad_s_,
+                             max_omega_rad_s_);
+  double estimate = s.offset_rad;
+  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * std::sin(s.phase_rad[i]);
+  s.estimate_rad = estimate;
+}
+
+double AdaptiveOscillator::predict(double ahead_s) const noexcept {
+  double estimate = state_.offset_rad;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double harmonic = static_cast<double>(i + 1);
+    estimate += state_.amplitude_rad[i] *
+                std::sin(state_.phase_rad[i] + harmonic * state_.omega_rad_s * ahead_s);
+  }
+  return estimate;
+}
+
+}  // namespace hesa::estimation

@@ -1,0 +1,92 @@
+// Stride segmentation and walking logic from one hip's flexion angle and velocity, shared by
+// every gait-phase estimator: maximum flexion / maximum extension events, stride period and its
+// plausibility window (S26), walking / standing. Quiet standing and weight shifting move the hip
+// by a few degrees only and never reach the stride amplitude, so they never count as walking.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "common/schema.hpp"
+
+namespace hesa::estimation {
+
+struct GaitEventsConfig {
+  double min_stride_amplitude_deg = 15.0;   ///< peak-to-peak hip flexion of a real stride
+  double velocity_hysteresis_deg_s = 15.0;  ///< |velocity| that must be exceeded between events
+  double stride_period_min_s = 0.6;         ///< absolute plausibility of one stride
+  double stride_period_max_s = 2.5;
+  double period_ratio_min = 0.7;            ///< S26 window around the running estimate
+  double period_ratio_max = 1.3;
+  std::int64_t strides_to_confirm = 2;      ///< plausible strides before walking is declared
+  double stop_timeout_factor = 1.5;         ///< no event for this × period: walking stops
+  double period_smoothing = 0.5;            ///< weight of the newest stride in the running period
+  double range_window_s = 2.5;              ///< window of the running angle range
+};
+void describe(schema::Section& section, GaitEventsConfig& config);
+
+/// Events of one tick (bits).
+enum class GaitEvent : std::uint8_t {
+  kNone = 0,
+  kMaxFlexion = 1 << 0,
+  kMaxExtension = 1 << 1,
+  kHeelStrike = 1 << 2,  ///< set by the phase estimator when the gait phase wraps to 0
+  kStrideRejected = 1 << 3,  ///< a stride outside the plausibility window (S26)
+};
+
+struct StrideStats {
+  double flexion_max_rad = 0.0;
+  double flexion_min_rad = 0.0;
+  double velocity_max_rad_s = 0.0;
+  double velocity_min_rad_s = 0.0;
+};
+
+struct GaitEventsState {
+  double time_s = 0.0;
+  bool walking = false;
+  std::int64_t plausible_strides = 0;  ///< consecutive plausible strides
+  double stride_period_s = 0.0;        ///< running estimate, 0 before the first stride
+  double last_max_flexion_time_s = -1.0;
+  double last_max_extension_time_s = -1.0;
+  bool velocity_was_positive = false;  ///< exceeded +hysteresis since the last max flexion
+  bool velocity_was_negative = false;  ///< exceeded −hysteresis since the last max extension
+  StrideStats current;                 ///< extremes since the last max flexion
+  StrideStats last;                    ///< extremes of the last complete stride
+  bool last_valid = false;
+  // Running angle range over range_window_s: slots of max/min, each slot_s long.
+  static constexpr int kSlots = 32;
+  std::array<double, kSlots> slot_max_rad{};
+  std::array<double, kSlots> slot_min_rad{};
+  int slot_index = 0;
+  double slot_start_s = 0.0;
+  bool started = false;
+};
+
+class GaitEvents {
+ public:
+  explicit GaitEvents(const GaitEventsConfig& config);
+
+  /// rt-safe. Returns this tick's GaitEvent bits.
+  std::uint8_t update(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
+                      double dt_s) noexcept;
+  /// rt-safe. Forget everything (e.g. the angle stream became invalid).
+  void reset() noexcept;
+
+  const GaitEventsState& state() const noexcept { return state_; }
+  void set_state(const GaitEventsState& state) noexcept { state_ = state; }
+  const GaitEventsConfig& config() const noexcept { return config_; }
+
+  /// Peak-to-peak flexion over the running window (rad).
+  double recent_range_rad() const noexcept;
+  double recent_min_rad() const noexcept;
+
+ private:
+  void on_max_flexion(std::uint8_t& events) noexcept;
+  GaitEventsConfig config_;
+  double min_amplitude_rad_;
+  double hysteresis_rad_s_;
+  double slot_s_;
+  GaitEventsState state_;
+};
+
+}  // namespace hesa::estimation

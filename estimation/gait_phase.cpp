@@ -1,0 +1,185 @@
+#include "estimation/gait_phase.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/units.hpp"
+
+namespace hesa::estimation {
+
+void describe(schema::Section& s, GaitPhaseConfig& c) {
+  s.choice("estimator", c.method, {"phase_portrait", "adaptive_oscillator"},
+           "gait phase estimator", 0);
+  s.real("max_flexion_phase", c.max_flexion_phase, 0.6, 0.99,
+         "gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)",
+         0.87);
+  s.real("table_learning_rate", c.table_learning_rate, 0.05, 1.0,
+         "weight of the newest stride in the phase linearising map", 0.5);
+  describe(s.section("events", "stride segmentation and walking logic"), c.events);
+  describe(s.section("adaptive_oscillator", "adaptive oscillator parameters"), c.oscillator);
+}
+
+namespace {
+double wrap01(double x) noexcept {
+  x -= std::floor(x);
+  return x >= 1.0 ? 0.0 : x;
+}
+double wrap_half(double x) noexcept { return x - std::round(x); }
+}  // namespace
+
+GaitPhaseEstimator::GaitPhaseEstimator(const GaitPhaseConfig& config)
+    : config_(config),
+      method_(config.method == 1 ? PhaseMethod::kAdaptiveOscillator : PhaseMethod::kPhasePortrait),
+      events_(config.events),
+      oscillator_(config.oscillator) {
+  reset();
+}
+
+void GaitPhaseEstimator::reset() noexcept {
+  events_.reset();
+  oscillator_.reset();
+  state_ = GaitPhaseState{};
+  for (std::size_t i = 0; i <= kPhaseTableBins; ++i) {
+    state_.table[i] = static_cast<double>(i) / static_cast<double>(kPhaseTableBins);
+  }
+  state_.bin_entry_s.fill(-1.0);
+  output_ = GaitPhaseOutput{};
+}
+
+void GaitPhaseEstimator::renormalise(const StrideStats& st) noexcept {
+  const double angle_range = st.flexion_max_rad - st.flexion_min_rad;
+  const double velocity_range = st.velocity_max_rad_s - st.velocity_min_rad_s;
+  if (!(angle_range > 1e-6) || !(velocity_range > 1e-6)) return;
+  state_.centre_rad = 0.5 * (st.flexion_max_rad + st.flexion_min_rad);
+  state_.centre_rad_s = 0.5 * (st.velocity_max_rad_s + st.velocity_min_rad_s);
+  state_.scale_s = angle_range / velocity_range;
+  state_.normalised = true;
+}
+
+double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) noexcept {
+  if (!state_.normalised) return 0.0;
+  const double x = q - state_.centre_rad;
+  const double y = -state_.scale_s * (v - state_.centre_rad_s);
+  const double turns = std::atan2(y, x) / (2.0 * kPi);
+  state_.portrait_turns += wrap_half(turns - state_.portrait_prev);
+  state_.portrait_prev = turns;
+  const double d = std::clamp(state_.portrait_turns - state_.stride_start_turns, 0.0, 0.999999);
+  const auto bin = static_cast<std::size_t>(d * static_cast<double>(kPhaseTableBins));
+  if (state_.bin_entry_s[bin] < 0.0) state_.bin_entry_s[bin] = time_s;
+  // Linearise through the learned map.
+  const double pos = d * static_cast<double>(kPhaseTableBins);
+  const auto i = std::min(static_cast<std::size_t>(pos), kPhaseTableBins - 1);
+  const double frac = pos - static_cast<double>(i);
+  return state_.table[i] + frac * (state_.table[i + 1] - state_.table[i]);
+}
+
+void GaitPhaseEstimator::finish_stride(const StrideStats& stats, bool plausible,
+                                       double time_s) noexcept {
+  const double start = state_.stride_start_s;
+  const double period = time_s - start;
+  if (plausible && start >= 0.0 && period > 0.0 && state_.normalised) {
+    // Learn progress → time fraction from this stride's bin entry times.
+    std::array<double, kPhaseTableBins + 1> fresh{};
+    std::array<bool, kPhaseTableBins + 1> known{};
+    fresh[0] = 0.0;
+    known[0] = true;
+    fresh[kPhaseTableBins] = 1.0;
+    known[kPhaseTableBins] = true;
+    for (std::size_t b = 1; b < kPhaseTableBins; ++b) {
+      if (state_.bin_entry_s[b] >= 0.0) {
+        fresh[b] = std::clamp((state_.bin_entry_s[b] - start) / period, 0.0, 1.0);
+        known[b] = true;
+      }
+    }
+    // Fill unknown bins by linear interpolation, then enforce monotonicity.
+    std::size_t last = 0;
+    for (std::size_t b = 1; b <= kPhaseTableBins; ++b) {
+      if (!known[b]) continue;
+      for (std::size_t j = last + 1; j < b; ++j) {
+        const double w = static_cast<double>(j - last) / static_cast<double>(b - last);
+        fresh[j] = fresh[last] + w * (fresh[b] - fresh[last]);
+      }
+      last = b;
+    }
+    for (std::size_t b = 1; b <= kPhaseTableBins; ++b) fresh[b] = std::max(fresh[b], fresh[b - 1]);
+    const double rate = state_.table_learned ? config_.table_learning_rate : 1.0;
+    for (std::size_t b = 0; b <= kPhaseTableBins; ++b) {
+      state_.table[b] = (1.0 - rate) * state_.table[b] + rate * fresh[b];
+    }
+    state_.table_learned = true;
+  }
+  renormalise(stats);
+  state_.stride_start_s = time_s;
+  state_.stride_start_turns = state_.portrait_turns;
+  state_.progress = 0.0;
+  state_.bin_entry_s.fill(-1.0);
+}
+
+const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_s) noexcept {
+  if (!std::isfinite(q) || !std::isfinite(v) || !(dt_s > 0.0)) {
+    reset();
+    return output_;
+  }
+  const StrideStats stats_before = events_.state().current;
+  const std::uint8_t ev = events_.update(q, v, dt_s);
+  const auto& es = events_.state();
+  const double t = es.time_s;
+  oscillator_.update(q, dt_s);
+
+  if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
+    const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;
+    finish_stride(stats_before, plausible, t);
+    // Anchor the oscillator's phase to maximum flexion (circular low-pass).
+    const double measured = oscillator_.fundamental_phase();
+    if (!state_.oscillator_anchored) {
+      state_.oscillator_offset = measured;
+      state_.oscillator_anchored = true;
+    } else {
+      state_.oscillator_offset =
+          wrap01(state_.oscillator_offset + 0.5 * wrap_half(measured - state_.oscillator_offset));
+    }
+  } else if (!state_.normalised && es.last_max_flexion_time_s >= 0.0) {
+    // Before the first complete stride: normalise from the partial stride so far.
+    renormalise(es.current);
+  }
+
+  double progress = 0.0;
+  if (method_ == PhaseMethod::kPhasePortrait) {
+    progress = portrait_progress(q, v, t);
+    if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) == 0) {
+      progress = std::max(progress, state_.progress);  // monotone within the stride
+    }
+    state_.progress = progress;
+  } else {
+    (void)portrait_progress(q, v, t);
+    progress = wrap01(oscillator_.fundamental_phase() - state_.oscillator_offset);
+  }
+
+  GaitPhaseOutput out;
+  out.events = ev;
+  out.walking = es.walking;
+  out.frequency_hz = es.stride_period_s > 0.0 ? 1.0 / es.stride_period_s : 0.0;
+  out.predicted_flexion_rad =
+      method_ == PhaseMethod::kAdaptiveOscillator ? oscillator_.state().estimate_rad : 0.0;
+  const bool ready = method_ == PhaseMethod::kPhasePortrait ? state_.table_learned
+                                                            : state_.oscillator_anchored;
+  out.valid = es.walking && ready;
+  if (out.valid) {
+    out.phase = wrap01(config_.max_flexion_phase + progress);
+    const double strides = static_cast<double>(es.plausible_strides);
+    out.confidence = std::clamp(strides / 3.0, 0.0, 1.0);
+    if (state_.last_valid && wrap01(out.phase - state_.last_phase) > 0.5) {
+      // A backwards step of the phase (should not happen): report low confidence.
+      out.confidence *= 0.5;
+    }
+    if (state_.last_valid && state_.last_phase > 0.5 && out.phase < 0.5) {
+      out.events |= static_cast<std::uint8_t>(GaitEvent::kHeelStrike);
+    }
+  }
+  state_.last_phase = out.phase;
+  state_.last_valid = out.valid;
+  output_ = out;
+  return output_;
+}
+
+}  // namespace hesa::estimation

@@ -1,0 +1,2 @@
+hesa_test(test_gait_phase SOURCES test_gait_phase.cpp DEPS hesa::estimation LABELS unit)
+hesa_test(test_assist SOURCES test_assist.cpp DEPS hesa::controller LABELS unit)
