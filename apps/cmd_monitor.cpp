@@ -1,0 +1,138 @@
+// hesa monitor: subscribes to the controller's DDS telemetry and shows a live terminal view
+// (mode, faults, phase and torque per leg, loop statistics); --csv records what it receives.
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+#include "apps/command.hpp"
+#include "drivers/dds/generated/ExoState.h"
+#include "drivers/dds/telemetry.hpp"
+
+namespace hesa::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+struct MonitorOptions {
+  int domain_id = 0;
+  std::string transport = "shm_and_loopback";
+  std::string csv;
+  double duration_s = 0.0;  // 0 = until interrupted
+  long long samples = 0;    // 0 = unlimited
+  bool quiet = false;
+  double wait_s = 10.0;
+};
+
+void write_csv_header(std::FILE* f) {
+  std::fprintf(f,
+               "tick,stamp_ns,mode,faults,left_hip_flexion_deg,left_gait_phase,left_walking,"
+               "left_torque_command_nm,right_hip_flexion_deg,right_gait_phase,right_walking,"
+               "right_torque_command_nm,overruns\n");
+}
+
+void write_csv_row(std::FILE* f, const msg::ExoState& s) {
+  std::fprintf(f, "%llu,%lld,%s,%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%d,%.17g,%llu\n",
+               static_cast<unsigned long long>(s.tick()), static_cast<long long>(s.stamp_ns()),
+               s.mode().c_str(), s.fault_names().c_str(), s.left().hip_flexion_deg(),
+               s.left().gait_phase(), s.left().walking() ? 1 : 0, s.left().torque_command_nm(),
+               s.right().hip_flexion_deg(), s.right().gait_phase(), s.right().walking() ? 1 : 0,
+               s.right().torque_command_nm(),
+               static_cast<unsigned long long>(s.loop().overruns()));
+}
+
+int run_monitor(const MonitorOptions& o) {
+  dds::ParticipantConfig pc;
+  pc.domain_id = static_cast<std::uint32_t>(o.domain_id);
+  pc.transport = o.transport == "network" ? dds::Transport::kNetwork
+                                          : dds::Transport::kShmAndLoopback;
+  pc.name = "hesa_monitor";
+  dds::TelemetrySubscriber sub(pc);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
+  if (!o.csv.empty()) {
+    csv.reset(std::fopen(o.csv.c_str(), "w"));
+    if (!csv) {
+      throw std::runtime_error("cannot write " + o.csv + ": " + std::strerror(errno));
+    }
+    write_csv_header(csv.get());
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const bool tty = isatty(STDOUT_FILENO) != 0 && !o.quiet;
+  if (!o.quiet) {
+    std::fprintf(stderr, "hesa monitor: domain %d, topic %s, waiting for the controller...\n",
+                 o.domain_id, dds::kStateTopic);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto last_sample = start;
+  long long received = 0;
+  unsigned long long last_tick = 0;
+  long long out_of_order = 0;
+  msg::ExoState s;
+  msg::FaultEvent e;
+  while (!g_stop) {
+    const auto now = std::chrono::steady_clock::now();
+    if (o.duration_s > 0 && std::chrono::duration<double>(now - start).count() > o.duration_s) {
+      break;
+    }
+    if (std::chrono::duration<double>(now - last_sample).count() > o.wait_s) {
+      std::fprintf(stderr,
+                   "hesa monitor: no state sample for %.1f s on domain %d (is `hesa run` "
+                   "running with telemetry on the same domain and transport?)\n",
+                   o.wait_s, o.domain_id);
+      return received > 0 ? kExitOk : kExitFailure;
+    }
+    while (sub.take_event(e)) {
+      std::fprintf(stdout, "%sevent tick %llu: %s %s value %g threshold %g\n", tty ? "\n" : "",
+                   static_cast<unsigned long long>(e.tick()), e.kind().c_str(), e.name().c_str(),
+                   e.value(), e.threshold());
+    }
+    if (!sub.take_state(s, 200)) continue;
+    last_sample = std::chrono::steady_clock::now();
+    if (received > 0 && s.tick() <= last_tick) ++out_of_order;
+    last_tick = s.tick();
+    ++received;
+    if (csv) write_csv_row(csv.get(), s);
+    if (tty && received % 25 == 0) {
+      std::fprintf(stdout,
+                   "\r%-11s L: phase %5.2f %6.1f Nm %5.1f deg | R: phase %5.2f %6.1f Nm %5.1f deg"
+                   " | overruns %llu | %s   ",
+                   s.mode().c_str(), s.left().gait_phase(), s.left().torque_command_nm(),
+                   s.left().hip_flexion_deg(), s.right().gait_phase(),
+                   s.right().torque_command_nm(), s.right().hip_flexion_deg(),
+                   static_cast<unsigned long long>(s.loop().overruns()),
+                   s.fault_names().empty() ? "no faults" : s.fault_names().c_str());
+      std::fflush(stdout);
+    }
+    if (o.samples > 0 && received >= o.samples) break;
+  }
+  if (tty) std::fprintf(stdout, "\n");
+  std::fprintf(stderr, "hesa monitor: received %lld state samples, %lld out of order\n",
+               received, out_of_order);
+  return kExitOk;
+}
+
+void register_monitor(CLI::App& root, Commands& commands) {
+  auto o = std::make_shared<MonitorOptions>();
+  CLI::App* sub = root.add_subcommand("monitor", "live view of the controller's DDS telemetry");
+  sub->add_option("--domain", o->domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  sub->add_option("--transport", o->transport, "shm_and_loopback (default) or network")
+      ->check(CLI::IsMember({"shm_and_loopback", "network"}));
+  sub->add_option("--csv", o->csv, "record every received state sample to this CSV file");
+  sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)");
+  sub->add_option("--samples", o->samples, "stop after this many state samples (0: no limit)");
+  sub->add_option("--wait", o->wait_s, "give up after this many seconds without a sample");
+  sub->add_flag("--quiet", o->quiet, "no live view");
+  commands.push_back({sub, [o]() { return run_monitor(*o); }});
+}
+
+}  // namespace
+HESA_REGISTER_COMMAND("monitor", register_monitor);
+}  // namespace hesa::app

@@ -1,0 +1,256 @@
+#include "drivers/dds/telemetry.hpp"
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <stdexcept>
+#include <string>
+
+#include "common/units.hpp"
+#include "drivers/dds/generated/ExoState.h"
+#include "drivers/dds/generated/ExoStatePubSubTypes.h"
+
+namespace hesa::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+void fill_leg(const LegState& leg, msg::LegState& m) {
+  m.present(leg.present);
+  m.angles_valid(leg.angles_valid);
+  m.hip_flexion_deg(rad_to_deg(leg.hip_flexion_rad));
+  m.hip_adduction_deg(rad_to_deg(leg.hip_adduction_rad));
+  m.hip_internal_rotation_deg(rad_to_deg(leg.hip_internal_rotation_rad));
+  m.hip_flexion_velocity_deg_s(rad_to_deg(leg.hip_flexion_velocity_rad_s));
+  m.phase_valid(leg.phase_valid);
+  m.gait_phase(leg.gait_phase);
+  m.stride_frequency_hz(leg.stride_frequency_hz);
+  m.phase_confidence(leg.phase_confidence);
+  m.walking(leg.walking);
+  m.torque_desired_nm(leg.torque_desired_nm);
+  m.torque_command_nm(leg.torque_command_nm);
+  m.torque_measured_nm(leg.torque_measured_nm);
+  m.drive_temperature_c(leg.drive_temperature_c);
+}
+
+std::string fault_list(FaultSet faults) {
+  std::string s;
+  for_each_fault(faults, [&](Fault f) {
+    if (!s.empty()) s += '|';
+    s += fault_name(f);
+  });
+  return s;
+}
+
+const char* event_kind_name(EventKind k) {
+  switch (k) {
+    case EventKind::kFault: return "fault";
+    case EventKind::kLimit: return "limit";
+    case EventKind::kModeChange: return "mode_change";
+    case EventKind::kRefused: return "refused";
+  }
+  return "unknown";
+}
+
+std::string event_code_name(const Event& e) {
+  switch (e.kind) {
+    case EventKind::kFault: return std::string(fault_name(static_cast<Fault>(e.code)));
+    case EventKind::kLimit:
+      return std::string(limit_name(static_cast<Limit>(static_cast<std::uint32_t>(e.code))));
+    case EventKind::kModeChange:
+    case EventKind::kRefused: {
+      const auto from = static_cast<std::size_t>((e.code >> 8) & 0xff);
+      const auto to = static_cast<std::size_t>(e.code & 0xff);
+      if (from < kModeCount && to < kModeCount) {
+        return std::string(kModeNames[from]) + "->" + std::string(kModeNames[to]);
+      }
+      return "?";
+    }
+  }
+  return "?";
+}
+
+}  // namespace
+
+void to_message(const TickOutput& t, const LoopStatsValues& loop, msg::ExoState& m) {
+  m.tick(t.tick);
+  m.stamp_ns(t.stamp_ns);
+  m.mode(std::string(mode_name(t.mode)));
+  m.faults(t.faults.bits());
+  m.fault_names(fault_list(t.faults));
+  m.limits(t.limits.bits());
+  m.drives_enabled(t.drives_enabled);
+  fill_leg(t.legs[index(Side::kLeft)], m.left());
+  fill_leg(t.legs[index(Side::kRight)], m.right());
+  m.loop().overruns(loop.overruns);
+  m.loop().wake_latency_median_us(loop.wake_latency_median_us);
+  m.loop().wake_latency_max_us(loop.wake_latency_max_us);
+  m.loop().step_time_max_us(loop.step_time_max_us);
+  m.loop().telemetry_dropped(loop.telemetry_dropped);
+}
+
+void to_message(const Event& e, msg::FaultEvent& m) {
+  m.tick(e.tick);
+  m.stamp_ns(e.stamp_ns);
+  m.kind(event_kind_name(e.kind));
+  m.code(e.code);
+  m.name(event_code_name(e));
+  m.side(e.side);
+  m.device(e.device);
+  m.value(e.value);
+  m.threshold(e.threshold);
+}
+
+namespace {
+struct Endpoints {
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::TypeSupport state_type{new msg::ExoStatePubSubType()};
+  fdds::TypeSupport event_type{new msg::FaultEventPubSubType()};
+  fdds::Topic* state_topic = nullptr;
+  fdds::Topic* event_topic = nullptr;
+
+  explicit Endpoints(const ParticipantConfig& config) {
+    participant = create_participant(config);
+    if (state_type.register_type(participant) != ReturnCode_t::RETCODE_OK ||
+        event_type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+      delete_participant(participant);
+      throw std::runtime_error("Fast DDS refused to register the telemetry types");
+    }
+    state_topic = participant->create_topic(kStateTopic, state_type.get_type_name(),
+                                            fdds::TOPIC_QOS_DEFAULT);
+    event_topic = participant->create_topic(kEventTopic, event_type.get_type_name(),
+                                            fdds::TOPIC_QOS_DEFAULT);
+    if (state_topic == nullptr || event_topic == nullptr) {
+      delete_participant(participant);
+      throw std::runtime_error("Fast DDS refused to create the telemetry topics");
+    }
+  }
+  ~Endpoints() { delete_participant(participant); }
+};
+
+fdds::DataWriterQos state_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 8;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  return q;
+}
+fdds::DataWriterQos event_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return q;
+}
+fdds::DataReaderQos state_reader_qos() {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 256;
+  return q;
+}
+fdds::DataReaderQos event_reader_qos() {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return q;
+}
+}  // namespace
+
+struct TelemetryPublisher::Impl {
+  Endpoints endpoints;
+  fdds::Publisher* publisher = nullptr;
+  fdds::DataWriter* state_writer = nullptr;
+  fdds::DataWriter* event_writer = nullptr;
+  msg::ExoState state_msg;
+  msg::FaultEvent event_msg;
+  explicit Impl(const ParticipantConfig& c) : endpoints(c) {
+    publisher = endpoints.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (publisher == nullptr) throw std::runtime_error("Fast DDS refused to create a publisher");
+    state_writer = publisher->create_datawriter(endpoints.state_topic, state_writer_qos());
+    event_writer = publisher->create_datawriter(endpoints.event_topic, event_writer_qos());
+    if (state_writer == nullptr || event_writer == nullptr) {
+      throw std::runtime_error("Fast DDS refused to create the telemetry writers");
+    }
+  }
+};
+
+TelemetryPublisher::TelemetryPublisher(const ParticipantConfig& config)
+    : impl_(std::make_unique<Impl>(config)) {}
+TelemetryPublisher::~TelemetryPublisher() = default;
+
+bool TelemetryPublisher::publish(const TickOutput& tick, const LoopStatsValues& loop) {
+  to_message(tick, loop, impl_->state_msg);
+  return impl_->state_writer->write(&impl_->state_msg);
+}
+
+bool TelemetryPublisher::publish(const Event& event) {
+  to_message(event, impl_->event_msg);
+  return impl_->event_writer->write(&impl_->event_msg);
+}
+
+int TelemetryPublisher::matched_state_readers() const {
+  fdds::PublicationMatchedStatus status;
+  impl_->state_writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+struct TelemetrySubscriber::Impl {
+  Endpoints endpoints;
+  fdds::Subscriber* subscriber = nullptr;
+  fdds::DataReader* state_reader = nullptr;
+  fdds::DataReader* event_reader = nullptr;
+  explicit Impl(const ParticipantConfig& c) : endpoints(c) {
+    subscriber = endpoints.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber == nullptr) throw std::runtime_error("Fast DDS refused to create a subscriber");
+    state_reader = subscriber->create_datareader(endpoints.state_topic, state_reader_qos());
+    event_reader = subscriber->create_datareader(endpoints.event_topic, event_reader_qos());
+    if (state_reader == nullptr || event_reader == nullptr) {
+      throw std::runtime_error("Fast DDS refused to create the telemetry readers");
+    }
+  }
+};
+
+TelemetrySubscriber::TelemetrySubscriber(const ParticipantConfig& config)
+    : impl_(std::make_unique<Impl>(config)) {}
+TelemetrySubscriber::~TelemetrySubscriber() = default;
+
+bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms) {
+  fdds::SampleInfo info;
+  if (impl_->state_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
+      info.valid_data) {
+    return true;
+  }
+  const eprosima::fastrtps::Duration_t timeout(timeout_ms / 1000,
+                                               static_cast<std::uint32_t>(timeout_ms % 1000) *
+                                                   1'000'000u);
+  if (!impl_->state_reader->wait_for_unread_message(timeout)) return false;
+  return impl_->state_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
+         info.valid_data;
+}
+
+bool TelemetrySubscriber::take_event(msg::FaultEvent& out) {
+  fdds::SampleInfo info;
+  return impl_->event_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
+         info.valid_data;
+}
+
+int TelemetrySubscriber::matched_state_writers() const {
+  fdds::SubscriptionMatchedStatus status;
+  impl_->state_reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace hesa::dds
