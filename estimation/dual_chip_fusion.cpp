@@ -1,0 +1,60 @@
+#include "estimation/dual_chip_fusion.hpp"
+
+#include "common/units.hpp"
+
+namespace hesa::estimation {
+
+void describe(schema::Section& s, DualChipFusionConfig& c) {
+  s.real("chip2_rotation_x_deg", c.chip2_rotation_x_deg, -360.0, 360.0,
+         "chip 2 -> chip 1 mounting rotation vector, x component (default: 180 deg about x)",
+         180.0);
+  s.real("chip2_rotation_y_deg", c.chip2_rotation_y_deg, -360.0, 360.0,
+         "chip 2 -> chip 1 mounting rotation vector, y component", 0.0);
+  s.real("chip2_rotation_z_deg", c.chip2_rotation_z_deg, -360.0, 360.0,
+         "chip 2 -> chip 1 mounting rotation vector, z component", 0.0);
+}
+
+DualChipFusion::DualChipFusion(const DualChipFusionConfig& c) {
+  const Vec3 v(deg_to_rad(c.chip2_rotation_x_deg), deg_to_rad(c.chip2_rotation_y_deg),
+               deg_to_rad(c.chip2_rotation_z_deg));
+  const double angle = v.norm();
+  chip2_to_chip1_ =
+      angle > 0.0 ? Eigen::AngleAxisd(angle, v / angle).toRotationMatrix() : Mat3::Identity();
+  // Exact signs for right angles (cos 180° is not exactly −1 in floating point).
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double& m = chip2_to_chip1_(i, j);
+      if (std::abs(m) < 1e-12) m = 0.0;
+      if (std::abs(m - 1.0) < 1e-12) m = 1.0;
+      if (std::abs(m + 1.0) < 1e-12) m = -1.0;
+    }
+  }
+}
+
+// rt-safe
+FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
+                                  bool use2) const noexcept {
+  FusionOutput out;
+  const bool have2 = c2 != nullptr && use2;
+  if (use1 && have2) {
+    const Vec3 a2 = chip2_to_chip1_ * c2->accel_m_s2;
+    const Vec3 g2 = chip2_to_chip1_ * c2->gyro_rad_s;
+    out.fused.accel_m_s2 = 0.5 * (c1.accel_m_s2 + a2);
+    out.fused.gyro_rad_s = 0.5 * (c1.gyro_rad_s + g2);
+    out.fused.temperature_c = 0.5 * (c1.temperature_c + c2->temperature_c);
+    out.accel_disagreement_m_s2 = (c1.accel_m_s2 - a2).norm();
+    out.gyro_disagreement_rad_s = (c1.gyro_rad_s - g2).norm();
+    out.source = FusionSource::kBoth;
+  } else if (use1) {
+    out.fused = c1;
+    out.source = FusionSource::kChip1Only;
+  } else if (have2) {
+    out.fused.accel_m_s2 = chip2_to_chip1_ * c2->accel_m_s2;
+    out.fused.gyro_rad_s = chip2_to_chip1_ * c2->gyro_rad_s;
+    out.fused.temperature_c = c2->temperature_c;
+    out.source = FusionSource::kChip2Only;
+  }
+  return out;
+}
+
+}  // namespace hesa::estimation

@@ -1,0 +1,44 @@
+// The thesis's signal conditioning (2.3.3), each stage switchable: accelerometer low-pass,
+// gyroscope band limiting, and a threshold filter on the residual gyro noise.
+//
+// Band limiting of the gyro is a low-pass at the upper band edge only: a lower (high-pass) edge
+// would remove the constant rate of a turn that the orientation filter integrates; the low-frequency
+// error is the bias, removed by calibration instead. The biquads assume the nominal sample rate.
+#pragma once
+
+#include <array>
+
+#include "common/schema.hpp"
+#include "estimation/biquad.hpp"
+#include "estimation/imu_types.hpp"
+
+namespace hesa::estimation {
+
+struct ImuFiltersConfig {
+  double sample_rate_hz = 200.0;  ///< nominal device rate the coefficients are designed for
+  bool accel_lowpass_enabled = true;
+  double accel_cutoff_hz = 20.0;
+  bool gyro_lowpass_enabled = true;
+  double gyro_cutoff_hz = 40.0;
+  bool gyro_threshold_enabled = false;  ///< thesis: removes residual noise, costs slow motion
+  double gyro_threshold_rad_s = 0.0087;  ///< |ω_i| below this is set to 0 (0.5 °/s)
+};
+
+void describe(schema::Section& section, ImuFiltersConfig& config);
+
+class ImuFilters {
+ public:
+  /// Designs the sections (throws std::invalid_argument for a cut-off at or above Nyquist).
+  explicit ImuFilters(const ImuFiltersConfig& config);
+  /// rt-safe. Filters x in place. The first call primes the filters with x (no start transient).
+  void update(ImuSi& x) noexcept;
+  void reset() noexcept { primed_ = false; }
+
+ private:
+  ImuFiltersConfig config_;
+  std::array<Biquad, 3> accel_{};
+  std::array<Biquad, 3> gyro_{};
+  bool primed_ = false;
+};
+
+}  // namespace hesa::estimation

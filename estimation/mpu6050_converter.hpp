@@ -1,0 +1,55 @@
+// MPU-6050 register values → SI units (REFERENCE.md §2, formats.md §1), with per-channel
+// saturation detection. Stateless: a Config and a pure convert().
+#pragma once
+
+#include "common/imu_sample.hpp"
+#include "common/schema.hpp"
+#include "estimation/imu_types.hpp"
+
+namespace hesa::estimation {
+
+struct Mpu6050ConverterConfig {
+  /// Accelerometer full-scale range, g (AFS_SEL: 2, 4, 8 or 16). ±4 g suits walking impacts.
+  double accel_range_g = 4.0;
+  /// Gyroscope full-scale range, °/s (FS_SEL: 250, 500, 1000 or 2000). A thigh turns faster
+  /// than 250 °/s in brisk walking, so ±500 °/s is the default.
+  double gyro_range_dps = 500.0;
+};
+
+/// The `conversion` keys (section of a device's estimation config).
+void describe(schema::Section& section, Mpu6050ConverterConfig& config);
+
+/// Throws std::invalid_argument naming the key when a range is not one the chip supports.
+void validate(const Mpu6050ConverterConfig& config);
+
+struct ConvertedChip {
+  ImuSi si;                        ///< chip's own axes
+  SaturationMask saturated = 0;    ///< channels at or beyond full scale (raw units only)
+  bool finite = true;              ///< every input value was finite
+};
+
+class Mpu6050Converter {
+ public:
+  /// Validates the config (throws std::invalid_argument); computes the scale factors.
+  explicit Mpu6050Converter(const Mpu6050ConverterConfig& config);
+
+  /// rt-safe. kRaw: LSB → SI with scale 32768/range (formats.md §1), T = raw/340 + 36.53 °C,
+  /// saturation where a raw value is ≥ 32767 or ≤ −32768. kSi: passthrough, saturation unknown
+  /// (reported as not saturated).
+  ConvertedChip convert(const ChipReading& reading, SampleUnits units) const noexcept;
+
+  double accel_m_s2_per_lsb() const noexcept { return accel_scale_; }
+  double gyro_rad_s_per_lsb() const noexcept { return gyro_scale_; }
+  /// Largest representable magnitude, SI (the positive full scale).
+  double accel_full_scale_m_s2() const noexcept { return accel_scale_ * 32767.0; }
+  double gyro_full_scale_rad_s() const noexcept { return gyro_scale_ * 32767.0; }
+
+  static constexpr double kRawMax = 32767.0;
+  static constexpr double kRawMin = -32768.0;
+
+ private:
+  double accel_scale_ = 0.0;
+  double gyro_scale_ = 0.0;
+};
+
+}  // namespace hesa::estimation

@@ -1,0 +1,43 @@
+// Rest detection: the wearer is still when, for a whole window, the gyro norm stays below a
+// threshold and the specific force stays close to its running mean and to 1 g. Calibration is
+// refused while this says "moving".
+#pragma once
+
+#include "common/schema.hpp"
+#include "estimation/imu_types.hpp"
+
+namespace hesa::estimation {
+
+struct RestDetectorConfig {
+  double gyro_threshold_rad_s = 0.10;   ///< |ω| above this is motion (bias not yet removed)
+  double accel_deviation_m_s2 = 0.50;   ///< |a − running mean| above this is motion
+  double gravity_tolerance_m_s2 = 1.0;  ///< |‖a‖ − g| above this is motion
+  double window_s = 1.0;                ///< every sample of this window must be still
+  double gravity_m_s2 = 9.80665;
+};
+
+void describe(schema::Section& section, RestDetectorConfig& config);
+
+struct RestDetectorState {
+  bool resting = false;
+  double still_time_s = 0.0;  ///< how long every check has passed without interruption
+  Vec3 accel_mean_m_s2 = Vec3::Zero();
+  bool initialised = false;
+};
+
+class RestDetector {
+ public:
+  explicit RestDetector(const RestDetectorConfig& config);
+  /// rt-safe. A non-finite sample or dt counts as motion.
+  void update(const ImuSi& sample, double dt_s) noexcept;
+  const RestDetectorState& state() const noexcept { return state_; }
+  void set_state(const RestDetectorState& s) noexcept { state_ = s; }
+  void reset() noexcept { state_ = {}; }
+
+ private:
+  RestDetectorConfig config_;
+  double mean_time_constant_s_ = 0.0;
+  RestDetectorState state_;
+};
+
+}  // namespace hesa::estimation

@@ -1,0 +1,95 @@
+// Temperature compensation: a third-degree polynomial per chip and channel (thesis 2.1.2,
+// eq. 2.4), evaluated from each chip's own temperature sensor, and its least-squares fit from a
+// static thermal-ramp log.
+//
+//   offset(T) = C1·t³ + C2·t² + C3·t + C4,   t = T − reference_temperature_c   (°C)
+//
+// The polynomial is in the reference temperature's offset t (not in T itself as eq. 2.4 writes
+// it) so that the normal equations stay well conditioned; the model is the same. Outside the
+// fitted temperature range the polynomial is held at the range's edge (a cubic extrapolates
+// badly). Accelerometer C4 is 0: in a static log the accelerometer offset cannot be told apart
+// from gravity, so the thermal model carries only its temperature-dependent part and the standing
+// calibration (StaticBiasCalibrator) measures the rest.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string>
+
+#include "common/schema.hpp"
+#include "estimation/imu_types.hpp"
+
+namespace hesa::estimation {
+
+inline constexpr std::size_t kChipCount = 2;
+inline constexpr std::size_t kChannelCount = 6;  ///< accel x,y,z (m/s²), gyro x,y,z (rad/s)
+inline constexpr std::array<const char*, kChannelCount> kChannelNames = {
+    "accel_x", "accel_y", "accel_z", "gyro_x", "gyro_y", "gyro_z"};
+
+/// Coefficients of one channel: c[0] = C1 (per °C³) … c[3] = C4, SI units of the channel.
+struct ThermalPolynomial {
+  std::array<double, 4> c{};
+  double evaluate(double t_c) const noexcept { return ((c[0] * t_c + c[1]) * t_c + c[2]) * t_c + c[3]; }
+};
+
+struct ChipThermalCoefficients {
+  std::array<ThermalPolynomial, kChannelCount> channels{};
+  double temperature_min_c = -40.0;  ///< fitted range; outside it the edge value is held
+  double temperature_max_c = 85.0;
+};
+
+struct ThermalModelConfig {
+  bool enabled = false;  ///< off until a calibration file provides the coefficients
+  double reference_temperature_c = 25.0;
+  std::array<ChipThermalCoefficients, kChipCount> chips{};
+};
+
+/// The `thermal` keys: enabled, reference_temperature_c, and chip1/chip2 sub-sections with
+/// temperature_min_c, temperature_max_c and <channel>_c1 … _c4 (SI per °C^k, see key text).
+void describe(schema::Section& section, ThermalModelConfig& config);
+
+class ThermalModel {
+ public:
+  explicit ThermalModel(const ThermalModelConfig& config);
+
+  /// rt-safe. Subtracts the modelled offset of chip `chip` (0 or 1) at its temperature.
+  void compensate(std::size_t chip, ImuSi& reading) const noexcept;
+  /// rt-safe. The modelled offset of one channel.
+  double offset(std::size_t chip, std::size_t channel, double temperature_c) const noexcept;
+  const ThermalModelConfig& config() const noexcept { return config_; }
+
+ private:
+  ThermalModelConfig config_;
+};
+
+/// One static sample of one chip, thermally ramping (SI, chip's own axes).
+struct ThermalPoint {
+  double temperature_c = 0.0;
+  Vec3 accel_m_s2 = Vec3::Zero();
+  Vec3 gyro_rad_s = Vec3::Zero();
+};
+
+struct ThermalChannelFit {
+  double rms_residual = 0.0;  ///< SI unit of the channel, after subtracting the fitted poly
+  double max_abs_residual = 0.0;
+  double raw_std = 0.0;       ///< standard deviation before compensation (for comparison)
+};
+
+struct ChipThermalFit {
+  ChipThermalCoefficients coefficients;
+  std::array<ThermalChannelFit, kChannelCount> channels{};
+  std::size_t sample_count = 0;
+};
+
+/// Least squares of eq. 2.4 over `points`. Throws std::invalid_argument (saying what to do) with
+/// fewer than 100 points, a temperature span below min_span_c, or non-finite values.
+ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
+                                double reference_temperature_c, double min_span_c = 3.0);
+
+/// CALIB.yaml text (plain emitter; config/ loads it with describe() above under `thermal`).
+std::string emit_thermal_yaml(const ThermalModelConfig& config,
+                              const std::array<ChipThermalFit, kChipCount>* fits,
+                              std::size_t chip_count, const std::string& source);
+
+}  // namespace hesa::estimation
