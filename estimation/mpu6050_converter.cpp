@@ -42,7 +42,8 @@ Mpu6050Converter::Mpu6050Converter(const Mpu6050ConverterConfig& config) {
 // rt-safe
 ConvertedChip Mpu6050Converter::convert(const ChipReading& r, SampleUnits units) const noexcept {
   ConvertedChip out;
-  bool finite = std::isfinite(r.temperature);
+  bool finite = true;
+  out.temperature_valid = std::isfinite(r.temperature);
   for (int i = 0; i < 3; ++i) {
     const auto k = static_cast<std::size_t>(i);
     finite = finite && std::isfinite(r.accel[k]) && std::isfinite(r.gyro[k]);

@@ -25,7 +25,8 @@ void validate(const Mpu6050ConverterConfig& config);
 struct ConvertedChip {
   ImuSi si;                        ///< chip's own axes
   SaturationMask saturated = 0;    ///< channels at or beyond full scale (raw units only)
-  bool finite = true;              ///< every input value was finite
+  bool finite = true;              ///< every accel and gyro value was finite
+  bool temperature_valid = true;   ///< the temperature was finite (si logs may leave it empty)
 };
 
 class Mpu6050Converter {

@@ -1,0 +1,207 @@
+#include "estimation/device_estimator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hesa::estimation {
+
+void describe(schema::Section& s, DeviceEstimatorConfig& c) {
+  describe(s.section("conversion", "MPU-6050 full-scale ranges"), c.conversion);
+  describe(s.section("fusion", "dual-chip common-mode fusion (chip 2 mounting)"), c.fusion);
+  describe(s.section("filters", "accelerometer low-pass, gyro band limit, threshold"), c.filters);
+  describe(s.section("rest", "rest detector (calibration is refused while moving)"), c.rest);
+  describe(s.section("static_bias", "standing bias calibration"), c.static_bias);
+  describe(s.section("orientation", "orientation filter"), c.orientation);
+  s.real("max_dt_s", c.max_dt_s, 0.001, 1.0,
+         "a sample step longer than this is flagged and integrated as this long", 0.1);
+  s.integer("dead_chip_samples", c.dead_chip_samples, 2, 100000,
+            "this many identical raw readings in a row mark a chip dead", 100);
+  s.real("disagreement_accel_m_s2", c.disagreement_accel_m_s2, 0.01, 100.0,
+         "per-sample chip disagreement warning, acceleration", 2.0);
+  s.real("disagreement_gyro_rad_s", c.disagreement_gyro_rad_s, 0.001, 20.0,
+         "per-sample chip disagreement warning, angular rate", 0.3490658503988659);
+}
+
+DeviceEstimator::DeviceEstimator(const DeviceEstimatorConfig& config,
+                                 const DeviceCalibration& calibration)
+    : config_(config),
+      calibration_(calibration),
+      converter_(config.conversion),
+      thermal_(calibration.thermal),
+      fusion_(config.fusion),
+      filters_(config.filters),
+      rest_(config.rest),
+      orientation_(config.orientation),
+      calibrators_{StaticBiasCalibrator(config.static_bias),
+                   StaticBiasCalibrator(config.static_bias)} {
+  if (!(config.max_dt_s > 0.0)) throw std::invalid_argument("estimation.max_dt_s must be > 0");
+  nominal_dt_s_ = 1.0 / config.filters.sample_rate_hz;
+}
+
+void DeviceEstimator::set_bias(const std::array<ChipBias, kChipCount>& bias) noexcept {
+  calibration_.bias = bias;
+  calibration_.bias_valid = true;
+}
+
+// rt-safe
+bool DeviceEstimator::chip_dead(std::size_t chip, const ChipReading& raw,
+                                SampleUnits units) noexcept {
+  bool all_zero = raw.accel == std::array<double, 3>{} && raw.gyro == std::array<double, 3>{};
+  if (units == SampleUnits::kRaw) all_zero = all_zero && raw.temperature == 0.0;
+  const ChipReading& prev = state_.previous_raw[chip];
+  const bool identical = raw.accel == prev.accel && raw.gyro == prev.gyro;
+  state_.identical_count[chip] = identical ? state_.identical_count[chip] + 1 : 0;
+  state_.previous_raw[chip] = raw;
+  return all_zero || state_.identical_count[chip] + 1 >= config_.dead_chip_samples;
+}
+
+// rt-safe
+bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noexcept {
+  DeviceFlags flags;
+  if (!calibration_.bias_valid) flags.set(DeviceFlag::kNotCalibrated);
+  if (state_.calibrating) flags.set(DeviceFlag::kCalibrating);
+
+  // Time.
+  double dt = nominal_dt_s_;
+  if (state_.has_stamp) {
+    if (sample.stamp_ns <= state_.last_stamp_ns) {
+      flags.set(DeviceFlag::kBadTimestamp);
+      state_.flags = flags;
+      ++state_.rejected_samples;
+      return false;
+    }
+    dt = static_cast<double>(sample.stamp_ns - state_.last_stamp_ns) * 1e-9;
+    if (dt > config_.max_dt_s) {
+      flags.set(DeviceFlag::kTimeGap);
+      dt = config_.max_dt_s;
+    }
+  }
+
+  // Conversion and chip health.
+  std::array<ConvertedChip, kChipCount> chips{};
+  std::array<bool, kChipCount> use{};
+  const std::size_t chip_count = sample.has_chip2 ? 2 : 1;
+  for (std::size_t c = 0; c < chip_count; ++c) {
+    const ChipReading& raw = c == 0 ? sample.chip1 : sample.chip2;
+    chips[c] = converter_.convert(raw, units);
+    const bool dead = chip_dead(c, raw, units);
+    if (dead) flags.set(c == 0 ? DeviceFlag::kChip1Dead : DeviceFlag::kChip2Dead);
+    use[c] = chips[c].finite && !dead;
+  }
+  if (!use[0] && !use[1]) {
+    flags.set(DeviceFlag::kInvalidSample);
+    state_.flags = flags;
+    ++state_.rejected_samples;
+    return false;  // stamp not advanced: the next good sample integrates over the gap
+  }
+  state_.chip1_saturated = use[0] ? chips[0].saturated : 0;
+  state_.chip2_saturated = use[1] ? chips[1].saturated : 0;
+  if ((state_.chip1_saturated | state_.chip2_saturated) != 0) flags.set(DeviceFlag::kSaturated);
+
+  // Thermal, calibration collection, static bias.
+  for (std::size_t c = 0; c < chip_count; ++c) {
+    if (!use[c]) continue;
+    if (chips[c].temperature_valid) {
+      thermal_.compensate(c, chips[c].si);
+    } else if (calibration_.thermal.enabled) {
+      flags.set(DeviceFlag::kNoTemperature);
+    }
+  }
+  const bool resting_before = rest_.state().resting;
+  if (state_.calibrating) {
+    if (resting_before) {
+      for (std::size_t c = 0; c < chip_count; ++c) {
+        if (use[c]) calibrators_[c].add(chips[c].si, dt);
+      }
+    } else {
+      for (auto& cal : calibrators_) cal.discard_pose();
+    }
+  }
+  if (calibration_.bias_valid) {
+    for (std::size_t c = 0; c < chip_count; ++c) {
+      chips[c].si.accel_m_s2 -= calibration_.bias[c].accel_m_s2;
+      chips[c].si.gyro_rad_s -= calibration_.bias[c].gyro_rad_s;
+    }
+  }
+
+  // Fusion.
+  const FusionOutput fused =
+      fusion_.fuse(chips[0].si, use[0], sample.has_chip2 ? &chips[1].si : nullptr, use[1]);
+  state_.accel_disagreement_m_s2 = fused.accel_disagreement_m_s2;
+  state_.gyro_disagreement_rad_s = fused.gyro_disagreement_rad_s;
+  state_.source = fused.source;
+  if (fused.accel_disagreement_m_s2 > config_.disagreement_accel_m_s2 ||
+      fused.gyro_disagreement_rad_s > config_.disagreement_gyro_rad_s) {
+    flags.set(DeviceFlag::kDisagreement);
+  }
+
+  rest_.update(fused.fused, dt);
+  if (rest_.state().resting) flags.set(DeviceFlag::kResting);
+  if (state_.calibrating && resting_before) {
+    state_.calibration_accel_sum_m_s2 += fused.fused.accel_m_s2;
+    state_.calibration_count += 1.0;
+  } else if (state_.calibrating) {
+    state_.calibration_accel_sum_m_s2.setZero();
+    state_.calibration_count = 0.0;
+  }
+
+  // Filters and orientation.
+  ImuSi m = fused.fused;
+  filters_.update(m);
+  orientation_.update(m.gyro_rad_s, m.accel_m_s2, dt);
+  const Quat& q = orientation_.state().sensor_to_world;
+  if (!q.coeffs().allFinite()) {
+    orientation_.reset();
+    filters_.reset();
+    flags.set(DeviceFlag::kOrientationInvalid);
+  } else if (!orientation_.state().initialised) {
+    flags.set(DeviceFlag::kOrientationInvalid);
+  } else {
+    state_.sensor_to_world = q;
+  }
+  state_.measurement = m;
+  state_.last_stamp_ns = sample.stamp_ns;
+  state_.has_stamp = true;
+  state_.flags = flags;
+  ++state_.accepted_samples;
+  return true;
+}
+
+void DeviceEstimator::begin_calibration() noexcept {
+  for (auto& c : calibrators_) c.reset();
+  state_.calibrating = true;
+  state_.calibration_accel_sum_m_s2.setZero();
+  state_.calibration_count = 0.0;
+}
+
+bool DeviceEstimator::finish_calibration() noexcept {
+  state_.calibrating = false;
+  std::array<ChipBias, kChipCount> bias = calibration_.bias;
+  bool ok = true;
+  bool any = false;
+  for (std::size_t c = 0; c < kChipCount; ++c) {
+    if (calibrators_[c].current_duration_s() <= 0.0 && calibrators_[c].pose_count() == 0) continue;
+    const bool closed = calibrators_[c].finish_pose();
+    const StaticBiasResult r = calibrators_[c].solve();
+    ok = ok && closed && r.valid;
+    if (r.valid) bias[c] = r.bias;
+    any = true;
+  }
+  ok = ok && any && state_.calibration_count > 0.0;
+  if (!ok) return false;
+  // The standing gravity was collected before the new bias: remove its fused share.
+  Vec3 g = state_.calibration_accel_sum_m_s2 / state_.calibration_count;
+  const Mat3& m2 = fusion_.chip2_to_chip1();
+  const Vec3 old_b = state_.source == FusionSource::kBoth
+                         ? Vec3(0.5 * (calibration_.bias[0].accel_m_s2 + m2 * calibration_.bias[1].accel_m_s2))
+                         : calibration_.bias[0].accel_m_s2;
+  const Vec3 new_b = state_.source == FusionSource::kBoth
+                         ? Vec3(0.5 * (bias[0].accel_m_s2 + m2 * bias[1].accel_m_s2))
+                         : bias[0].accel_m_s2;
+  if (!calibration_.bias_valid) g -= new_b; else g -= new_b - old_b;
+  standing_gravity_ = g;
+  set_bias(bias);
+  return true;
+}
+
+}  // namespace hesa::estimation
