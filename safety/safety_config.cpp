@@ -1,5 +1,8 @@
 #include "safety/safety_config.hpp"
 
+#include <cmath>
+#include <sstream>
+
 namespace hesa {
 
 void describe(schema::Section& s, SafetyConfig& c) {
@@ -58,6 +61,8 @@ void describe(schema::Section& s, SafetyConfig& c) {
                 "S23: disagreement sustained this long marks the device faulty");
   s.safety_real("quaternion_norm_error_limit", c.quaternion_norm_error_limit, 1e-6, 0.5,
                 "S24: orientation quaternion norm error that is a fault");
+  s.safety_real("phase_confidence_min", c.phase_confidence_min, 0.0, 1.0,
+                "S26: assistance only while walking is detected with at least this confidence");
   s.safety_real("stride_period_ratio_min", c.stride_period_ratio_min, 0.1, 1.0,
                 "S26: stride period below this times the running estimate is implausible");
   s.safety_real("stride_period_ratio_max", c.stride_period_ratio_max, 1.0, 5.0,
@@ -67,6 +72,45 @@ void describe(schema::Section& s, SafetyConfig& c) {
                 "S27: trunk angular rate beyond this stops assistance (possible fall)");
   s.safety_real("trunk_tilt_limit_deg", c.trunk_tilt_limit_deg, 5.0, 90.0,
                 "S27: trunk tilt from the calibrated upright beyond this stops assistance");
+  s.integer("rejected_frames_limit_per_s", c.rejected_frames_limit_per_s, 0, 100000,
+            "S29: more rejected CAN frames than this within 1 s latches a fault")
+      .safety = true;
+}
+
+std::string validate(const SafetyConfig& config) {
+  SafetyConfig copy = config;
+  schema::Section section("safety", "");
+  describe(section, copy);
+  for (const auto& f : section.fields()) {
+    double value = 0.0;
+    if (f.real != nullptr) {
+      value = *f.real;
+    } else if (f.integer != nullptr) {
+      value = static_cast<double>(*f.integer);
+    } else {
+      continue;
+    }
+    if (!std::isfinite(value) || value < f.min || value > f.max) {
+      std::ostringstream msg;
+      msg << "safety." << f.key << " = " << value << " is outside its allowed range [" << f.min
+          << ", " << f.max << "]: fix the device file";
+      return msg.str();
+    }
+  }
+  for (const auto& o : section.orderings()) {
+    const auto* lower = section.find_field(o.lower_key);
+    const auto* upper = section.find_field(o.upper_key);
+    if (lower == nullptr || upper == nullptr || lower->real == nullptr || upper->real == nullptr) {
+      return "safety: ordering " + o.lower_key + " < " + o.upper_key + " names an unknown key";
+    }
+    if (!(*lower->real < *upper->real)) {
+      std::ostringstream msg;
+      msg << "safety." << o.lower_key << " = " << *lower->real << " must be less than safety."
+          << o.upper_key << " = " << *upper->real;
+      return msg.str();
+    }
+  }
+  return {};
 }
 
 }  // namespace hesa

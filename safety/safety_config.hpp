@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "common/schema.hpp"
 
@@ -37,14 +38,22 @@ struct SafetyConfig {
   double chip_disagreement_gyro_deg_s = 0.0;   ///< S23
   double chip_disagreement_time_s = 0.0;       ///< S23
   double quaternion_norm_error_limit = 0.0;    ///< S24
+  double phase_confidence_min = 0.0;           ///< S26, walking confidence needed to assist
   double stride_period_ratio_min = 0.0;        ///< S26
   double stride_period_ratio_max = 0.0;        ///< S26
   double trunk_rate_limit_deg_s = 0.0;         ///< S27
   double trunk_tilt_limit_deg = 0.0;           ///< S27
+  // Communication (S29)
+  std::int64_t rejected_frames_limit_per_s = 0;  ///< S29, rejected CAN frames within 1 s
 };
 
 /// Adds the `safety` keys, all required (SAFETY.md gives their defaults as the values of the
 /// shipped config/hesa.yaml, not as schema defaults).
 void describe(schema::Section& safety, SafetyConfig& config);
+
+/// Checks every key against the ranges and orderings of describe() (the same field list the
+/// loader uses). Returns "" when valid, else one line naming the key, its value and the range.
+/// Not rt-safe (builds the schema); called once when the supervisor is constructed.
+std::string validate(const SafetyConfig& config);
 
 }  // namespace hesa
