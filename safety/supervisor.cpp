@@ -93,6 +93,7 @@ void Supervisor::refuse(Tick& t, Mode to, double value) noexcept {
 void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
                       SupervisorOutput& out) noexcept {
   SupervisorState& st = state_;
+  const Mode mode_at_start = st.mode;
   out.event_count = 0;
   out.limits = LimitSet{};
   out.side_limits = {};
@@ -424,7 +425,8 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
                                       : (ratio < config_.stride_period_ratio_min
                                              ? config_.stride_period_ratio_min
                                              : config_.stride_period_ratio_max)};
-    } else if (raw.op.link_alive && !st.stopping) {
+    } else if (raw.op.link_alive && !st.stopping && mode_at_start == Mode::kAssist) {
+      // The entry tick commands zero; every later tick adds T / ramp_time_s.
       st.ramp[s] = std::min(1.0, st.ramp[s] + ramp_step);
     }
     if (gait_ok && st.ramp[s] < 1.0 && !st.stopping) extra[s].set(Limit::kRamp);
