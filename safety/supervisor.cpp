@@ -86,6 +86,7 @@ void Supervisor::transition(Tick& t, Mode to, double value) noexcept {
 
 // rt-safe
 void Supervisor::refuse(Tick& t, Mode to, double value) noexcept {
+  if (to == Mode::kAssist) state_.assist_armed = false;  // a refused request needs a new press
   t.emit(EventKind::kRefused, mode_code(state_.mode, to), -1, -1, value, 0.0);
 }
 

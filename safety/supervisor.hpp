@@ -9,8 +9,9 @@
 //                           entering calibrating (estimation restarts its standing calibration
 //                           when it sees mode == calibrating)
 //   standby → assist        OperatorCommand::assist held, re-armed (assist was seen released
-//                           since the last exit from assist / fault / start), and every S25
-//                           pre-assist check passes; ramps start from zero (S5)
+//                           since the start, the last exit from assist, the last fault and the
+//                           last refused assist request), and every S25 pre-assist check
+//                           passes; ramps start from zero (S5)
 //   assist → standby        the operator releases assist, or the link-loss ramp-down (S18)
 //                           began; the mode changes once both hips command exactly zero
 //   standby → calibrating   OperatorCommand::calibrate edge
