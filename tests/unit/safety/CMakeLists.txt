@@ -3,3 +3,6 @@
 hesa_test(test_safety
   SOURCES test_limits.cpp test_watchdogs.cpp test_plausibility.cpp test_mode_machine.cpp
   DEPS hesa::safety LABELS unit)
+hesa_test(test_safety_property
+  SOURCES test_property.cpp
+  DEPS hesa::safety LABELS unit)
