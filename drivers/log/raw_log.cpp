@@ -124,7 +124,8 @@ bool RawLogReader::next(DeviceSample& s) {
   }
   detail::CsvRow row(line, *source_, columns_);
 
-  const std::int64_t t_ns = row.int64_cell(row.take());
+  const std::int64_t t_ns = row.take_int(std::numeric_limits<std::int64_t>::min(),
+                                         std::numeric_limits<std::int64_t>::max(), "int64");
   if (have_row_ && t_ns < last_t_ns_) {
     row.fail("backwards time: t_ns " + std::to_string(t_ns) + " is before the previous row's " +
              std::to_string(last_t_ns_) + "; rows must come in non-decreasing t_ns");
@@ -135,49 +136,57 @@ bool RawLogReader::next(DeviceSample& s) {
     row.fail("unknown device " + detail::quote_cell(name) +
              "; expected torso, thigh_left or thigh_right");
   }
-  const auto seq = row.int_in_range(row.take(), 0, 65535, "uint16 seq");
+  const auto seq = row.take_int(0, 65535, "uint16 seq");
 
   const bool raw = header_.units == SampleUnits::kRaw;
-  auto value = [&](std::string_view cell, std::size_t col) -> double {
-    if (raw) {
-      return static_cast<double>(
-          row.int_in_range(cell, kInt16Min, kInt16Max, "int16 register", col));
-    }
-    return row.double_cell(cell, false, col);
+  // Cells are parsed while scanning (no split pass): this loop is the parser's hot path.
+  auto value = [&]() -> double {
+    return raw ? static_cast<double>(row.take_int(kInt16Min, kInt16Max, "int16 register"))
+               : row.take_double();
   };
-  auto chip = [&](ChipReading& c, const std::array<std::string_view, 7>& cells,
-                  std::size_t first_col) {
-    c.accel = {value(cells[0], first_col), value(cells[1], first_col + 1),
-               value(cells[2], first_col + 2)};
-    c.gyro = {value(cells[3], first_col + 3), value(cells[4], first_col + 4),
-              value(cells[5], first_col + 5)};
+  auto temperature = [&]() -> double {
     // si logs from other IMU systems may carry no temperature: an empty temp cell is NaN.
-    c.temperature = (!raw && cells[6].empty()) ? std::numeric_limits<double>::quiet_NaN()
-                                               : value(cells[6], first_col + 6);
+    if (!raw && row.next_is_empty()) {
+      (void)row.take();
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    return value();
   };
-  std::array<std::string_view, 7> cells;
-  for (auto& c : cells) c = row.take();
-  chip(s.chip1, cells, 3);
+  s.chip1.accel[0] = value();
+  s.chip1.accel[1] = value();
+  s.chip1.accel[2] = value();
+  s.chip1.gyro[0] = value();
+  s.chip1.gyro[1] = value();
+  s.chip1.gyro[2] = value();
+  s.chip1.temperature = temperature();
 
-  // Chip 2: all seven cells empty (single-chip device) or all filled.
-  std::size_t empty_count = 0;
-  for (auto& c : cells) {
-    c = row.take();
-    if (c.empty()) ++empty_count;
-  }
-  if (!raw && empty_count == 1 && cells[6].empty()) empty_count = 0;  // chip 2 without temp2
-  if (empty_count == cells.size()) {
+  // Chip 2: all seven cells empty (single-chip device) or all filled (temp2 may be empty in si).
+  if (row.next_is_empty()) {
+    for (std::size_t i = 0; i < 7; ++i) {
+      if (!row.take().empty()) {
+        row.fail("filled cell while a2x is empty; chip-2 columns (a2x..temp2) must be all "
+                 "empty (single-chip device) or all filled");
+      }
+    }
     s.has_chip2 = false;
     s.chip2 = ChipReading{};
-  } else if (empty_count == 0) {
-    s.has_chip2 = true;
-    chip(s.chip2, cells, 10);
   } else {
-    std::size_t first_empty = 0;
-    while (!cells[first_empty].empty()) ++first_empty;
-    row.fail_at(10 + first_empty,
-                "empty cell while other chip-2 cells are filled; chip-2 columns (a2x..temp2) "
-                "must be all empty (single-chip device) or all filled");
+    auto value2 = [&]() -> double {
+      if (row.next_is_empty()) {
+        (void)row.take();
+        row.fail("empty cell while a2x is filled; chip-2 columns (a2x..temp2) must be all "
+                 "empty (single-chip device) or all filled");
+      }
+      return value();
+    };
+    s.has_chip2 = true;
+    s.chip2.accel[0] = value2();
+    s.chip2.accel[1] = value2();
+    s.chip2.accel[2] = value2();
+    s.chip2.gyro[0] = value2();
+    s.chip2.gyro[1] = value2();
+    s.chip2.gyro[2] = value2();
+    s.chip2.temperature = temperature();
   }
   for (std::size_t i = 0; i < header_.extra_columns.size(); ++i) (void)row.take();
   row.finish();

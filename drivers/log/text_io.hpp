@@ -3,6 +3,8 @@
 // and shortest round-trip number formatting. Readers do no per-line allocation.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -91,6 +94,48 @@ class CsvRow {
     ++index_;
     return cell;
   }
+  /// True when the next cell exists and is empty (does not consume it).
+  bool next_is_empty() const noexcept { return more_ && (p_ == end_ || *p_ == ','); }
+
+  /// Fast path: the next cell as an integer in [lo, hi], parsed while scanning. Anything
+  /// irregular falls back to take() + int_in_range(), which gives the precise message.
+  std::int64_t take_int(std::int64_t lo, std::int64_t hi, const char* what) {
+    if (more_) {
+      const char* q = p_;
+      const bool negative = q != end_ && *q == '-';
+      if (negative) ++q;
+      const char* digits = q;
+      std::uint64_t v = 0;
+      while (q != end_ && static_cast<unsigned>(*q - '0') < 10u && q - digits < 18) {
+        v = v * 10u + static_cast<unsigned>(*q - '0');
+        ++q;
+      }
+      if (q != digits && (q == end_ || *q == ',')) {
+        const auto value = negative ? -static_cast<std::int64_t>(v) : static_cast<std::int64_t>(v);
+        if (value >= lo && value <= hi) {
+          advance_to(q);
+          return value;
+        }
+      }
+    }
+    const std::string_view cell = take();
+    return int_in_range(cell, lo, hi, what);
+  }
+
+  /// Fast path: the next cell as a finite decimal (std::from_chars straight on the row).
+  double take_double() {
+    if (more_) {
+      double v = 0.0;
+      const auto [ptr, ec] = std::from_chars(p_, end_, v);
+      if (ec == std::errc() && ptr != p_ && (ptr == end_ || *ptr == ',') && std::isfinite(v)) {
+        advance_to(ptr);
+        return v;
+      }
+    }
+    const std::string_view cell = take();
+    return double_cell(cell);
+  }
+
   /// Throws "extra column" when cells remain after the last expected one.
   void finish() const {
     if (more_) fail_extra();
@@ -113,6 +158,15 @@ class CsvRow {
   [[noreturn]] void fail_at(std::size_t index0, std::string message) const;
 
  private:
+  void advance_to(const char* q) noexcept {  // q: the ',' after the cell, or end_
+    if (q == end_) {
+      more_ = false;
+      p_ = q;
+    } else {
+      p_ = q + 1;
+    }
+    ++index_;
+  }
   [[noreturn]] void fail_truncated() const;
   [[noreturn]] void fail_extra() const;
 

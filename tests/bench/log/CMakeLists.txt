@@ -1,0 +1,1 @@
+hesa_bench(bench_log_formats SOURCES bench_log_formats.cpp DEPS hesa::drivers)
