@@ -15,25 +15,6 @@ namespace {
 constexpr std::int64_t kInt16Min = -32768;
 constexpr std::int64_t kInt16Max = 32767;
 
-int parse_range(const detail::LineSource& src, const std::string& key, const std::string& value,
-                const std::array<int, 4>& allowed, const char* unit) {
-  std::string allowed_text;
-  for (int a : allowed) {
-    if (!allowed_text.empty()) allowed_text += ", ";
-    allowed_text += std::to_string(a);
-  }
-  int v = 0;
-  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-  const bool ok = ec == std::errc() && ptr == value.data() + value.size() &&
-                  std::find(allowed.begin(), allowed.end(), v) != allowed.end();
-  if (!ok) {
-    throw FormatError(src.source(), 0, 0, "",
-                      "metadata '" + key + ": " + value + "' is not a valid range; expected one of " +
-                          allowed_text + " (" + unit + ")");
-  }
-  return v;
-}
-
 std::string allowed_list(const std::array<int, 4>& allowed) {
   std::string s;
   for (int a : allowed) {
@@ -41,6 +22,16 @@ std::string allowed_list(const std::array<int, 4>& allowed) {
     s += std::to_string(a);
   }
   return s;
+}
+
+std::optional<int> parse_range(const std::string& value, const std::array<int, 4>& allowed) {
+  int v = 0;
+  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || ptr != value.data() + value.size() ||
+      std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    return std::nullopt;
+  }
+  return v;
 }
 
 void check_range_config(const std::optional<int>& v, const std::array<int, 4>& allowed,
@@ -78,10 +69,16 @@ const RawLogHeader& RawLogReader::read_header() {
   last_t_ns_ = 0;
   detail::Preamble pre =
       detail::read_preamble(*source_, kRawLogMagic, kRawLogColumns, "raw-log v1");
-  const std::size_t header_line = source_->line_number();
-  auto fail_meta = [&](const std::string& msg) -> void {
-    throw FormatError(source_->source(), header_line, 0, "", msg);
+  auto line_of = [&](std::string_view key) {
+    for (std::size_t i = 0; i < pre.metadata.entries.size(); ++i) {
+      if (pre.metadata.entries[i].first == key) return pre.metadata_lines[i];
+    }
+    return pre.header_line;  // a missing key is reported at the header line
   };
+  auto fail_meta_at = [&](std::size_t line, const std::string& msg) -> void {
+    throw FormatError(source_->source(), line, 0, "", msg);
+  };
+  auto fail_meta = [&](const std::string& msg) -> void { fail_meta_at(pre.header_line, msg); };
   const std::string* units = pre.metadata.find("units");
   if (units == nullptr) {
     fail_meta("missing metadata '# units: raw' or '# units: si' before the header line");
@@ -90,17 +87,25 @@ const RawLogHeader& RawLogReader::read_header() {
   } else if (*units == "si") {
     header_.units = SampleUnits::kSi;
   } else {
-    fail_meta("unknown units '" + *units + "'; expected 'raw' or 'si'");
+    fail_meta_at(line_of("units"), "unknown units '" + *units + "'; expected 'raw' or 'si'");
   }
-  try {
-    if (const std::string* a = pre.metadata.find("accel_range_g")) {
-      header_.accel_range_g = parse_range(*source_, "accel_range_g", *a, kAccelRangesG, "g");
+  if (const std::string* a = pre.metadata.find("accel_range_g")) {
+    auto v = parse_range(*a, kAccelRangesG);
+    if (!v) {
+      fail_meta_at(line_of("accel_range_g"), "metadata 'accel_range_g: " + *a +
+                                                 "' is not a valid range; expected one of " +
+                                                 allowed_list(kAccelRangesG) + " (g)");
     }
-    if (const std::string* g = pre.metadata.find("gyro_range_dps")) {
-      header_.gyro_range_dps = parse_range(*source_, "gyro_range_dps", *g, kGyroRangesDps, "°/s");
+    header_.accel_range_g = v;
+  }
+  if (const std::string* g = pre.metadata.find("gyro_range_dps")) {
+    auto v = parse_range(*g, kGyroRangesDps);
+    if (!v) {
+      fail_meta_at(line_of("gyro_range_dps"), "metadata 'gyro_range_dps: " + *g +
+                                                  "' is not a valid range; expected one of " +
+                                                  allowed_list(kGyroRangesDps) + " (°/s)");
     }
-  } catch (const FormatError& e) {
-    fail_meta(e.message());
+    header_.gyro_range_dps = v;
   }
   if (header_.units == SampleUnits::kRaw && (!header_.accel_range_g || !header_.gyro_range_dps)) {
     fail_meta(std::string("units raw needs the chips' ranges: missing metadata ") +

@@ -302,12 +302,14 @@ Preamble read_preamble(LineSource& source, std::string_view magic,
                            "'; each key may appear once");
         }
         pre.metadata.entries.emplace_back(std::string(kv->first), std::string(kv->second));
+        pre.metadata_lines.push_back(source.line_number());
       }
       continue;
     }
     break;
   }
   // The header line.
+  pre.header_line = source.line_number();
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);

@@ -184,6 +184,8 @@ std::string quote_cell(std::string_view cell);
 /// What a reader found before its first data row.
 struct Preamble {
   Metadata metadata;
+  std::vector<std::size_t> metadata_lines;  ///< line of each metadata entry
+  std::size_t header_line = 0;
   std::vector<std::string> columns;     ///< the header line, split
   std::vector<std::string> extra_columns;  ///< header columns after the required ones
 };
