@@ -90,7 +90,7 @@ struct Event {
   double value = 0.0;      ///< the value that caused it
   double threshold = 0.0;  ///< the limit it was compared with
 };
-inline constexpr std::size_t kMaxEventsPerTick = 16;
+inline constexpr std::size_t kMaxEventsPerTick = 64;  // ≥ safety::kMaxSupervisorEvents
 
 struct TickOutput {
   std::uint64_t tick = 0;

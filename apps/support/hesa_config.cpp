@@ -118,6 +118,16 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("actuators", "the hip drives", &c.actuators_present), c.actuators);
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
+  controller::describe_estimation(
+      root.section("estimation", "yIMU estimation: calibration, fusion, filters, orientation, "
+                                 "alignment, hip angles",
+                   &c.estimation_present),
+      c.cycle);
+  estimation::describe(root.section("gait", "gait phase estimation and walking logic",
+                                    &c.gait_present),
+                       c.cycle.gait);
+  controller::describe(root.section("assist", "the hip-assist strategy", &c.assist_present),
+                       c.cycle.assist);
 }
 
 HesaConfig load_hesa_config(const std::string& path) {

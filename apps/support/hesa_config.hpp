@@ -12,6 +12,7 @@
 
 #include "common/body.hpp"
 #include "common/schema.hpp"
+#include "controller/cycle.hpp"
 #include "safety/safety_config.hpp"
 
 namespace hesa {
@@ -116,6 +117,12 @@ struct HesaConfig {
   TelemetryConfig telemetry;
   bool recording_present = false;
   RecordingConfig recording;
+  // The controller's own sections; the Cycle's remaining fields (period, mass, devices,
+  // safety) are filled from the sections above by make_cycle_config() (apps/support/setup.hpp).
+  bool estimation_present = false;
+  bool gait_present = false;
+  bool assist_present = false;
+  controller::CycleConfig cycle;
   // Sections of later modules go here, each with its `bool <name>_present` when optional.
 };
 

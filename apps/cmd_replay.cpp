@@ -1,0 +1,67 @@
+// hesa replay --config FILE --input RAW.csv --output OUT.csv [--assist]
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/command.hpp"
+#include "apps/support/hesa_config.hpp"
+#include "apps/support/replay.hpp"
+
+namespace hesa::app {
+namespace {
+
+struct ReplayArgs {
+  std::string config = "config/hesa.yaml";
+  std::string input;
+  std::string output;
+  bool assist = false;
+  bool quiet = false;
+};
+
+int run(const ReplayArgs& a) {
+  const HesaConfig config = load_hesa_config(a.config);
+  ReplayOptions options;
+  options.assist = a.assist;
+  if (!a.quiet) {
+    options.progress = [](double f) {
+      std::fprintf(stderr, "\rhesa replay: %3.0f %%", 100.0 * f);
+      if (f >= 1.0) std::fprintf(stderr, "\n");
+    };
+  }
+  const ReplaySummary s = run_replay(config, a.input, a.output, options);
+  if (!s.notes.empty()) std::fprintf(stderr, "%s", s.notes.c_str());
+  std::string faults;
+  for_each_fault(s.faults_seen, [&](Fault f) {
+    if (!faults.empty()) faults += '|';
+    faults += fault_name(f);
+  });
+  std::printf("replayed %llu samples in %llu ticks (%.1f s of log); final mode %s; faults: %s\n",
+              static_cast<unsigned long long>(s.samples),
+              static_cast<unsigned long long>(s.ticks),
+              static_cast<double>(s.ticks) / static_cast<double>(config.control.rate_hz),
+              std::string(mode_name(s.final_mode)).c_str(), faults.empty() ? "none" : faults.c_str());
+  if (s.dropped_samples > 0) {
+    std::printf("warning: %llu samples did not fit a tick (more than %zu of one device per tick)\n",
+                static_cast<unsigned long long>(s.dropped_samples), kMaxSamplesPerTick);
+  }
+  if (!a.output.empty()) std::printf("wrote %s\n", a.output.c_str());
+  return kExitOk;  // formats.md §3: 0 also when the controller went to fault
+}
+
+void register_replay(CLI::App& root, Commands& commands) {
+  auto a = std::make_shared<ReplayArgs>();
+  CLI::App* sub = root.add_subcommand(
+      "replay", "run the controller over a raw yIMU log in simulated time (replay-out v1)");
+  sub->add_option("--config", a->config, "device file")->capture_default_str();
+  sub->add_option("--input", a->input, "raw-log v1 input")->required();
+  sub->add_option("--output", a->output, "replay-out v1 output CSV")->required();
+  sub->add_flag("--assist", a->assist,
+                "request assistance once in standby, with ideal hip drives (torque read back as "
+                "commanded), to see what the controller would command");
+  sub->add_flag("--quiet", a->quiet, "no progress output");
+  commands.push_back({sub, [a]() { return run(*a); }});
+}
+
+}  // namespace
+HESA_REGISTER_COMMAND("replay", register_replay);
+}  // namespace hesa::app

@@ -1,0 +1,116 @@
+#include "apps/support/replay.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "apps/support/setup.hpp"
+#include "common/units.hpp"
+#include "controller/cycle.hpp"
+#include "drivers/log/raw_log.hpp"
+#include "drivers/log/replay_out.hpp"
+
+namespace hesa {
+
+ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
+                         const std::string& output, const ReplayOptions& options) {
+  log::RawLogReader reader;
+  const log::RawLogHeader& header = reader.open(input);
+  std::optional<RecordedRanges> recorded;
+  if (header.accel_range_g && header.gyro_range_dps) {
+    recorded = RecordedRanges{*header.accel_range_g, *header.gyro_range_dps};
+  }
+  ReplaySummary summary;
+  const controller::CycleConfig cycle_config =
+      make_cycle_config(config, header.units, recorded, &summary.notes);
+  auto cycle = std::make_unique<controller::Cycle>(cycle_config);
+  if (const std::string problem = cycle->config_problem(); !problem.empty()) {
+    throw std::runtime_error("the controller refuses this config: " + problem);
+  }
+
+  std::ofstream out_file;
+  std::unique_ptr<log::ReplayOutWriter> writer;
+  if (!output.empty()) {
+    out_file.open(output, std::ios::binary | std::ios::trunc);
+    if (!out_file) {
+      throw std::runtime_error("cannot write " + output + ": " + std::strerror(errno));
+    }
+    writer = std::make_unique<log::ReplayOutWriter>(out_file);
+  }
+
+  std::ifstream size_probe(input, std::ios::binary | std::ios::ate);
+  const auto total_bytes = static_cast<double>(size_probe.tellg());
+  double next_progress = 0.01;
+
+  const auto period_ns = s_to_ns(cycle_config.period_s);
+  auto in = std::make_unique<TickInput>();
+  auto out = std::make_unique<TickOutput>();
+  DeviceSample sample;
+  bool have = reader.next(sample);
+  if (!have) throw std::runtime_error(input + ": the log has no samples");
+  std::int64_t tick_ns = sample.stamp_ns;
+  std::array<double, kSideCount> last_command{};
+  bool drives_enabled = false;
+  bool seen_standby = false;
+
+  while (have) {
+    *in = TickInput{};
+    in->stamp_ns = tick_ns;
+    while (have && sample.stamp_ns <= tick_ns) {
+      DeviceBatch& batch = in->devices[index(sample.device)];
+      if (batch.count < kMaxSamplesPerTick) {
+        batch.samples[batch.count++] = sample;
+      } else {
+        ++batch.dropped;
+        ++summary.dropped_samples;
+      }
+      ++summary.samples;
+      have = reader.next(sample);
+    }
+    // Operator and drives.
+    in->op.link_alive = true;
+    if (options.assist) {
+      in->op.assist = seen_standby;
+      for (std::size_t s = 0; s < kSideCount; ++s) {
+        ActuatorFeedback& fb = in->actuators[s];
+        fb.present = config.actuators.hip[s].present;
+        if (!fb.present) continue;
+        fb.fresh = true;
+        fb.stamp_ns = tick_ns;
+        fb.enabled = drives_enabled;
+        fb.torque_nm = last_command[s];
+        fb.temperature_c = 30.0;
+      }
+    }
+    cycle->step(*in, *out);
+    if (writer) writer->write(*out);
+    if (options.on_tick) options.on_tick(*out);
+    ++summary.ticks;
+    summary.faults_seen.merge(out->faults);
+    if (out->faults.any()) ++summary.fault_ticks;
+    summary.final_mode = out->mode;
+    seen_standby = seen_standby || out->mode == Mode::kStandby;
+    drives_enabled = out->drives_enabled;
+    for (std::size_t s = 0; s < kSideCount; ++s) last_command[s] = out->legs[s].torque_command_nm;
+    tick_ns += period_ns;
+    if (options.progress && total_bytes > 0) {
+      const double done = static_cast<double>(reader.bytes_read()) / total_bytes;
+      if (done >= next_progress) {
+        options.progress(done);
+        next_progress = done + 0.01;
+      }
+    }
+  }
+  if (writer) {
+    writer->flush();
+    out_file.flush();
+    if (!out_file) throw std::runtime_error("writing " + output + " failed");
+  }
+  if (options.progress) options.progress(1.0);
+  return summary;
+}
+
+}  // namespace hesa

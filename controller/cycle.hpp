@@ -1,0 +1,94 @@
+// The deterministic step of the controller (DESIGN.md): estimate → phase → control → safety.
+// The command and publish stages belong to the shells (runner, replay, simulator): they turn
+// TickOutput's torques into frames and queue the snapshot. No clock, no I/O, no allocation, no
+// throw inside step(): time comes in with the TickInput.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "common/body.hpp"
+#include "common/imu_sample.hpp"
+#include "common/schema.hpp"
+#include "common/tick.hpp"
+#include "controller/assist_strategy.hpp"
+#include "controller/sign_check.hpp"
+#include "estimation/body_estimator.hpp"
+#include "estimation/gait_phase.hpp"
+#include "safety/safety_config.hpp"
+#include "safety/supervisor.hpp"
+
+namespace hesa::controller {
+
+enum class AlignmentMode : std::size_t {
+  kStanding = 0,  ///< standing still for a few seconds, then the first strides (formats §4)
+  kWalking = 1,   ///< no standing period: find the segment axes from walking alone
+};
+
+struct CycleConfig {
+  double period_s = 0.002;
+  double wearer_mass_kg = 75.0;
+  SampleUnits units = SampleUnits::kRaw;
+  std::array<bool, kDeviceCount> devices_present{true, true, true};
+  std::size_t alignment_mode = 0;  ///< AlignmentMode
+  estimation::BodyEstimatorConfig estimation;
+  std::array<estimation::DeviceCalibration, kDeviceCount> calibration{};
+  estimation::GaitPhaseConfig gait;
+  AssistConfig assist;
+  SafetyConfig safety;
+};
+
+struct CycleState {
+  std::uint64_t tick = 0;
+  std::int64_t last_stamp_ns = 0;
+  bool has_stamp = false;
+  Mode mode = Mode::kBoot;  ///< the supervisor's mode after the previous tick
+  bool calibration_started = false;
+  std::array<double, kSideCount> torque_command_nm{};
+};
+
+class Cycle {
+ public:
+  /// Not rt-safe (builds every stage). A config the stages refuse does not throw: the
+  /// supervisor latches kConfigInvalid and config_problem() says why.
+  explicit Cycle(const CycleConfig& config);
+
+  /// rt-safe, allocation-free, noexcept: one control tick.
+  void step(const TickInput& in, TickOutput& out) noexcept;
+
+  const CycleConfig& config() const noexcept { return config_; }
+  const CycleState& state() const noexcept { return state_; }
+  const estimation::BodyEstimator& body() const noexcept { return body_; }
+  const safety::Supervisor& supervisor() const noexcept { return supervisor_; }
+  const estimation::GaitPhaseEstimator& gait(Side side) const noexcept {
+    return gait_[index(side)];
+  }
+  const AssistController& assist() const noexcept { return assist_; }
+  /// S25 failures of the latest tick, for the shells' diagnostics.
+  safety::PreAssistFailures pre_assist_failures() const noexcept { return last_failures_; }
+  std::string config_problem() const;
+
+  /// Queues new assist parameters (they take effect at each leg's stride boundary, S5).
+  void request_assist_parameters(const AssistConfig& next) noexcept;
+
+ private:
+  CycleConfig config_;
+  estimation::BodyEstimator body_;
+  std::array<estimation::GaitPhaseEstimator, kSideCount> gait_;
+  AssistController assist_;
+  SignCheck sign_check_;
+  safety::Supervisor supervisor_;
+  std::string assist_problem_;
+  CycleState state_;
+  safety::PreAssistFailures last_failures_;
+  // Scratch reused every tick (no allocation, no large stack frames on the tick).
+  safety::SupervisorInput sin_{};
+  safety::SupervisorOutput sout_{};
+};
+
+/// Adds the `estimation`, `gait` and `assist` keys of the device file (safety and devices are
+/// described by apps/support).
+void describe_estimation(schema::Section& section, CycleConfig& config);
+
+}  // namespace hesa::controller
