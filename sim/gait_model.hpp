@@ -1,0 +1,55 @@
+// Normative walking kinematics as functions of gait phase and speed: the sagittal hip angle as
+// a harmonic fit to a normative curve, the minor hip angles, and cadence from speed.
+#pragma once
+
+#include <array>
+
+#include "sim/jet.hpp"
+
+namespace hesa::sim {
+
+struct GaitConfig {
+  /// Stride frequency (one full cycle of one leg) = reference · (speed / reference speed)^exponent,
+  /// a Grieve-style power law: at 1.2 m/s 0.9 Hz (108 steps/min, stride 1.33 m), at 0.6 m/s
+  /// 0.67 Hz (stride 0.90 m), at 1.6 m/s 1.01 Hz (stride 1.58 m).
+  double reference_speed_m_s = 1.2;
+  double reference_stride_frequency_hz = 0.9;
+  double stride_frequency_exponent = 0.43;
+  double min_speed_m_s = 0.3;  ///< below this the cadence law is held at this speed
+  /// The sagittal excursion scales with (speed / reference)^this (larger strides, larger range).
+  double hip_amplitude_exponent = 0.3;
+  double hip_adduction_amplitude_deg = 4.5;
+  double hip_adduction_mean_deg = 1.0;
+  double hip_rotation_amplitude_deg = 4.0;
+  double torso_lean_standing_deg = 2.0;    ///< forward lean of the torso when standing
+  double torso_lean_walking_deg = 3.0;     ///< extra forward lean at the reference speed
+  double torso_pitch_amplitude_deg = 1.5;  ///< at twice the stride frequency
+  double torso_roll_amplitude_deg = 2.5;   ///< at the stride frequency
+  double torso_yaw_amplitude_deg = 4.0;    ///< pelvis/torso axial rotation, stride frequency
+  double vertical_bounce_m = 0.022;        ///< half peak-to-peak, twice the stride frequency
+  double lateral_sway_m = 0.02;            ///< half peak-to-peak, stride frequency
+  double forward_speed_fluctuation = 0.04; ///< relative, twice the stride frequency
+};
+
+/// Stride frequency in Hz at a speed (with its time derivatives when speed is a Jet).
+Jet stride_frequency_hz(const GaitConfig& config, Jet speed_m_s) noexcept;
+
+/// The normative sagittal hip angle (flexion +, degrees) over one cycle, phase 0 at heel strike,
+/// as a 5-harmonic least-squares fit to a normative curve (peak flexion ≈ +31° at ≈ 88 %,
+/// peak extension ≈ −11° near 55 %). Returns the value and its first two derivatives with
+/// respect to phase (cycles).
+class HipFlexionProfile {
+ public:
+  static constexpr int kHarmonics = 5;
+  HipFlexionProfile();
+  /// value, d/dphase, d²/dphase² in degrees per cycle^n.
+  std::array<double, 3> evaluate(double phase) const noexcept;
+  double mean_deg() const noexcept { return coefficients_[0]; }
+  /// The normative table the fit is made to: (phase, degrees).
+  static const std::array<std::array<double, 2>, 20>& normative_table() noexcept;
+
+ private:
+  std::array<double, 2 * kHarmonics + 1> coefficients_{};  // c0, a1, b1, ..., a5, b5
+};
+
+}  // namespace hesa::sim

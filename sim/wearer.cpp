@@ -1,0 +1,267 @@
+#include "sim/wearer.hpp"
+
+#include <cmath>
+
+#include "common/units.hpp"
+#include "sim/random.hpp"
+#include "sim/rotation_chain.hpp"
+
+namespace hesa::sim {
+
+Jet Follower::step(double target, double natural_frequency_rad_s, double dt_s) noexcept {
+  const double w = natural_frequency_rad_s;
+  const double accel = w * w * (target - value) - 2.0 * w * rate;
+  rate += accel * dt_s;
+  value += rate * dt_s;
+  return {value, rate, w * w * (target - value) - 2.0 * w * rate};
+}
+
+namespace {
+
+double frac(double x) noexcept { return x - std::floor(x); }
+
+Jet deg(Jet a) noexcept { return kRadPerDeg * a; }
+
+/// Segment axes (x anterior, y superior, z right) → heading frame (x forward, y left, z up).
+Mat3 segment_to_heading() noexcept {
+  Mat3 r;
+  r << 1, 0, 0,  //
+      0, 0, -1,  //
+      0, 1, 0;
+  return r;
+}
+
+constexpr std::array<double, 3> kSwayFrequencyHz = {0.11, 0.29, 0.61};
+constexpr std::array<double, 3> kSwayWeight = {0.75, 0.5, 0.3};
+
+SegmentTruth to_segment_truth(const RotationChain& chain, const PointMotion& sensor) noexcept {
+  SegmentTruth s;
+  const Mat3 world_to_segment = chain.rotation.transpose();
+  s.segment_to_world = Quat(chain.rotation).normalized();
+  s.angular_velocity_rad_s = world_to_segment * chain.angular_velocity_world_rad_s;
+  s.angular_acceleration_rad_s2 = world_to_segment * chain.angular_acceleration_world_rad_s2;
+  s.specific_force_m_s2 =
+      world_to_segment * (sensor.acceleration_m_s2 + Vec3(0.0, 0.0, kStandardGravity_m_s2));
+  s.sensor_position_m = sensor.position_m;
+  s.sensor_velocity_m_s = sensor.velocity_m_s;
+  s.sensor_acceleration_m_s2 = sensor.acceleration_m_s2;
+  return s;
+}
+
+}  // namespace
+
+Wearer::Wearer(const WearerConfig& config, std::uint64_t seed) : config_(config) {
+  Random rng(derive_seed(seed, 101));
+  for (std::size_t i = 0; i < 3; ++i) {
+    state_.sway_phase_pitch_rad[i] = rng.uniform(0.0, 2.0 * kPi);
+    state_.sway_phase_roll_rad[i] = rng.uniform(0.0, 2.0 * kPi);
+  }
+  state_.sway_scale.value = 1.0;
+  state_.speed.value = config_.gait.reference_speed_m_s;
+  set_state(state_);
+}
+
+void Wearer::set_state(const WearerState& state) noexcept {
+  state_ = state;
+  // Jets at the restored instant: the followers' accelerations are not stored; they are zero
+  // for a follower at rest and only the next step() needs them exactly.
+  speed_ = {state_.speed.value, state_.speed.rate, 0.0};
+  intensity_ = {state_.intensity.value, state_.intensity.rate, 0.0};
+  turn_rate_ = {state_.turn_rate.value, state_.turn_rate.rate, 0.0};
+  shift_ = {state_.weight_shift.value, state_.weight_shift.rate, 0.0};
+  sway_ = {state_.sway_scale.value, state_.sway_scale.rate, 0.0};
+  const bool moving = intensity_.value > 1e-3;
+  const Jet f = stride_frequency_hz(config_.gait, speed_);
+  phase_ = moving ? Jet{state_.phase_cycles, f.value, f.rate} : Jet::constant(state_.phase_cycles);
+  for (std::size_t s = 0; s < kSideCount; ++s) {
+    previous_leg_phase_[s] = frac(state_.phase_cycles + (s == index(Side::kLeft) ? 0.5 : 0.0));
+  }
+  auto flexion = intended_flexion_rad();
+  if (config_.hip_plant.enabled && state_.plant_initialised) {
+    for (std::size_t s = 0; s < kSideCount; ++s) {
+      flexion[s] = {state_.plant_flexion_rad[s], state_.plant_flexion_rate_rad_s[s], flexion[s].accel};
+    }
+  }
+  compute_truth(flexion, 0.0);
+  for (auto& leg : truth_.legs) leg.heel_strike = false;
+}
+
+std::array<Jet, kSideCount> Wearer::intended_flexion_rad() const noexcept {
+  const GaitConfig& g = config_.gait;
+  const Jet v = speed_.value < g.min_speed_m_s ? Jet::constant(g.min_speed_m_s) : speed_;
+  const Jet scale = pow((1.0 / g.reference_speed_m_s) * v, g.hip_amplitude_exponent);
+  const double mean = profile_.mean_deg();
+  std::array<Jet, kSideCount> out{};
+  for (std::size_t s = 0; s < kSideCount; ++s) {
+    const Jet leg_phase = phase_ + (s == index(Side::kLeft) ? 0.5 : 0.0);
+    const auto h = profile_.evaluate(frac(leg_phase.value));
+    const Jet hj = chain(leg_phase, h[0], h[1], h[2]);
+    out[s] = deg(intensity_ * (mean + scale * (hj + (-mean))));
+  }
+  return out;
+}
+
+void Wearer::step(double dt_s, const WearerCommand& command,
+                  const std::array<double, kSideCount>& exo_hip_torque_nm) noexcept {
+  const WearerConfig& c = config_;
+  state_.time_s += dt_s;
+  speed_ = state_.speed.step(command.walk ? command.speed_m_s : state_.speed.value,
+                             c.speed_natural_frequency_rad_s, dt_s);
+  intensity_ = state_.intensity.step(command.walk ? 1.0 : 0.0,
+                                     c.walk_intensity_natural_frequency_rad_s, dt_s);
+  turn_rate_ = state_.turn_rate.step(command.turn_rate_rad_s, c.turn_natural_frequency_rad_s, dt_s);
+  state_.heading_rad += turn_rate_.value * dt_s;
+  shift_ = state_.weight_shift.step(command.walk ? 0.0 : command.weight_shift_m,
+                                    c.weight_shift_natural_frequency_rad_s, dt_s);
+  sway_ = state_.sway_scale.step(command.sway_scale, 1.0, dt_s);
+
+  const Jet f = stride_frequency_hz(c.gait, speed_);
+  if (command.walk || intensity_.value > 1e-3) {
+    state_.phase_cycles += f.value * dt_s;
+    phase_ = {state_.phase_cycles, f.value, f.rate};
+  } else {
+    phase_ = Jet::constant(state_.phase_cycles);
+  }
+
+  std::array<Jet, kSideCount> flexion = intended_flexion_rad();
+  if (c.hip_plant.enabled) {
+    const HipPlantConfig& p = c.hip_plant;
+    for (std::size_t s = 0; s < kSideCount; ++s) {
+      if (!state_.plant_initialised) {
+        state_.plant_flexion_rad[s] = flexion[s].value;
+        state_.plant_flexion_rate_rad_s[s] = flexion[s].rate;
+        continue;
+      }
+      // Feed-forward of the intention plus a spring-damper toward it: with zero exoskeleton
+      // torque the thigh follows the intention; torque deflects it.
+      auto accel = [&](double theta, double rate) {
+        return flexion[s].accel + (p.stiffness_nm_per_rad * (flexion[s].value - theta) +
+                                   p.damping_nm_s_per_rad * (flexion[s].rate - rate) +
+                                   exo_hip_torque_nm[s]) /
+                                      p.thigh_inertia_kg_m2;
+      };
+      double& theta = state_.plant_flexion_rad[s];
+      double& rate = state_.plant_flexion_rate_rad_s[s];
+      rate += accel(theta, rate) * dt_s;
+      theta += rate * dt_s;
+      flexion[s] = {theta, rate, accel(theta, rate)};
+    }
+    state_.plant_initialised = true;
+  }
+  compute_truth(flexion, dt_s);
+}
+
+void Wearer::compute_truth(const std::array<Jet, kSideCount>& flexion_rad, double dt_s) noexcept {
+  const WearerConfig& c = config_;
+  const GaitConfig& g = c.gait;
+  const Jet a = intensity_;
+  const Jet t{state_.time_s, 1.0, 0.0};
+  const Jet two_pi_phase = (2.0 * kPi) * phase_;
+
+  // Heading frame and forward progression.
+  const Jet heading{state_.heading_rad, turn_rate_.value, turn_rate_.rate};
+  const Jet forward_speed =
+      a * speed_ * (1.0 + g.forward_speed_fluctuation * cos(2.0 * two_pi_phase));
+  const Jet vx = forward_speed * cos(heading), vy = forward_speed * sin(heading);
+  const Vec3 forward_velocity(vx.value, vy.value, 0.0);
+  if (dt_s > 0.0) {
+    state_.forward_position_m += 0.5 * dt_s * (state_.forward_velocity_m_s + forward_velocity);
+  }
+  state_.forward_velocity_m_s = forward_velocity;
+  PointMotion forward;
+  forward.position_m = state_.forward_position_m;
+  forward.velocity_m_s = forward_velocity;
+  forward.acceleration_m_s2 = Vec3(vx.rate, vy.rate, 0.0);
+  RotationChain heading_frame;
+  heading_frame.rotate(Axis::kZ, heading);
+
+  // Quiet standing sway: whole-body rotation about the ankles, fading out while walking.
+  const Jet sway_gain = sway_ * (1.0 + (-1.0) * a);
+  Jet sway_pitch{}, sway_roll{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Jet arg = (2.0 * kPi * kSwayFrequencyHz[i]) * t;
+    sway_pitch = sway_pitch + kSwayWeight[i] * sin(arg + state_.sway_phase_pitch_rad[i]);
+    sway_roll = sway_roll + kSwayWeight[i] * sin(arg + state_.sway_phase_roll_rad[i]);
+  }
+  sway_pitch = deg(c.sway.pitch_amplitude_deg * (sway_gain * sway_pitch));
+  sway_roll = deg(c.sway.roll_amplitude_deg * (sway_gain * sway_roll));
+  RotationChain sway_frame;
+  sway_frame.rotate(Axis::kY, sway_pitch);
+  sway_frame.rotate(Axis::kX, sway_roll);
+
+  // Pelvis in the heading frame: pendulum sway, lateral sway and weight shift, vertical bounce.
+  PointMotion pelvis_local =
+      point_on_body(PointMotion{}, sway_frame, Vec3(0.0, 0.0, c.body.pelvis_height_m));
+  const Jet lateral = (-g.lateral_sway_m) * (a * sin(two_pi_phase)) + shift_;
+  const Jet vertical = (-g.vertical_bounce_m) * (a * cos(2.0 * two_pi_phase));
+  pelvis_local.position_m += Vec3(0.0, lateral.value, vertical.value);
+  pelvis_local.velocity_m_s += Vec3(0.0, lateral.rate, vertical.rate);
+  pelvis_local.acceleration_m_s2 += Vec3(0.0, lateral.accel, vertical.accel);
+  const PointMotion pelvis = point_in_moving_frame(forward, heading_frame, pelvis_local);
+
+  // Torso orientation: heading, sway, segment axes, then lean / roll / axial rotation (Z-X-Y).
+  const double speed_ratio = speed_.value / g.reference_speed_m_s;
+  const Jet lean = g.torso_lean_standing_deg + g.torso_lean_walking_deg * speed_ratio * a;
+  const Jet torso_pitch = deg(-lean + g.torso_pitch_amplitude_deg * (a * cos(2.0 * two_pi_phase)));
+  const Jet torso_roll = deg(g.torso_roll_amplitude_deg * (a * sin(two_pi_phase)));
+  const Jet torso_yaw = deg(g.torso_yaw_amplitude_deg * (a * sin(two_pi_phase)));
+  RotationChain torso = heading_frame;
+  torso.rotate(Axis::kY, sway_pitch);
+  torso.rotate(Axis::kX, sway_roll);
+  torso.rotate_constant(segment_to_heading());
+  torso.rotate(Axis::kZ, torso_pitch);
+  torso.rotate(Axis::kX, torso_roll);
+  torso.rotate(Axis::kY, torso_yaw);
+
+  truth_.segments[index(DeviceId::kTorso)] =
+      to_segment_truth(torso, point_on_body(pelvis, torso, c.body.torso_sensor_in_torso_m));
+
+  const double shift_angle_per_m = 1.0 / c.body.leg_length_m;
+  const std::array<Jet, kSideCount> intended = intended_flexion_rad();
+  for (std::size_t s = 0; s < kSideCount; ++s) {
+    const bool left = s == index(Side::kLeft);
+    const double mirror = left ? -1.0 : 1.0;
+    const Jet leg_phase = phase_ + (left ? 0.5 : 0.0);
+    const Jet leg_arg = (2.0 * kPi) * leg_phase;
+    // Adduction peaks in loading response and turns to abduction in swing; a weight shift
+    // toward a side adducts that hip and abducts the other.
+    const Jet adduction =
+        deg(a * (g.hip_adduction_mean_deg + g.hip_adduction_amplitude_deg *
+                                                 cos(leg_arg + (-2.0 * kPi * 0.12)))) +
+        ((left ? 1.0 : -1.0) * shift_angle_per_m) * shift_;
+    const Jet rotation = deg(g.hip_rotation_amplitude_deg * (a * sin(leg_arg + (-2.0 * kPi * 0.3))));
+
+    Vec3 hip_offset = c.body.right_hip_in_torso_m;
+    Vec3 sensor_offset = c.body.right_thigh_sensor_in_thigh_m;
+    hip_offset.z() *= mirror;
+    sensor_offset.z() *= mirror;
+    const PointMotion hip = point_on_body(pelvis, torso, hip_offset);
+    RotationChain thigh = torso;
+    thigh.rotate(Axis::kZ, flexion_rad[s]);
+    thigh.rotate(Axis::kX, mirror * adduction);
+    thigh.rotate(Axis::kY, mirror * rotation);
+    const DeviceId device = left ? DeviceId::kThighLeft : DeviceId::kThighRight;
+    truth_.segments[index(device)] =
+        to_segment_truth(thigh, point_on_body(hip, thigh, sensor_offset));
+
+    LegTruth& leg = truth_.legs[s];
+    const double leg_phase_wrapped = frac(leg_phase.value);
+    leg.walking = a.value >= c.walking_threshold;
+    leg.heel_strike = leg.walking && dt_s > 0.0 && leg_phase_wrapped < previous_leg_phase_[s];
+    previous_leg_phase_[s] = leg_phase_wrapped;
+    leg.phase = leg_phase_wrapped;
+    leg.hip_flexion_rad = flexion_rad[s].value;
+    leg.hip_flexion_velocity_rad_s = flexion_rad[s].rate;
+    leg.hip_adduction_rad = adduction.value;
+    leg.hip_internal_rotation_rad = rotation.value;
+    leg.intended_hip_flexion_rad = intended[s].value;
+  }
+  truth_.time_s = state_.time_s;
+  truth_.walk_intensity = a.value;
+  truth_.walking = a.value >= c.walking_threshold;
+  truth_.speed_m_s = a.value * speed_.value;
+  truth_.stride_frequency_hz = phase_.rate;
+  truth_.heading_rad = state_.heading_rad;
+}
+
+}  // namespace hesa::sim
