@@ -56,7 +56,9 @@ Generator::Generator(const GeneratorConfig& config, Scenario scenario, std::uint
       sensors_(make_sensors(config_, seed)),
       period_ns_(period_ns_of(config_.rate_hz)),
       dt_s_(static_cast<double>(period_ns_) * 1e-9),
-      total_ticks_(static_cast<std::uint64_t>(std::llround(scenario_.duration_s() / dt_s_))) {}
+      total_ticks_(static_cast<std::uint64_t>(std::llround(scenario_.duration_s() / dt_s_))) {
+  wearer_.start_at(command_at(scenario_, 0.0));
+}
 
 std::int64_t Generator::stamp_ns() const noexcept {
   return config_.start_time_ns + static_cast<std::int64_t>(tick_) * period_ns_;

@@ -10,10 +10,11 @@ namespace hesa::sim {
 
 Jet Follower::step(double target, double natural_frequency_rad_s, double dt_s) noexcept {
   const double w = natural_frequency_rad_s;
-  const double accel = w * w * (target - value) - 2.0 * w * rate;
+  const double jerk = w * w * w * (target - value) - 3.0 * w * w * rate - 3.0 * w * accel;
+  accel += jerk * dt_s;
   rate += accel * dt_s;
   value += rate * dt_s;
-  return {value, rate, w * w * (target - value) - 2.0 * w * rate};
+  return {value, rate, accel};
 }
 
 namespace {
@@ -61,25 +62,39 @@ Wearer::Wearer(const WearerConfig& config, std::uint64_t seed) : config_(config)
   set_state(state_);
 }
 
+void Wearer::start_at(const WearerCommand& command) noexcept {
+  WearerState s = state_;
+  s.intensity = {command.walk ? 1.0 : 0.0, 0.0, 0.0};
+  if (command.walk) s.speed = {command.speed_m_s, 0.0, 0.0};
+  s.turn_rate = {command.turn_rate_rad_s, 0.0, 0.0};
+  s.weight_shift = {command.walk ? 0.0 : command.weight_shift_m, 0.0, 0.0};
+  s.sway_scale = {command.sway_scale, 0.0, 0.0};
+  s.plant_deflection_rad = {};
+  s.plant_deflection_rate_rad_s = {};
+  set_state(s);
+}
+
 void Wearer::set_state(const WearerState& state) noexcept {
   state_ = state;
-  // Jets at the restored instant: the followers' accelerations are not stored; they are zero
-  // for a follower at rest and only the next step() needs them exactly.
-  speed_ = {state_.speed.value, state_.speed.rate, 0.0};
-  intensity_ = {state_.intensity.value, state_.intensity.rate, 0.0};
-  turn_rate_ = {state_.turn_rate.value, state_.turn_rate.rate, 0.0};
-  shift_ = {state_.weight_shift.value, state_.weight_shift.rate, 0.0};
-  sway_ = {state_.sway_scale.value, state_.sway_scale.rate, 0.0};
-  const bool moving = intensity_.value > 1e-3;
+  auto jet = [](const Follower& f) { return Jet{f.value, f.rate, f.accel}; };
+  speed_ = jet(state_.speed);
+  intensity_ = jet(state_.intensity);
+  turn_rate_ = jet(state_.turn_rate);
+  shift_ = jet(state_.weight_shift);
+  sway_ = jet(state_.sway_scale);
   const Jet f = stride_frequency_hz(config_.gait, speed_);
-  phase_ = moving ? Jet{state_.phase_cycles, f.value, f.rate} : Jet::constant(state_.phase_cycles);
+  phase_ = {state_.phase_cycles, f.value, f.rate};
   for (std::size_t s = 0; s < kSideCount; ++s) {
     previous_leg_phase_[s] = frac(state_.phase_cycles + (s == index(Side::kLeft) ? 0.5 : 0.0));
   }
   auto flexion = intended_flexion_rad();
-  if (config_.hip_plant.enabled && state_.plant_initialised) {
+  if (config_.hip_plant.enabled) {
+    const HipPlantConfig& p = config_.hip_plant;
     for (std::size_t s = 0; s < kSideCount; ++s) {
-      flexion[s] = {state_.plant_flexion_rad[s], state_.plant_flexion_rate_rad_s[s], flexion[s].accel};
+      const double e = state_.plant_deflection_rad[s], e_rate = state_.plant_deflection_rate_rad_s[s];
+      flexion[s] = flexion[s] + Jet{e, e_rate,
+                                    (-p.stiffness_nm_per_rad * e - p.damping_nm_s_per_rad * e_rate) /
+                                        p.thigh_inertia_kg_m2};
     }
   }
   compute_truth(flexion, 0.0);
@@ -116,37 +131,29 @@ void Wearer::step(double dt_s, const WearerCommand& command,
   sway_ = state_.sway_scale.step(command.sway_scale, 1.0, dt_s);
 
   const Jet f = stride_frequency_hz(c.gait, speed_);
-  if (command.walk || intensity_.value > 1e-3) {
-    state_.phase_cycles += f.value * dt_s;
-    phase_ = {state_.phase_cycles, f.value, f.rate};
-  } else {
-    phase_ = Jet::constant(state_.phase_cycles);
-  }
+  // The phase runs at the cadence of the current speed even while standing (every gait term is
+  // scaled by the walk intensity, so it has no effect there); this keeps every rate continuous.
+  state_.phase_cycles += f.value * dt_s;
+  phase_ = {state_.phase_cycles, f.value, f.rate};
 
   std::array<Jet, kSideCount> flexion = intended_flexion_rad();
   if (c.hip_plant.enabled) {
+    // The deflection e = θ − θ_intended of the thigh from the wearer's intention is a
+    // spring-damper driven by the exoskeleton torque: I·ë = −K·e − D·ė + τ. With zero torque
+    // the thigh follows the intention exactly; integrating e (not θ) keeps it that way.
     const HipPlantConfig& p = c.hip_plant;
     for (std::size_t s = 0; s < kSideCount; ++s) {
-      if (!state_.plant_initialised) {
-        state_.plant_flexion_rad[s] = flexion[s].value;
-        state_.plant_flexion_rate_rad_s[s] = flexion[s].rate;
-        continue;
-      }
-      // Feed-forward of the intention plus a spring-damper toward it: with zero exoskeleton
-      // torque the thigh follows the intention; torque deflects it.
-      auto accel = [&](double theta, double rate) {
-        return flexion[s].accel + (p.stiffness_nm_per_rad * (flexion[s].value - theta) +
-                                   p.damping_nm_s_per_rad * (flexion[s].rate - rate) +
-                                   exo_hip_torque_nm[s]) /
-                                      p.thigh_inertia_kg_m2;
+      double& e = state_.plant_deflection_rad[s];
+      double& e_rate = state_.plant_deflection_rate_rad_s[s];
+      auto accel = [&] {
+        return (-p.stiffness_nm_per_rad * e - p.damping_nm_s_per_rad * e_rate +
+                exo_hip_torque_nm[s]) /
+               p.thigh_inertia_kg_m2;
       };
-      double& theta = state_.plant_flexion_rad[s];
-      double& rate = state_.plant_flexion_rate_rad_s[s];
-      rate += accel(theta, rate) * dt_s;
-      theta += rate * dt_s;
-      flexion[s] = {theta, rate, accel(theta, rate)};
+      e_rate += accel() * dt_s;
+      e += e_rate * dt_s;
+      flexion[s] = flexion[s] + Jet{e, e_rate, accel()};
     }
-    state_.plant_initialised = true;
   }
   compute_truth(flexion, dt_s);
 }
@@ -200,8 +207,8 @@ void Wearer::compute_truth(const std::array<Jet, kSideCount>& flexion_rad, doubl
   const PointMotion pelvis = point_in_moving_frame(forward, heading_frame, pelvis_local);
 
   // Torso orientation: heading, sway, segment axes, then lean / roll / axial rotation (Z-X-Y).
-  const double speed_ratio = speed_.value / g.reference_speed_m_s;
-  const Jet lean = g.torso_lean_standing_deg + g.torso_lean_walking_deg * speed_ratio * a;
+  const Jet speed_ratio = (1.0 / g.reference_speed_m_s) * speed_;
+  const Jet lean = g.torso_lean_standing_deg + g.torso_lean_walking_deg * (speed_ratio * a);
   const Jet torso_pitch = deg(-lean + g.torso_pitch_amplitude_deg * (a * cos(2.0 * two_pi_phase)));
   const Jet torso_roll = deg(g.torso_roll_amplitude_deg * (a * sin(two_pi_phase)));
   const Jet torso_yaw = deg(g.torso_yaw_amplitude_deg * (a * sin(two_pi_phase)));

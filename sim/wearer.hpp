@@ -47,10 +47,11 @@ struct WearerConfig {
   BodyGeometry body;
   HipPlantConfig hip_plant;
   StandingSwayConfig sway;
-  double speed_natural_frequency_rad_s = 1.5;       ///< speed follows the command (2nd order)
-  double walk_intensity_natural_frequency_rad_s = 3.0;  ///< start / stop transient
-  double turn_natural_frequency_rad_s = 2.5;
-  double weight_shift_natural_frequency_rad_s = 3.0;
+  double speed_natural_frequency_rad_s = 1.5;  ///< speed follows the command (3rd order)
+  /// Start / stop transient: 90 % in ≈ 1.8 s, peak forward acceleration ≈ 2.5 m/s² at 1.2 m/s.
+  double walk_intensity_natural_frequency_rad_s = 3.0;
+  double turn_natural_frequency_rad_s = 3.0;
+  double weight_shift_natural_frequency_rad_s = 4.0;
   double walking_threshold = 0.5;  ///< walk intensity (0..1) above which the truth says walking
 };
 
@@ -86,10 +87,13 @@ struct BodyTruth {
   std::array<LegTruth, kSideCount> legs;            ///< by Side
 };
 
-/// Second-order critically damped follower: value, rate and acceleration of a smoothed target.
+/// Third-order critically damped follower (triple pole at the natural frequency): value, rate
+/// and acceleration of a smoothed target, the acceleration continuous (finite jerk) even when
+/// the target steps. A unit step peaks at 0.23·ω² acceleration.
 struct Follower {
   double value = 0.0;
   double rate = 0.0;
+  double accel = 0.0;
   Jet step(double target, double natural_frequency_rad_s, double dt_s) noexcept;  // rt-safe
 };
 
@@ -100,9 +104,8 @@ struct WearerState {
   double phase_cycles = 0.0;  ///< right leg phase, unwrapped
   Vec3 forward_position_m = Vec3::Zero();  ///< world, integrated
   Vec3 forward_velocity_m_s = Vec3::Zero();
-  std::array<double, kSideCount> plant_flexion_rad{};
-  std::array<double, kSideCount> plant_flexion_rate_rad_s{};
-  bool plant_initialised = false;
+  std::array<double, kSideCount> plant_deflection_rad{};  ///< thigh flexion − intended
+  std::array<double, kSideCount> plant_deflection_rate_rad_s{};
   std::array<double, 3> sway_phase_pitch_rad{};
   std::array<double, 3> sway_phase_roll_rad{};
 };
@@ -115,6 +118,10 @@ class Wearer {
   /// with the hip plant enabled. // rt-safe
   void step(double dt_s, const WearerCommand& command,
             const std::array<double, kSideCount>& exo_hip_torque_nm = {}) noexcept;
+
+  /// Puts the wearer at rest in the state the command asks for (walking at its speed, or
+  /// standing with its sway and weight shift), without a start-up transient.
+  void start_at(const WearerCommand& command) noexcept;
 
   const BodyTruth& truth() const noexcept { return truth_; }
   const WearerConfig& config() const noexcept { return config_; }
