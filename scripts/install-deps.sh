@@ -16,8 +16,9 @@ packages=(
   clang libclang-rt-14-dev
   # plots of hesa sim / hesa analyze
   gnuplot-nox
-  # a real kernel CAN stack and i2c-stub for the driver tests (guest kernel with vcan)
-  user-mode-linux
+  # a real kernel CAN stack and i2c-stub for the driver tests (guest kernel with vcan; kmod:
+  # modprobe inside the guest, scripts/guest/run-in-uml.sh)
+  user-mode-linux kmod
 )
 
 missing=()

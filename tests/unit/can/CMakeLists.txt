@@ -3,5 +3,5 @@ hesa_test(test_can_codecs
   DEPS hesa::drivers LABELS unit)
 hesa_test(test_can_actuators
   SOURCES test_in_process_bus.cpp test_ak_mit_actuator.cpp test_cia402_actuator.cpp
-          test_actuator_config.cpp
+          test_actuator_config.cpp test_bus_load.cpp
   DEPS hesa::drivers LABELS unit)
