@@ -14,3 +14,24 @@ foreach(group Filters Loopback ErrorFrames RoundTrip Actuators)
   set_tests_properties(kernel_can_${lower} PROPERTIES LABELS "kernel;integration" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]|run-in-uml: FAIL|0 tests from")
 endforeach()
+
+# hesa actuators check: against the emulators (in-process), and the missing/faulty-drive exits.
+add_test(NAME hesa_actuators_check_emulated
+  COMMAND $<TARGET_FILE:hesa> actuators check --emulate --drive right:ak_mit:1:ak80_9
+          --drive left:cia402:3 --torque-max-nm 12)
+set_tests_properties(hesa_actuators_check_emulated PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "left +cia402 +3 +enabled.*right +ak_mit +1 +enabled")
+add_test(NAME hesa_actuators_check_missing_and_faulty_drive_exits_1
+  COMMAND bash -c "$0 actuators check --emulate --drive right:ak_mit:1 --drive left:cia402:3 \
+    --torque-max-nm 12 --emulate-missing left --emulate-fault right 2>&1; test $? -eq 1"
+    $<TARGET_FILE:hesa>)
+set_tests_properties(hesa_actuators_check_missing_and_faulty_drive_exits_1 PROPERTIES
+  LABELS integration
+  PASS_REGULAR_EXPRESSION "left drive not ready: CiA 402 node 3.*last received from it: nothing.*right drive not ready: AK80-9 motor 1.*over-temperature")
+# On the real kernel stack: no drive on vcan0 → exit 1 naming the id and what was sent.
+add_test(NAME kernel_can_hesa_actuators_check_missing_drive
+  COMMAND ${hesa_guest} bash -c "$0 actuators check --interface vcan0 --drive right:ak_mit:1 \
+    --torque-max-nm 12 --timeout-s 0.3 2>&1; test $? -eq 1" $<TARGET_FILE:hesa>)
+set_tests_properties(kernel_can_hesa_actuators_check_missing_drive PROPERTIES
+  LABELS "kernel;integration" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "right drive not ready: AK80-9 motor 1 .*no valid reply to enter-motor-mode.*last sent: 0x001 \\[8\\]")
