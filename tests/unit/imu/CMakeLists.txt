@@ -1,0 +1,1 @@
+hesa_test(test_imu_protocol SOURCES test_yimu_protocol.cpp DEPS hesa::drivers LABELS unit)
