@@ -1,0 +1,2 @@
+hesa_test(test_imu_serial_pty SOURCES test_serial_pty.cpp DEPS hesa::drivers LABELS integration
+  TIMEOUT 600)
