@@ -1,0 +1,1 @@
+hesa_bench(bench_imu SOURCES bench_imu.cpp DEPS hesa::drivers)
