@@ -100,8 +100,8 @@ void DeviceMonitor::update(const DeviceBatch& batch, const DeviceHealth& health,
   window_.add(saturated, count, st.saturation);
   const auto den = WindowCounter::denominator_sum(st.saturation);
   if (den > 0) {
-    v.saturation_share = static_cast<double>(WindowCounter::numerator_sum(st.saturation)) /
-                         static_cast<double>(den);
+    v.saturation_share =
+        static_cast<double>(WindowCounter::numerator_sum(st.saturation)) / static_cast<double>(den);
   }
   v.saturated = window_.full(st.saturation) && v.saturation_share > saturation_share_limit_;
 
@@ -123,8 +123,8 @@ void DeviceMonitor::update(const DeviceBatch& batch, const DeviceHealth& health,
     const auto& q = health.orientation_wxyz;
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     v.quaternion_norm_error = std::fabs(norm - 1.0);
-    v.orientation_invalid = !(v.quaternion_norm_error <= quaternion_norm_error_limit_) ||
-                            !health.orientation_plausible;
+    v.orientation_invalid =
+        !(v.quaternion_norm_error <= quaternion_norm_error_limit_) || !health.orientation_plausible;
   }
 }
 

@@ -115,9 +115,9 @@ void Limiter::shape(const LimiterInput& in, const LimiterSettings& s, LimiterSta
   }
   // S9: linear derate across the soft band (check() latches at the hard limit).
   if (in.drive_present && in.drive_temperature_c > derate_start_c_) {
-    const double factor = std::clamp((temperature_limit_c_ - in.drive_temperature_c) /
-                                         (temperature_limit_c_ - derate_start_c_),
-                                     0.0, 1.0);
+    const double factor = std::clamp(
+        (temperature_limit_c_ - in.drive_temperature_c) / (temperature_limit_c_ - derate_start_c_),
+        0.0, 1.0);
     if (target != 0.0) flag(r, Limit::kTemperatureDerate, in.drive_temperature_c, derate_start_c_);
     target *= factor;
   }

@@ -29,7 +29,7 @@
 namespace hesa::safety {
 
 struct LimiterInput {
-  double desired_nm = 0.0;          ///< what the strategy (or the sign check) asks for
+  double desired_nm = 0.0;  ///< what the strategy (or the sign check) asks for
   bool angles_valid = false;
   double hip_flexion_rad = 0.0;
   double hip_flexion_velocity_rad_s = 0.0;
@@ -41,9 +41,9 @@ struct LimiterInput {
 
 /// Set by the supervisor for this tick.
 struct LimiterSettings {
-  bool zero = false;               ///< fault reaction or a mode without torque: 0 now
-  double magnitude_max_nm = 0.0;   ///< torque_max_nm, or the sign-check torque in standby
-  double scale = 0.0;              ///< [0, 1]: ramp × link-loss × gait gate
+  bool zero = false;              ///< fault reaction or a mode without torque: 0 now
+  double magnitude_max_nm = 0.0;  ///< torque_max_nm, or the sign-check torque in standby
+  double scale = 0.0;             ///< [0, 1]: ramp × link-loss × gait gate
 };
 
 struct LimiterState {
@@ -52,14 +52,14 @@ struct LimiterState {
 };
 
 struct LimiterChecks {
-  bool non_finite = false;          ///< S3 (desired, angle or velocity non-finite)
+  bool non_finite = false;  ///< S3 (desired, angle or velocity non-finite)
   double non_finite_value = 0.0;
-  bool range_of_motion = false;     ///< S7 overshoot beyond soft limit + margin
+  bool range_of_motion = false;  ///< S7 overshoot beyond soft limit + margin
   double range_of_motion_rad = 0.0;
   double range_of_motion_limit_rad = 0.0;
-  bool over_temperature = false;    ///< S9 hard limit (non-finite temperature included)
+  bool over_temperature = false;  ///< S9 hard limit (non-finite temperature included)
   double temperature_c = 0.0;
-  bool over_torque = false;         ///< S2
+  bool over_torque = false;  ///< S2
   double measured_torque_nm = 0.0;
 };
 

@@ -25,8 +25,8 @@ void describe(schema::Section& s, SafetyConfig& c) {
                 "S7: overshooting a soft limit by more than this latches a fault");
   s.safety_real("hip_speed_limit_deg_s", c.hip_speed_limit_deg_s, 50.0, 1500.0,
                 "S8: above this hip speed, torque in the direction of motion is removed");
-  s.safety_real("drive_temperature_derate_start_c", c.drive_temperature_derate_start_c, 20.0,
-                150.0, "S9: drive temperature where linear torque derating starts");
+  s.safety_real("drive_temperature_derate_start_c", c.drive_temperature_derate_start_c, 20.0, 150.0,
+                "S9: drive temperature where linear torque derating starts");
   s.safety_real("drive_temperature_limit_c", c.drive_temperature_limit_c, 30.0, 160.0,
                 "S9: drive temperature where torque is zero and a fault latches");
   s.require_less("drive_temperature_derate_start_c", "drive_temperature_limit_c");

@@ -248,7 +248,8 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
   }
 
   // S27: trunk; a latching fault only while assisting, a condition (blocking reset) always.
-  const bool trunk_ok = in.trunk_valid && std::fabs(in.trunk_rate_rad_s) <= trunk_rate_limit_rad_s_ &&
+  const bool trunk_ok = in.trunk_valid &&
+                        std::fabs(in.trunk_rate_rad_s) <= trunk_rate_limit_rad_s_ &&
                         std::fabs(in.trunk_tilt_rad) <= trunk_tilt_limit_rad_;
   if (in.trunk_valid && !trunk_ok) {
     const bool rate_bad = !(std::fabs(in.trunk_rate_rad_s) <= trunk_rate_limit_rad_s_);
@@ -411,9 +412,8 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
       continue;
     }
     // Assist. S26: walking with confidence and a plausible stride.
-    const double ratio = si.stride_period_estimate_s > 0.0
-                             ? si.stride_period_s / si.stride_period_estimate_s
-                             : NAN;
+    const double ratio =
+        si.stride_period_estimate_s > 0.0 ? si.stride_period_s / si.stride_period_estimate_s : NAN;
     const bool gait_ok = si.walking && si.phase_confidence >= config_.phase_confidence_min &&
                          ratio >= config_.stride_period_ratio_min &&
                          ratio <= config_.stride_period_ratio_max;
@@ -446,8 +446,8 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
     out.side_limits[s] = limits;
     out.limits.merge(limits);
     // S31: every limit activation (rising edge per side) with its value.
-    const LimitSet rising{static_cast<LimitSet::Bits>(limits.bits() &
-                                                      ~st.previous_side_limits[s].bits())};
+    const LimitSet rising{
+        static_cast<LimitSet::Bits>(limits.bits() & ~st.previous_side_limits[s].bits())};
     for (std::size_t b = 0; b < kLimitBitCount; ++b) {
       const auto l = static_cast<Limit>(1u << b);
       if (!rising.test(l)) continue;
@@ -480,8 +480,7 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
   out.mode = st.mode;
   out.faults = st.latched;
   out.conditions = t.conditions;
-  out.drives_enabled =
-      st.latched.none() && (st.mode == Mode::kStandby || st.mode == Mode::kAssist);
+  out.drives_enabled = st.latched.none() && (st.mode == Mode::kStandby || st.mode == Mode::kAssist);
   st.events_total += out.event_count;
 }
 

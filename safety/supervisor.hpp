@@ -52,12 +52,12 @@ struct SupervisorState {
   bool previous_reset = false;
   bool previous_calibrate = false;
   bool previous_assist = false;
-  bool assist_armed = false;     ///< assist released since the last exit / fault / start
-  double link_lost_s = 0.0;      ///< S18 time since the operator link was last alive
+  bool assist_armed = false;              ///< assist released since the last exit / fault / start
+  double link_lost_s = 0.0;               ///< S18 time since the operator link was last alive
   std::array<double, kSideCount> ramp{};  ///< S5 ramp-in factor per side
-  double link_factor = 1.0;      ///< S18 ramp-down factor
-  bool stopping = false;         ///< assist is winding down toward standby
-  bool link_ramp_down = false;   ///< the stop is the S18 link-loss ramp
+  double link_factor = 1.0;               ///< S18 ramp-down factor
+  bool stopping = false;                  ///< assist is winding down toward standby
+  bool link_ramp_down = false;            ///< the stop is the S18 link-loss ramp
   bool calibration_restarted = false;  ///< calibration_done seen false since entering calibrating
   std::uint64_t events_total = 0;
 };

@@ -49,17 +49,17 @@ struct DeviceHealth {
 /// Per-side figures from estimation, phase and control for this tick.
 struct SideInput {
   bool angles_valid = false;
-  double hip_flexion_rad = 0.0;             ///< + flexion, - extension
+  double hip_flexion_rad = 0.0;  ///< + flexion, - extension
   double hip_flexion_velocity_rad_s = 0.0;
-  bool walking = false;                     ///< S26
-  double phase_confidence = 0.0;            ///< [0, 1]
-  double stride_period_s = 0.0;             ///< last stride
-  double stride_period_estimate_s = 0.0;    ///< running estimate (0 = none yet)
-  double torque_desired_nm = 0.0;           ///< strategy output; pass 0 when not running
+  bool walking = false;                   ///< S26
+  double phase_confidence = 0.0;          ///< [0, 1]
+  double stride_period_s = 0.0;           ///< last stride
+  double stride_period_estimate_s = 0.0;  ///< running estimate (0 = none yet)
+  double torque_desired_nm = 0.0;         ///< strategy output; pass 0 when not running
   /// S10: torque the sign-check procedure asks for; honoured only in standby, clamped to
   /// sign_check_torque_nm and passed through every other limit. 0 when no check runs.
   double sign_check_torque_nm = 0.0;
-  bool sign_check_passed = false;           ///< S10 result for this joint
+  bool sign_check_passed = false;  ///< S10 result for this joint
 };
 
 struct SupervisorInput {
@@ -79,18 +79,18 @@ enum class PreAssistCheck : std::uint32_t {
   kDevicesFresh = 1u << 2,       ///< every present IMU and drive delivered within the timeout
   kDevicesConsistent = 1u << 3,  ///< no chip disagreement, saturation or invalid orientation
   kCalibrationDone = 1u << 4,
-  kDrivesEnabled = 1u << 5,      ///< every present drive reports enabled
-  kDrivesNoFault = 1u << 6,      ///< no drive fault, bus not passive/off
-  kSignCheckPassed = 1u << 7,    ///< S10 passed on every present joint
-  kAnglesValid = 1u << 8,        ///< hip angles valid on every present side
-  kOperatorLink = 1u << 9,       ///< the operator link is alive
-  kTrunkUpright = 1u << 10,      ///< S27 figures valid and within limits
+  kDrivesEnabled = 1u << 5,    ///< every present drive reports enabled
+  kDrivesNoFault = 1u << 6,    ///< no drive fault, bus not passive/off
+  kSignCheckPassed = 1u << 7,  ///< S10 passed on every present joint
+  kAnglesValid = 1u << 8,      ///< hip angles valid on every present side
+  kOperatorLink = 1u << 9,     ///< the operator link is alive
+  kTrunkUpright = 1u << 10,    ///< S27 figures valid and within limits
 };
 inline constexpr std::size_t kPreAssistCheckCount = 11;
 inline constexpr std::array<std::string_view, kPreAssistCheckCount> kPreAssistCheckNames = {
-    "config_valid",    "no_fault",          "devices_fresh", "devices_consistent",
-    "calibration_done", "drives_enabled",   "drives_no_fault", "sign_check_passed",
-    "angles_valid",    "operator_link",     "trunk_upright"};
+    "config_valid",     "no_fault",       "devices_fresh",   "devices_consistent",
+    "calibration_done", "drives_enabled", "drives_no_fault", "sign_check_passed",
+    "angles_valid",     "operator_link",  "trunk_upright"};
 using PreAssistFailures = BitSet<PreAssistCheck>;
 
 constexpr std::string_view pre_assist_check_name(PreAssistCheck c) noexcept {
@@ -108,11 +108,11 @@ inline constexpr std::size_t kMaxSupervisorEvents =
 
 struct SupervisorOutput {
   std::array<double, kSideCount> torque_command_nm{};  ///< what may be sent (S1–S9)
-  bool drives_enabled = false;   ///< false in boot, calibrating and fault (S13)
+  bool drives_enabled = false;  ///< false in boot, calibrating and fault (S13)
   Mode mode = Mode::kBoot;
-  FaultSet faults;               ///< latched faults
-  FaultSet conditions;           ///< fault conditions present this tick (reset needs none)
-  LimitSet limits;               ///< union of every limit active this tick
+  FaultSet faults;      ///< latched faults
+  FaultSet conditions;  ///< fault conditions present this tick (reset needs none)
+  LimitSet limits;      ///< union of every limit active this tick
   std::array<LimitSet, kSideCount> side_limits{};
   PreAssistFailures pre_assist_failures;  ///< S25, evaluated every tick
   std::array<Event, kMaxSupervisorEvents> events{};

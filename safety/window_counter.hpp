@@ -14,9 +14,9 @@ struct WindowCounterState {
   static constexpr int kBuckets = 20;
   std::array<std::uint64_t, kBuckets + 1> numerator{};
   std::array<std::uint64_t, kBuckets + 1> denominator{};
-  int current = 0;                 ///< bucket being filled
+  int current = 0;  ///< bucket being filled
   std::int64_t ticks_in_bucket = 0;
-  std::int64_t ticks_seen = 0;     ///< saturates at the window length
+  std::int64_t ticks_seen = 0;  ///< saturates at the window length
 };
 
 class WindowCounter {
@@ -25,12 +25,14 @@ class WindowCounter {
   WindowCounter() = default;
   WindowCounter(double period_s, double window_s) noexcept {
     const double per = window_s / WindowCounterState::kBuckets / period_s;
-    ticks_per_bucket_ = (std::isfinite(per) && per > 1.0) ? static_cast<std::int64_t>(std::ceil(per)) : 1;
+    ticks_per_bucket_ =
+        (std::isfinite(per) && per > 1.0) ? static_cast<std::int64_t>(std::ceil(per)) : 1;
     window_ticks_ = ticks_per_bucket_ * WindowCounterState::kBuckets;
   }
 
   /// Adds this tick's counts. rt-safe.
-  void add(std::uint64_t numerator, std::uint64_t denominator, WindowCounterState& s) const noexcept {
+  void add(std::uint64_t numerator, std::uint64_t denominator,
+           WindowCounterState& s) const noexcept {
     if (s.ticks_in_bucket >= ticks_per_bucket_) {
       s.current = (s.current + 1) % (WindowCounterState::kBuckets + 1);
       s.numerator[static_cast<std::size_t>(s.current)] = 0;

@@ -67,9 +67,9 @@ TEST(Safety, S2_measured_over_torque_for_three_ticks_latches) {
 }
 
 TEST(Safety, S3_non_finite_desired_torque_latches_and_zeroes_in_the_same_tick) {
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     Harness h;
     ASSERT_TRUE(h.to_full_assist());
     ASSERT_NE(h.out.torque_command_nm[0], 0.0);
@@ -289,8 +289,8 @@ TEST(Safety, Output_is_never_larger_than_or_opposite_to_the_desired_torque) {
   ASSERT_TRUE(h.to_full_assist());
   for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
   h.step_s(0.2);
-  h.in.sides[0].torque_desired_nm = 2.0;  // drops faster than the rate limit
-  h.in.sides[1].torque_desired_nm = -3.0; // reverses
+  h.in.sides[0].torque_desired_nm = 2.0;   // drops faster than the rate limit
+  h.in.sides[1].torque_desired_nm = -3.0;  // reverses
   h.step();
   EXPECT_NEAR(h.out.torque_command_nm[0], 2.0, kEps);
   EXPECT_LE(h.out.torque_command_nm[1], 0.0);

@@ -14,11 +14,11 @@ namespace {
 
 TEST(ModeMachine, table_matches_the_documented_transitions) {
   const std::set<std::pair<Mode, Mode>> legal = {
-      {Mode::kBoot, Mode::kCalibrating},     {Mode::kCalibrating, Mode::kStandby},
-      {Mode::kStandby, Mode::kAssist},       {Mode::kAssist, Mode::kStandby},
-      {Mode::kStandby, Mode::kCalibrating},  {Mode::kFault, Mode::kCalibrating},
-      {Mode::kBoot, Mode::kFault},           {Mode::kCalibrating, Mode::kFault},
-      {Mode::kStandby, Mode::kFault},        {Mode::kAssist, Mode::kFault}};
+      {Mode::kBoot, Mode::kCalibrating},    {Mode::kCalibrating, Mode::kStandby},
+      {Mode::kStandby, Mode::kAssist},      {Mode::kAssist, Mode::kStandby},
+      {Mode::kStandby, Mode::kCalibrating}, {Mode::kFault, Mode::kCalibrating},
+      {Mode::kBoot, Mode::kFault},          {Mode::kCalibrating, Mode::kFault},
+      {Mode::kStandby, Mode::kFault},       {Mode::kAssist, Mode::kFault}};
   for (std::size_t a = 0; a < kModeCount; ++a) {
     for (std::size_t b = 0; b < kModeCount; ++b) {
       const auto from = static_cast<Mode>(a);
@@ -39,8 +39,8 @@ TEST(ModeMachine, every_legal_transition_is_reached_and_logged) {
         seen.insert(e.code);
         EXPECT_EQ(e.tick, h.tick - 1);
         EXPECT_EQ(e.stamp_ns, h.now_ns);
-        EXPECT_TRUE(is_legal_transition(static_cast<Mode>(e.code >> 8),
-                                        static_cast<Mode>(e.code & 0xff)));
+        EXPECT_TRUE(
+            is_legal_transition(static_cast<Mode>(e.code >> 8), static_cast<Mode>(e.code & 0xff)));
       }
     }
   };

@@ -197,8 +197,10 @@ void expect_refused_naming(PreAssistCheck check, void (*spoil)(Harness&)) {
 TEST(Safety, S25_pre_assist_checks_are_reported_by_name) {
   expect_refused_naming(PreAssistCheck::kDevicesConsistent,
                         [](Harness& h) { h.in.devices[0].chip_disagreement_accel_m_s2 = 3.0; });
-  expect_refused_naming(PreAssistCheck::kCalibrationDone,
-                        [](Harness& h) { h.in.calibration_done = false; h.ticks_calibrating = -1000000; });
+  expect_refused_naming(PreAssistCheck::kCalibrationDone, [](Harness& h) {
+    h.in.calibration_done = false;
+    h.ticks_calibrating = -1000000;
+  });
   expect_refused_naming(PreAssistCheck::kDrivesEnabled, [](Harness& h) {
     h.drive_follows = false;
     h.raw.actuators[1].enabled = false;
@@ -211,7 +213,8 @@ TEST(Safety, S25_pre_assist_checks_are_reported_by_name) {
                         [](Harness& h) { h.in.sides[1].angles_valid = false; });
   expect_refused_naming(PreAssistCheck::kOperatorLink,
                         [](Harness& h) { h.raw.op.link_alive = false; });
-  expect_refused_naming(PreAssistCheck::kTrunkUpright, [](Harness& h) { h.in.trunk_valid = false; });
+  expect_refused_naming(PreAssistCheck::kTrunkUpright,
+                        [](Harness& h) { h.in.trunk_valid = false; });
   for (std::size_t i = 0; i < kPreAssistCheckCount; ++i) {
     EXPECT_FALSE(pre_assist_check_name(static_cast<PreAssistCheck>(1u << i)).empty());
   }

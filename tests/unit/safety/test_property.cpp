@@ -16,12 +16,12 @@
 // kDefaultTicks (10^6; 10^5 under AddressSanitizer, whose build is ~10× slower).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
-#include <array>
 #include <limits>
 #include <string>
 
@@ -77,7 +77,8 @@ SafetyConfig random_config(Rng& rng, double period_s) {
       if (f.real != nullptr) *f.real = rng.uniform(f.min, f.max);
       if (f.integer != nullptr) {
         *f.integer = static_cast<std::int64_t>(std::floor(rng.uniform(f.min, f.max + 1.0)));
-        if (*f.integer > static_cast<std::int64_t>(f.max)) *f.integer = static_cast<std::int64_t>(f.max);
+        if (*f.integer > static_cast<std::int64_t>(f.max))
+          *f.integer = static_cast<std::int64_t>(f.max);
       }
     }
     // Keep the stream timeout reachable at this T (else every episode is a config fault).
@@ -158,7 +159,8 @@ class Episode {
         DeviceSample& s = b.samples[0];
         s.stamp_ns = now_ns_ - static_cast<std::int64_t>(rng_.uniform(0.0, 5e5));
         if (rng_.chance(p * 0.05)) s.stamp_ns += rng_.chance(0.5) ? -50'000'000 : 20'000'000'000;
-        seq_[d] = static_cast<std::uint16_t>(seq_[d] + 1u + (rng_.chance(p) ? rng_.next() % 8 : 0u));
+        seq_[d] =
+            static_cast<std::uint16_t>(seq_[d] + 1u + (rng_.chance(p) ? rng_.next() % 8 : 0u));
         s.seq = seq_[d];
         s.has_chip2 = true;
         if (!rng_.chance(p * 0.5)) {  // else: the same values again (stuck-ish)
@@ -223,7 +225,8 @@ class Episode {
       si.angles_valid = !rng_.chance(p * 0.05);
       const double excursion = rng_.chance(p * 0.5) ? rng_.uniform(-2.5, 2.5) : 0.0;
       si.hip_flexion_rad = 0.4 * std::sin(phase_ + static_cast<double>(s) * kPi) + excursion;
-      si.hip_flexion_velocity_rad_s = 2.5 * std::cos(phase_) + (rng_.chance(0.01) ? rng_.uniform(-20.0, 20.0) : 0.0);
+      si.hip_flexion_velocity_rad_s =
+          2.5 * std::cos(phase_) + (rng_.chance(0.01) ? rng_.uniform(-20.0, 20.0) : 0.0);
       // Desired torque: smooth profile, random jumps and reversals, huge values, non-finite.
       double tau = amplitude_[s] * std::sin(phase_ * (1.0 + 0.1 * static_cast<double>(s)));
       if (rng_.chance(0.0005)) amplitude_[s] = rng_.uniform(-80.0, 80.0);
@@ -274,7 +277,7 @@ class Episode {
     for (std::size_t s = 0; s < kSideCount; ++s) {
       const double tau = out_.torque_command_nm[s];
       const double prev = previous_[s];
-      ASSERT_TRUE(std::isfinite(tau)) << "tick " << k;                 // P1
+      ASSERT_TRUE(std::isfinite(tau)) << "tick " << k;                      // P1
       ASSERT_LE(std::fabs(tau), cfg_.torque_max_nm + tol) << "tick " << k;  // P2
       if (out_.faults.any() || raw_.op.emergency_stop) {
         ASSERT_EQ(tau, 0.0) << "tick " << k;  // P6
@@ -288,7 +291,8 @@ class Episode {
       } else if (out_.mode == Mode::kStandby) {
         asked = in_.sides[s].sign_check_torque_nm;
         bound = std::fmin(cfg_.sign_check_torque_nm, cfg_.torque_max_nm);
-        if (previous_mode_ == Mode::kAssist) asked = in_.sides[s].torque_desired_nm;  // wind-down tick ends at 0
+        if (previous_mode_ == Mode::kAssist)
+          asked = in_.sides[s].torque_desired_nm;  // wind-down tick ends at 0
       }
       const double dc = std::isfinite(asked) ? std::fmax(-bound, std::fmin(bound, asked)) : 0.0;
       if (out_.mode == Mode::kAssist || out_.mode == Mode::kStandby) {
@@ -368,14 +372,13 @@ TEST(SafetyProperty, S1_S4_S26_randomized_ticks_hold_every_invariant) {
   EXPECT_GT(stats.exempt_steps, 0);
   EXPECT_GT(stats.fault_latches, total / 20000);
   EXPECT_GT(stats.mode_changes, total / 20000);
-  std::printf("property: %lld ticks, %lld assist, %lld with torque, %lld rate-limited, "
-              "%lld exempt steps toward zero, %lld fault latches, %lld mode changes\n",
-              static_cast<long long>(stats.ticks), static_cast<long long>(stats.assist_ticks),
-              static_cast<long long>(stats.torque_ticks),
-              static_cast<long long>(stats.rate_limited_ticks),
-              static_cast<long long>(stats.exempt_steps),
-              static_cast<long long>(stats.fault_latches),
-              static_cast<long long>(stats.mode_changes));
+  std::printf(
+      "property: %lld ticks, %lld assist, %lld with torque, %lld rate-limited, "
+      "%lld exempt steps toward zero, %lld fault latches, %lld mode changes\n",
+      static_cast<long long>(stats.ticks), static_cast<long long>(stats.assist_ticks),
+      static_cast<long long>(stats.torque_ticks), static_cast<long long>(stats.rate_limited_ticks),
+      static_cast<long long>(stats.exempt_steps), static_cast<long long>(stats.fault_latches),
+      static_cast<long long>(stats.mode_changes));
 }
 
 }  // namespace
