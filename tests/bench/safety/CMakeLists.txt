@@ -1,0 +1,1 @@
+hesa_bench(bench_safety SOURCES bench_supervisor.cpp DEPS hesa::safety)
