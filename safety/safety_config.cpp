@@ -90,7 +90,12 @@ std::string validate(const SafetyConfig& config) {
     } else {
       continue;
     }
-    if (!std::isfinite(value) || value < f.min || value > f.max) {
+    bool allowed = true;
+    if (f.integer != nullptr && !f.allowed_integers.empty()) {
+      allowed = false;
+      for (auto a : f.allowed_integers) allowed = allowed || a == *f.integer;
+    }
+    if (!std::isfinite(value) || value < f.min || value > f.max || !allowed) {
       std::ostringstream msg;
       msg << "safety." << f.key << " = " << value << " is outside its allowed range [" << f.min
           << ", " << f.max << "]: fix the device file";

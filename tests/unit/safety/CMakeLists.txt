@@ -6,3 +6,6 @@ hesa_test(test_safety
 hesa_test(test_safety_property
   SOURCES test_property.cpp
   DEPS hesa::safety LABELS unit)
+hesa_test(test_safety_no_allocation
+  SOURCES test_no_allocation.cpp
+  DEPS hesa::safety LABELS unit)
