@@ -23,7 +23,7 @@ void describe(schema::Section& s, SegmentAlignmentConfig& c) {
   s.real("motion_threshold_rad_s", c.motion_threshold_rad_s, 0.05, 5.0,
          "gyro norm above which a sample counts as walking motion", 0.5);
   s.real("min_axis_share", c.min_axis_share, 0.34, 1.0,
-         "principal rotation axis share of the gyro energy needed to accept the axis", 0.5);
+         "principal rotation axis share of the gyro energy needed to accept the axis", 0.6);
 }
 
 SegmentAlignment::SegmentAlignment(const SegmentAlignmentConfig& c) : config_(c) {

@@ -27,7 +27,7 @@ struct SegmentAlignmentConfig {
   bool learn_flexion_axis = true;        ///< thighs: true; torso: false
   double learning_motion_s = 8.0;        ///< moving time (|ω| above threshold) to learn from
   double motion_threshold_rad_s = 0.5;
-  double min_axis_share = 0.5;           ///< principal eigenvalue / trace needed to accept
+  double min_axis_share = 0.6;           ///< principal eigenvalue / trace needed to accept
 };
 
 void describe(schema::Section& section, SegmentAlignmentConfig& config);

@@ -1,0 +1,177 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "device_sample_helpers.hpp"
+#include "estimation/device_estimator.hpp"
+
+namespace hesa::estimation {
+namespace {
+
+constexpr std::int64_t kPeriodNs = 5'000'000;  // 200 Hz
+const Vec3 kUp(0.0, 0.0, kStandardGravity_m_s2);
+
+bool state_finite(const DeviceEstimatorState& s) {
+  return s.sensor_to_world.coeffs().allFinite() && s.measurement.accel_m_s2.allFinite() &&
+         s.measurement.gyro_rad_s.allFinite() && std::isfinite(s.accel_disagreement_m_s2) &&
+         std::isfinite(s.gyro_disagreement_rad_s);
+}
+
+TEST(DeviceEstimator, StandingCalibrationRemovesBothChipsBiases) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(1);
+  const Vec3 b1(0.02, -0.03, 0.01), b2(-0.015, 0.025, 0.02);
+  std::int64_t t = 0;
+  est.begin_calibration();
+  for (int k = 0; k < 1000; ++k, t += kPeriodNs) {
+    ASSERT_TRUE(est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), b1, b2, rng), SampleUnits::kRaw));
+    EXPECT_TRUE(est.state().flags.test(DeviceFlag::kNotCalibrated));
+  }
+  EXPECT_GT(est.calibration_duration_s(), 3.5);
+  ASSERT_TRUE(est.finish_calibration());
+  EXPECT_LT((est.calibration().bias[0].gyro_rad_s - b1).norm(), 5e-4);
+  // chip 2's bias in its own axes
+  EXPECT_LT((est.calibration().bias[1].gyro_rad_s - b2).norm(), 5e-4);
+  EXPECT_NEAR(est.standing_gravity_in_sensor().norm(), kStandardGravity_m_s2, 0.01);
+  // After calibration: fused rate ≈ 0 and no flag but resting.
+  for (int k = 0; k < 400; ++k, t += kPeriodNs) {
+    est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), b1, b2, rng), SampleUnits::kRaw);
+  }
+  EXPECT_LT(est.state().measurement.gyro_rad_s.norm(), 2e-3);
+  EXPECT_FALSE(est.state().flags.test(DeviceFlag::kNotCalibrated));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kResting));
+  EXPECT_EQ(est.state().source, FusionSource::kBoth);
+}
+
+TEST(DeviceEstimator, CalibrationIsRefusedWhileMoving) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(2);
+  est.begin_calibration();
+  std::int64_t t = 0;
+  for (int k = 0; k < 2000; ++k, t += kPeriodNs) {
+    const double ph = 2.0 * kPi * k * 0.005;
+    est.update(testing::raw_dual_sample(t, kUp, Vec3(0.0, 0.0, 1.5 * std::sin(ph)), Vec3::Zero(),
+                                        Vec3::Zero(), rng),
+               SampleUnits::kRaw);
+  }
+  EXPECT_FALSE(est.finish_calibration());
+  EXPECT_FALSE(est.calibration().bias_valid);
+}
+
+TEST(DeviceEstimator, NanSampleIsRejectedWithFlagsAndNoNan) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(3);
+  std::int64_t t = 0;
+  for (int k = 0; k < 50; ++k, t += kPeriodNs) {
+    est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), SampleUnits::kRaw);
+  }
+  DeviceSample bad = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  bad.chip1.gyro[0] = std::numeric_limits<double>::quiet_NaN();
+  bad.chip2.accel[2] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(est.update(bad, SampleUnits::kRaw));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kInvalidSample));
+  EXPECT_TRUE(state_finite(est.state()));
+  // One NaN chip: the other one carries the device.
+  t += kPeriodNs;
+  bad = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  bad.chip1.accel[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(est.update(bad, SampleUnits::kRaw));
+  EXPECT_EQ(est.state().source, FusionSource::kChip2Only);
+  EXPECT_TRUE(state_finite(est.state()));
+}
+
+TEST(DeviceEstimator, BackwardsAndRepeatedTimestampsAreRejected) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(4);
+  const auto s = [&](std::int64_t t) {
+    return testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  };
+  EXPECT_TRUE(est.update(s(1'000'000'000), SampleUnits::kRaw));
+  EXPECT_FALSE(est.update(s(999'000'000), SampleUnits::kRaw));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kBadTimestamp));
+  EXPECT_FALSE(est.update(s(1'000'000'000), SampleUnits::kRaw));
+  EXPECT_EQ(est.state().rejected_samples, 2u);
+  EXPECT_EQ(est.state().last_stamp_ns, 1'000'000'000);
+  EXPECT_TRUE(est.update(s(1'005'000'000), SampleUnits::kRaw));
+  EXPECT_FALSE(est.state().flags.test(DeviceFlag::kBadTimestamp));
+  // A long gap is flagged and integrated as max_dt_s.
+  EXPECT_TRUE(est.update(s(3'000'000'000), SampleUnits::kRaw));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kTimeGap));
+  EXPECT_TRUE(state_finite(est.state()));
+}
+
+TEST(DeviceEstimator, SaturatedChannelIsFlagged) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(5);
+  // 12 rad/s ≈ 690 °/s on x: beyond ±500 °/s.
+  const auto s = testing::raw_dual_sample(0, kUp, Vec3(12.0, 0.0, 0.0), Vec3::Zero(), Vec3::Zero(), rng);
+  EXPECT_EQ(s.chip1.gyro[0], 32767.0);
+  EXPECT_TRUE(est.update(s, SampleUnits::kRaw));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kSaturated));
+  EXPECT_EQ(est.state().chip1_saturated, 1u << 3);
+  EXPECT_TRUE(state_finite(est.state()));
+}
+
+TEST(DeviceEstimator, DeadChipAllZerosOrConstantIsLeftOut) {
+  DeviceEstimatorConfig cfg;
+  cfg.dead_chip_samples = 20;
+  DeviceEstimator est(cfg, DeviceCalibration{});
+  std::mt19937 rng(6);
+  std::int64_t t = 0;
+  // Chip 2 all zeros: dead at once, chip 1 carries the device, disagreement not computed.
+  for (int k = 0; k < 5; ++k, t += kPeriodNs) {
+    DeviceSample s = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+    s.chip2 = ChipReading{};
+    EXPECT_TRUE(est.update(s, SampleUnits::kRaw));
+    EXPECT_TRUE(est.state().flags.test(DeviceFlag::kChip2Dead));
+    EXPECT_EQ(est.state().source, FusionSource::kChip1Only);
+  }
+  // Chip 1 frozen at a constant reading: dead after dead_chip_samples identical readings.
+  const DeviceSample frozen = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  int dead_at = -1;
+  for (int k = 0; k < 40; ++k, t += kPeriodNs) {
+    DeviceSample s = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+    s.chip1 = frozen.chip1;
+    est.update(s, SampleUnits::kRaw);
+    if (dead_at < 0 && est.state().flags.test(DeviceFlag::kChip1Dead)) dead_at = k;
+  }
+  EXPECT_EQ(dead_at, 19);
+  EXPECT_EQ(est.state().source, FusionSource::kChip2Only);
+  // Both chips dead: rejected, never NaN.
+  DeviceSample both = frozen;
+  both.stamp_ns = t;
+  both.chip2 = ChipReading{};
+  EXPECT_FALSE(est.update(both, SampleUnits::kRaw));
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kInvalidSample));
+  EXPECT_TRUE(state_finite(est.state()));
+}
+
+TEST(DeviceEstimator, ChipDisagreementIsPublished) {
+  DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(7);
+  // chip 2 reads 30 °/s more on its own z: disagreement ≈ 0.52 rad/s > 20 °/s warning.
+  const auto s = testing::raw_dual_sample(0, kUp, Vec3::Zero(), Vec3::Zero(),
+                                          Vec3(0.0, 0.0, deg_to_rad(30.0)), rng, 0.0);
+  est.update(s, SampleUnits::kRaw);
+  EXPECT_NEAR(est.state().gyro_disagreement_rad_s, deg_to_rad(30.0), 0.002);
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kDisagreement));
+}
+
+TEST(DeviceEstimator, StateRoundTripGivesTheSameAnswer) {
+  DeviceEstimator a(DeviceEstimatorConfig{}, DeviceCalibration{});
+  std::mt19937 rng(8);
+  std::vector<DeviceSample> log;
+  for (int k = 0; k < 400; ++k) {
+    log.push_back(testing::raw_dual_sample(k * kPeriodNs, kUp, Vec3(0.1, 0.2 * std::sin(k * 0.05), 0.0), Vec3::Zero(), Vec3::Zero(), rng));
+  }
+  for (int k = 0; k < 400; ++k) a.update(log[static_cast<std::size_t>(k)], SampleUnits::kRaw);
+  DeviceEstimator b(DeviceEstimatorConfig{}, DeviceCalibration{});
+  for (int k = 0; k < 200; ++k) b.update(log[static_cast<std::size_t>(k)], SampleUnits::kRaw);
+  // The state carries everything but the filter internals; b continues from its own run.
+  DeviceEstimator c = b;
+  for (int k = 200; k < 400; ++k) c.update(log[static_cast<std::size_t>(k)], SampleUnits::kRaw);
+  EXPECT_EQ(c.state().sensor_to_world.coeffs(), a.state().sensor_to_world.coeffs());
+}
+
+}  // namespace
+}  // namespace hesa::estimation
