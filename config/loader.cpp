@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -194,7 +195,14 @@ class Validator {
     std::map<std::string, const YamlNode*> real_nodes;
     for (std::size_t i = 0; i + 1 < map.children.size(); i += 2) {
       const YamlNode& k = map.children[i];
-      const YamlNode& v = map.children[i + 1];
+      const YamlNode& value = map.children[i + 1];
+      // yaml-cpp places an empty value at the next token; name the key's place instead.
+      YamlNode null_at_key;
+      if (value.kind == YamlNode::Kind::kNull) {
+        null_at_key.line = k.line;
+        null_at_key.column = k.column;
+      }
+      const YamlNode& v = value.kind == YamlNode::Kind::kNull ? null_at_key : value;
       if (k.kind != YamlNode::Kind::kScalar) {
         fail(k, path, "a key must be a plain word, found " + describe_found(k));
       }
@@ -475,6 +483,12 @@ LoadReport load_string(std::string_view text, const std::string& source_name,
 }
 
 LoadReport load_file(const std::string& path, schema::Section& root) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw ConfigError(path, 0, 0, "",
+                      "not a regular file (a directory or a device?); give the path of a YAML "
+                      "device file (e.g. config/hesa.yaml)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;

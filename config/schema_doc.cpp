@@ -44,7 +44,7 @@ void markdown_section(const Section& s, const std::string& path, std::string& ou
   if (!s.fields().empty()) {
     out += "### `" + (path.empty() ? std::string("(top level)") : path) + "`\n\n";
     if (!s.description().empty()) {
-      out += s.description() + (s.optional() ? " Optional section." : " Required section.") +
+      out += s.description() + (s.optional() ? ". Optional section." : ". Required section.") +
              "\n\n";
     }
     out += "| key | type | unit | allowed | default | description |\n";
@@ -60,7 +60,7 @@ void markdown_section(const Section& s, const std::string& path, std::string& ou
     }
     out += "\n";
   } else if (!path.empty()) {
-    out += "### `" + path + "`\n\n" + s.description() +
+    out += "### `" + path + "`\n\n" + s.description() + "." +
            (s.optional() ? " Optional section." : " Required section.") + "\n\n";
   }
   for (const auto& sub : s.sections()) markdown_section(sub, join(path, sub.key()), out);
@@ -97,8 +97,9 @@ void yaml_section(const Section& s, std::size_t indent, std::string& out) {
   }
   for (const auto& sub : s.sections()) {
     if (sub.present_target() != nullptr && !*sub.present_target()) continue;
-    out += pad + sub.key() + ":\n";
-    yaml_section(sub, indent + 2, out);
+    std::string body;
+    yaml_section(sub, indent + 2, body);
+    out += pad + sub.key() + (body.empty() ? ": {}\n" : ":\n" + body);
   }
 }
 

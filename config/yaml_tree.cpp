@@ -67,6 +67,7 @@ void check_bytes(std::string_view text, const std::string& source) {
   std::size_t line = 1;
   std::size_t column = 1;
   std::size_t i = 0;
+  bool at_line_start = true;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a UTF-8 byte order mark
   while (i < text.size()) {
     const auto b = static_cast<unsigned char>(text[i]);
@@ -85,9 +86,15 @@ void check_bytes(std::string_view text, const std::string& source) {
                         "invalid UTF-8 (byte " + hex_byte(b) +
                             "); a device file is UTF-8 text, not binary");
     }
+    if (b == '\t' && at_line_start) {
+      throw ConfigError(source, line, column, "",
+                        "tab in the indentation; YAML indents with spaces only");
+    }
+    if (b != ' ' && b != '\t') at_line_start = false;
     if (b == '\n') {
       ++line;
       column = 1;
+      at_line_start = true;
     } else {
       ++column;
     }
@@ -99,7 +106,7 @@ class TreeBuilder : public YAML::EventHandler {
  public:
   explicit TreeBuilder(const std::string& source) : source_(source) {}
 
-  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentStart(const YAML::Mark& mark) override { document_mark_ = mark; }
   void OnDocumentEnd() override {}
 
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
@@ -188,6 +195,9 @@ class TreeBuilder : public YAML::EventHandler {
   std::vector<YamlNode> stack_;
   YamlNode root_;
   bool has_root_ = false;
+
+ public:
+  YAML::Mark document_mark_;
 };
 
 }  // namespace
@@ -226,7 +236,8 @@ YamlNode parse_yaml(std::string_view text, const std::string& source) {
     }
     TreeBuilder second(source);
     if (parser.HandleNextDocument(second)) {
-      throw ConfigError(source, 0, 0, "",
+      throw ConfigError(source, static_cast<std::size_t>(second.document_mark_.line + 1),
+                        static_cast<std::size_t>(second.document_mark_.column + 1), "",
                         "more than one YAML document (---); a device file is one document");
     }
   } catch (const YAML::Exception& e) {

@@ -1,0 +1,2 @@
+? [torso, thigh_left]
+: 1

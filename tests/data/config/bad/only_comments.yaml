@@ -1,0 +1,3 @@
+# a device file with nothing in it
+
+   
