@@ -122,5 +122,30 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadFile, ::testing::ValuesIn(load_table()),
                            return n;
                          });
 
+// The well-formed examples (also the fuzzers' seeds) read, with the row counts written in them.
+TEST(GoodCorpus, EveryExampleReads) {
+  const auto dir = std::filesystem::path(HESA_SOURCE_DIR) / "tests/data/log/good";
+  const auto p = [&](const char* n) { return (dir / n).string(); };
+  const RawLog dual = read_raw_log(p("dual_chip.raw.csv"));
+  ASSERT_EQ(dual.samples.size(), 3u);
+  EXPECT_TRUE(dual.samples[0].has_chip2);
+  EXPECT_FALSE(dual.samples[1].has_chip2);
+  EXPECT_EQ(dual.samples[2].chip2.accel[1], -8192.0);
+  EXPECT_EQ(*dual.header.metadata.find("source"), "hand-written example (tests/data/log/good)");
+  const RawLog si = read_raw_log(p("single_chip_si.raw.csv"));
+  ASSERT_EQ(si.samples.size(), 3u);
+  EXPECT_EQ(si.samples[1].chip2.temperature, 25.25);
+  EXPECT_EQ(si.samples[2].chip1.accel[2], 0.5);  // "5E-1"
+  EXPECT_EQ(read_imu_csv(p("small.imu.csv")).samples.size(), 2u);
+  EXPECT_EQ(read_truth_csv(p("small.truth.csv")).rows.size(), 2u);
+  EXPECT_EQ(read_orientation_csv(p("small.orientation.csv")).rows.size(), 2u);
+  const ReplayOut replay = read_replay_out(p("small.replay.csv"));
+  ASSERT_EQ(replay.rows.size(), 3u);
+  EXPECT_EQ(replay.rows[2].mode, Mode::kFault);
+  EXPECT_TRUE(replay.rows[2].faults.test(Fault::kEmergencyStop));
+  EXPECT_FALSE(replay.rows[2].sides[1].present);
+  EXPECT_TRUE(replay.rows[0].sides[1].present);
+}
+
 }  // namespace
 }  // namespace hesa::log

@@ -43,7 +43,7 @@ TEST(ImuCsv, RoundTripIsBitExact) {
   EXPECT_EQ(*f.header.metadata.find("sample_rate_hz"), "285.714286");
   for (std::size_t i = 0; i < samples.size(); ++i) {
     EXPECT_EQ(bits(f.samples[i].t_s), bits(samples[i].t_s)) << i;
-    for (int j = 0; j < 3; ++j) {
+    for (std::size_t j = 0; j < 3; ++j) {
       EXPECT_EQ(bits(f.samples[i].gyr_rad_s[j]), bits(samples[i].gyr_rad_s[j])) << i;
       EXPECT_EQ(bits(f.samples[i].acc_m_s2[j]), bits(samples[i].acc_m_s2[j])) << i;
     }
@@ -97,7 +97,7 @@ TEST(Orientation, RoundTripWithExtraColumns) {
   const OrientationCsv f = read_orientation_csv_from_string(text, "orient.csv");
   ASSERT_EQ(f.rows.size(), 2u);
   EXPECT_EQ(f.extra_columns, (std::vector<std::string>{"gyro_bias_z_rad_s", "rest"}));
-  for (int i = 0; i < 4; ++i) {
+  for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(bits(f.rows[0].q_wxyz[i]), bits(q1[i]));
     EXPECT_EQ(bits(f.rows[1].q_wxyz[i]), bits(q2[i]));
   }

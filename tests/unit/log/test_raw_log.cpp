@@ -29,8 +29,8 @@ void expect_same_sample(const DeviceSample& a, const DeviceSample& b, std::size_
   EXPECT_EQ(a.device, b.device) << row;
   ASSERT_EQ(a.has_chip2, b.has_chip2) << row;
   auto chip = [&](const ChipReading& x, const ChipReading& y) {
-    for (int i = 0; i < 3; ++i) expect_same(x.accel[i], y.accel[i], "accel", row);
-    for (int i = 0; i < 3; ++i) expect_same(x.gyro[i], y.gyro[i], "gyro", row);
+    for (std::size_t i = 0; i < 3; ++i) expect_same(x.accel[i], y.accel[i], "accel", row);
+    for (std::size_t i = 0; i < 3; ++i) expect_same(x.gyro[i], y.gyro[i], "gyro", row);
     expect_same(x.temperature, y.temperature, "temperature", row);
   };
   chip(a.chip1, b.chip1);

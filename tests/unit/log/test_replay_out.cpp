@@ -76,7 +76,7 @@ TEST(ReplayOut, RoundTripTorqueBitExactAndCellsAsWritten) {
   for (int k = 0; k < 3000; ++k) {
     TickOutput t;
     t.stamp_ns = 1'000'000LL * k;
-    t.mode = static_cast<Mode>(k % kModeCount);
+    t.mode = static_cast<Mode>(static_cast<std::size_t>(k) % kModeCount);
     t.faults = FaultSet(static_cast<std::uint64_t>(rng() & ((1ull << kFaultBitCount) - 1)));
     for (std::size_t s = 0; s < kSideCount; ++s) {
       LegState& l = t.legs[s];
