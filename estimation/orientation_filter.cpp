@@ -97,7 +97,11 @@ OrientationFilter::Biquad OrientationFilter::butterworth_lowpass(double time_con
   // Second-order Butterworth, cut-off f_c = 1/(2π τ), bilinear transform with prewarping:
   // K = tan(π f_c dt) = tan(dt / (2τ)).
   constexpr double kSqrt2 = 1.4142135623730951;
-  const double k = std::tan(0.5 * dt_s / time_constant_s);
+  // For x = dt/(2τ) < 0.05 (dt ≪ τ, always so in use) the series x + x³/3 + 2x⁵/15 is exact to
+  // < 1e-10 relative and avoids a tan call when the time step changes every sample (jitter).
+  const double x = 0.5 * dt_s / time_constant_s;
+  const double x2 = x * x;
+  const double k = x < 0.05 ? x * (1.0 + x2 * (1.0 / 3.0 + x2 * (2.0 / 15.0))) : std::tan(x);
   const double k2 = k * k;
   const double norm = 1.0 / (1.0 + kSqrt2 * k + k2);
   Biquad c;
@@ -124,7 +128,8 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
                                double dt_s) noexcept {
   OrientationFilterState& s = state_;
   std::uint32_t flags = s.initialised ? 0u : bit(OrientationFlag::kNotInitialised);
-  if (!gyro_rad_s.allFinite() || !accel_m_s2.allFinite()) {
+  // A NaN or ±Inf in any input makes the sum non-finite (cheaper than testing each value).
+  if (!std::isfinite(gyro_rad_s.sum() + accel_m_s2.sum())) {
     s.flags = flags | bit(OrientationFlag::kInputNonFinite);
     ++s.ignored_samples;
     return;
@@ -203,16 +208,22 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   Quat sensor_to_inertial = s.sensor_to_inertial;
   if (!first) {
     const Vec3 rate_rad_s = gyro_rad_s - bias;
-    const double rate_norm = rate_rad_s.norm();
-    const double half_angle = 0.5 * rate_norm * dt_s;
-    Quat step;
-    if (half_angle > 1e-9) {
-      const double k = std::sin(half_angle) / rate_norm;
-      step = Quat(std::cos(half_angle), k * rate_rad_s.x(), k * rate_rad_s.y(), k * rate_rad_s.z());
+    // exp of half the rotation vector, h = |ω| dt / 2. Per sample h is small: below 0.05 rad
+    // the Taylor series of sin(h)/h and cos(h) to h⁶ are exact to < 1e-13 and need no sqrt or
+    // sincos call.
+    const double h2 = 0.25 * dt_s * dt_s * rate_rad_s.squaredNorm();
+    double sin_h_over_h;
+    double cos_h;
+    if (h2 < 0.0025) {
+      sin_h_over_h = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0));
+      cos_h = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0));
     } else {
-      const Vec3 v = (0.5 * dt_s) * rate_rad_s;
-      step = Quat(1.0, v.x(), v.y(), v.z());
+      const double h = std::sqrt(h2);
+      sin_h_over_h = std::sin(h) / h;
+      cos_h = std::cos(h);
     }
+    const Vec3 v = (0.5 * dt_s * sin_h_over_h) * rate_rad_s;
+    const Quat step(cos_h, v.x(), v.y(), v.z());
     sensor_to_inertial = sensor_to_inertial * step;
   }
   const double norm_error = std::abs(sensor_to_inertial.norm() - 1.0);
@@ -270,12 +281,12 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   Quat sensor_to_world = inertial_to_world * sensor_to_inertial;
   sensor_to_world.normalize();
 
-  const bool finite =
-      sensor_to_world.coeffs().allFinite() && sensor_to_inertial.coeffs().allFinite() &&
-      inertial_to_world.coeffs().allFinite() && bias.allFinite() && lowpass.allFinite() &&
-      std::isfinite(deviation_lowpass_m_s2) && memory1.allFinite() && memory2.allFinite() &&
-      rest_gyro.allFinite() && rest_accel.allFinite() && std::isfinite(gyro_dev_sq) &&
-      std::isfinite(accel_dev_sq);
+  // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
+  const double state_sum = sensor_to_world.coeffs().sum() + sensor_to_inertial.coeffs().sum() +
+                           inertial_to_world.coeffs().sum() + bias.sum() + lowpass.sum() +
+                           memory1.sum() + memory2.sum() + rest_gyro.sum() + rest_accel.sum() +
+                           gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
+  const bool finite = std::isfinite(state_sum);
   if (!finite) {
     s.flags = flags | bit(OrientationFlag::kStateNonFinite);
     ++s.ignored_samples;
