@@ -414,18 +414,23 @@ void Supervisor::step(const TickInput& raw, const SupervisorInput& in,
     // Assist. S26: walking with confidence and a plausible stride.
     const double ratio =
         si.stride_period_estimate_s > 0.0 ? si.stride_period_s / si.stride_period_estimate_s : NAN;
+    // Without valid trunk figures the S27 fall detector is blind: no assistance either.
     const bool gait_ok = si.walking && si.phase_confidence >= config_.phase_confidence_min &&
                          ratio >= config_.stride_period_ratio_min &&
-                         ratio <= config_.stride_period_ratio_max;
+                         ratio <= config_.stride_period_ratio_max && in.trunk_valid;
     if (!gait_ok) {
       st.ramp[s] = 0.0;
       extra[s].set(Limit::kNotWalking);
       const bool confidence_low = !(si.phase_confidence >= config_.phase_confidence_min);
-      extra_walk[s] = {confidence_low ? si.phase_confidence : ratio,
-                       confidence_low ? config_.phase_confidence_min
-                                      : (ratio < config_.stride_period_ratio_min
-                                             ? config_.stride_period_ratio_min
-                                             : config_.stride_period_ratio_max)};
+      if (!in.trunk_valid) {
+        extra_walk[s] = {0.0, 1.0};  // value 0 / threshold 1: trunk_valid false
+      } else {
+        extra_walk[s] = {confidence_low ? si.phase_confidence : ratio,
+                         confidence_low ? config_.phase_confidence_min
+                                        : (ratio < config_.stride_period_ratio_min
+                                               ? config_.stride_period_ratio_min
+                                               : config_.stride_period_ratio_max)};
+      }
     } else if (raw.op.link_alive && !st.stopping && mode_at_start == Mode::kAssist) {
       // The entry tick commands zero; every later tick adds T / ramp_time_s.
       st.ramp[s] = std::min(1.0, st.ramp[s] + ramp_step);

@@ -326,6 +326,16 @@ TEST(Safety, S27_trunk_rate_or_tilt_beyond_threshold_stops_assistance) {
   g.in.trunk_tilt_rad = -deg_to_rad(26.0);
   g.step();
   EXPECT_TRUE(g.out.faults.test(Fault::kTrunkAbnormal));
+  // Trunk figures invalid while assisting: the fall detector is blind, assistance winds down.
+  Harness blind;
+  ASSERT_TRUE(blind.to_full_assist());
+  ASSERT_GT(blind.out.torque_command_nm[0], 0.0);
+  blind.in.trunk_valid = false;
+  blind.step();
+  EXPECT_TRUE(blind.out.side_limits[0].test(Limit::kNotWalking));
+  blind.step_s(0.05);
+  EXPECT_EQ(blind.out.torque_command_nm[0], 0.0);
+  EXPECT_EQ(blind.out.torque_command_nm[1], 0.0);
   // Outside assist bending over is no fault, but assist cannot start.
   Harness k;
   ASSERT_TRUE(k.to_standby());
