@@ -499,14 +499,16 @@ void publish(const SupervisorOutput& from, TickOutput& to) noexcept {
     to.legs[s].torque_command_nm = from.torque_command_nm[s];
   }
   std::size_t n = 0;
+  std::uint32_t dropped = 0;
   for (std::size_t i = 0; i < from.event_count; ++i) {
     if (n < kMaxEventsPerTick) {
       to.events[n++] = from.events[i];
     } else {
-      ++to.events_dropped;
+      ++dropped;
     }
   }
   to.event_count = static_cast<std::uint8_t>(n);
+  to.events_dropped = dropped;
 }
 
 }  // namespace hesa::safety

@@ -101,8 +101,9 @@ class Supervisor {
 };
 
 /// Copies what the tick publishes into the Cycle's TickOutput: mode, faults, limits,
-/// drives_enabled, legs[].torque_command_nm, and as many events as fit (the rest are counted
-/// in events_dropped; size TickOutput's buffer at kMaxSupervisorEvents to never drop). rt-safe.
+/// drives_enabled, legs[].torque_command_nm, and as many events as fit; event_count and
+/// events_dropped are overwritten with this tick's figures (size TickOutput's buffer at
+/// kMaxSupervisorEvents to never drop). rt-safe.
 void publish(const SupervisorOutput& from, TickOutput& to) noexcept;
 
 }  // namespace hesa::safety
