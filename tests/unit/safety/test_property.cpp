@@ -155,23 +155,33 @@ class Episode {
         if (dropout_ticks_[d] > 0) --dropout_ticks_[d];
         b.count = 0;
       } else {
-        b.count = 1;
-        DeviceSample& s = b.samples[0];
-        s.stamp_ns = now_ns_ - static_cast<std::int64_t>(rng_.uniform(0.0, 5e5));
-        if (rng_.chance(p * 0.05)) s.stamp_ns += rng_.chance(0.5) ? -50'000'000 : 20'000'000'000;
-        seq_[d] =
-            static_cast<std::uint16_t>(seq_[d] + 1u + (rng_.chance(p) ? rng_.next() % 8 : 0u));
-        s.seq = seq_[d];
-        s.has_chip2 = true;
-        if (!rng_.chance(p * 0.5)) {  // else: the same values again (stuck-ish)
-          for (std::size_t i = 0; i < 3; ++i) {
-            s.chip1.accel[i] = rng_.uniform(-20.0, 20.0);
-            s.chip1.gyro[i] = rng_.uniform(-5.0, 5.0);
-            s.chip2.accel[i] = s.chip1.accel[i];
-            s.chip2.gyro[i] = s.chip1.gyro[i];
+        // Usually one sample; sometimes a catch-up burst of several (within the tick).
+        const std::size_t n = rng_.chance(0.01) ? 2 + rng_.next() % 3 : 1;
+        b.count = static_cast<std::uint8_t>(n);
+        for (std::size_t j = 0; j < n; ++j) {
+          DeviceSample& s = b.samples[j];
+          s.stamp_ns =
+              now_ns_ -
+              static_cast<std::int64_t>(n - 1 - j) * s_to_ns(T_) / static_cast<std::int64_t>(n) -
+              static_cast<std::int64_t>(rng_.uniform(0.0, 1e5));
+          if (rng_.chance(p * 0.05)) {
+            s.stamp_ns += rng_.chance(0.5) ? -50'000'000 : 20'000'000'000;
           }
+          seq_[d] =
+              static_cast<std::uint16_t>(seq_[d] + 1u + (rng_.chance(p) ? rng_.next() % 8 : 0u));
+          s.seq = seq_[d];
+          s.has_chip2 = true;
+          if (!rng_.chance(p * 0.5)) {  // else: the same values again (stuck-ish)
+            for (std::size_t i = 0; i < 3; ++i) {
+              last_[d].chip1.accel[i] = rng_.uniform(-20.0, 20.0);
+              last_[d].chip1.gyro[i] = rng_.uniform(-5.0, 5.0);
+            }
+            last_[d].chip2 = last_[d].chip1;
+          }
+          s.chip1 = last_[d].chip1;
+          s.chip2 = last_[d].chip2;
+          if (rng_.chance(p * 0.02)) s.chip1.gyro[1] = std::numeric_limits<double>::quiet_NaN();
         }
-        if (rng_.chance(p * 0.02)) s.chip1.gyro[1] = std::numeric_limits<double>::quiet_NaN();
       }
       DeviceHealth& h = in_.devices[d];
       h.saturated_samples = (b.count > 0 && rng_.chance(p * 50)) ? 1 : 0;
@@ -341,6 +351,7 @@ class Episode {
   SupervisorOutput out_;
   std::int64_t now_ns_ = 5'000'000'000;
   std::array<std::uint16_t, kDeviceCount> seq_{};
+  std::array<DeviceSample, kDeviceCount> last_{};
   std::array<int, kDeviceCount> dropout_ticks_{};
   std::array<int, kSideCount> silent_ticks_{};
   std::array<double, kSideCount> temperature_c_{};
