@@ -15,6 +15,7 @@ struct ReplayArgs {
   std::string input;
   std::string output;
   bool assist = false;
+  std::string ticks;
   bool quiet = false;
 };
 
@@ -22,6 +23,7 @@ int run(const ReplayArgs& a) {
   const HesaConfig config = load_hesa_config(a.config);
   ReplayOptions options;
   options.assist = a.assist;
+  options.tick_log = a.ticks;
   if (!a.quiet) {
     options.progress = [](double f) {
       std::fprintf(stderr, "\rhesa replay: %3.0f %%", 100.0 * f);
@@ -58,6 +60,9 @@ void register_replay(CLI::App& root, Commands& commands) {
   sub->add_flag("--assist", a->assist,
                 "request assistance once in standby, with ideal hip drives (torque read back as "
                 "commanded), to see what the controller would command");
+  sub->add_option("--ticks", a->ticks,
+                  "tick-log v1 recorded with the raw log (hesa sim, hesa run): reproduces the "
+                  "recorded run's torques exactly");
   sub->add_flag("--quiet", a->quiet, "no progress output");
   commands.push_back({sub, [a]() { return run(*a); }});
 }

@@ -149,7 +149,7 @@ void Cycle::step(const TickInput& in, TickOutput& out) noexcept {
     si.hip_flexion_velocity_rad_s = leg.hip_flexion_velocity_rad_s;
     si.walking = leg.walking;
     si.phase_confidence = leg.phase_confidence;
-    si.stride_period_s = es.stride_period_s;
+    si.stride_period_s = es.last_stride_period_s;
     si.stride_period_estimate_s = es.stride_period_s;
     si.torque_desired_nm = desired[i];
     si.sign_check_torque_nm = sign_request[i];

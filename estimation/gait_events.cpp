@@ -142,6 +142,7 @@ void GaitEvents::on_max_flexion(std::uint8_t& events) noexcept {
   state_.current = empty_stats();
   if (prev < 0.0) return;  // the first event only opens a stride
   const double period = t - prev;
+  state_.last_stride_period_s = period;
   const double amplitude = stride.flexion_max_rad - stride.flexion_min_rad;
   bool plausible = period >= config_.stride_period_min_s &&
                    period <= config_.stride_period_max_s && amplitude >= min_amplitude_rad_;

@@ -46,6 +46,7 @@ struct GaitEventsState {
   bool walking = false;
   std::int64_t plausible_strides = 0;  ///< consecutive plausible strides
   double stride_period_s = 0.0;        ///< running estimate, 0 before the first stride
+  double last_stride_period_s = 0.0;   ///< the last complete stride, plausible or not
   double last_max_flexion_time_s = -1.0;
   double last_max_extension_time_s = -1.0;
   bool velocity_was_positive = false;  ///< exceeded +hysteresis since the last max flexion

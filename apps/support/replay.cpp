@@ -12,6 +12,7 @@
 #include "controller/cycle.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "drivers/log/replay_out.hpp"
+#include "drivers/log/tick_log.hpp"
 
 namespace hesa {
 
@@ -56,10 +57,47 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
   bool drives_enabled = false;
   bool seen_standby = false;
 
-  while (have) {
+  std::unique_ptr<log::TickLogReader> ticks;
+  log::TickRecord record;
+  if (!options.tick_log.empty()) {
+    ticks = std::make_unique<log::TickLogReader>();
+    ticks->open(options.tick_log);
+  }
+
+  while (ticks ? ticks->next(record) : have) {
     *in = TickInput{};
-    in->stamp_ns = tick_ns;
-    while (have && sample.stamp_ns <= tick_ns) {
+    if (ticks) {
+      // The recorded tick: its time, its batches, its operator, bus and drives.
+      in->stamp_ns = record.stamp_ns;
+      in->op = record.op;
+      in->bus = record.bus;
+      in->previous_tick_overran = record.previous_tick_overran;
+      in->actuators = record.actuators;
+      for (std::size_t d = 0; d < kDeviceCount; ++d) {
+        DeviceBatch& batch = in->devices[d];
+        while (batch.count < record.batch_count[d]) {
+          if (!have) {
+            throw std::runtime_error(options.tick_log + ": tick at t_ns " +
+                                     std::to_string(record.stamp_ns) + " takes more " +
+                                     std::string(kDeviceNames[d]) + " samples than " + input +
+                                     " holds: the two files are not from the same run");
+          }
+          if (index(sample.device) != d) {
+            throw std::runtime_error(
+                options.tick_log + ": tick at t_ns " + std::to_string(record.stamp_ns) +
+                " expects a " + std::string(kDeviceNames[d]) + " sample, but " + input +
+                " line " + std::to_string(reader.line_number()) + " is " +
+                std::string(kDeviceNames[index(sample.device)]) +
+                ": the two files are not from the same run");
+          }
+          batch.samples[batch.count++] = sample;
+          ++summary.samples;
+          have = reader.next(sample);
+        }
+      }
+    }
+    if (!ticks) in->stamp_ns = tick_ns;
+    while (!ticks && have && sample.stamp_ns <= tick_ns) {
       DeviceBatch& batch = in->devices[index(sample.device)];
       if (batch.count < kMaxSamplesPerTick) {
         batch.samples[batch.count++] = sample;
@@ -71,8 +109,8 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
       have = reader.next(sample);
     }
     // Operator and drives.
-    in->op.link_alive = true;
-    if (options.assist) {
+    if (!ticks) in->op.link_alive = true;
+    if (options.assist && !ticks) {
       in->op.assist = seen_standby;
       for (std::size_t s = 0; s < kSideCount; ++s) {
         ActuatorFeedback& fb = in->actuators[s];

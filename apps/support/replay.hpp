@@ -17,6 +17,11 @@ struct ReplayOptions {
   /// hip drives are modelled as ideal (enabled, torque read back as commanded), so the torque
   /// column shows what the controller would command. Off: no operator, no drives (standby).
   bool assist = false;
+  /// A tick log recorded with the raw log (tick-log v1, `hesa sim` / `hesa run`): each tick
+  /// then takes exactly the recorded number of samples per device and the recorded operator
+  /// command, bus state and actuator feedback, so the torques are reproduced bit for bit (S33).
+  /// Overrides `assist`.
+  std::string tick_log;
   /// Called with the fraction done, at most ~100 times (progress output).
   std::function<void(double)> progress;
   /// Called for every tick's output (tests, tools).

@@ -22,5 +22,5 @@ set_target_properties(hesa_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 file(GLOB dds_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(hesa_dds STATIC ${dds_sources})
 add_library(hesa::dds ALIAS hesa_dds)
-target_link_libraries(hesa_dds PUBLIC hesa_pure_base hesa::common hesa_dds_types
+target_link_libraries(hesa_dds PUBLIC hesa_pure_base hesa::common hesa::drivers hesa_dds_types
                       PRIVATE hesa::warnings)

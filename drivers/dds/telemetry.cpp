@@ -16,6 +16,8 @@
 #include <string>
 
 #include "common/units.hpp"
+#include "drivers/log/event_log.hpp"
+#include "drivers/log/replay_out.hpp"
 #include "drivers/dds/generated/ExoState.h"
 #include "drivers/dds/generated/ExoStatePubSubTypes.h"
 
@@ -43,42 +45,6 @@ void fill_leg(const LegState& leg, msg::LegState& m) {
   m.drive_temperature_c(leg.drive_temperature_c);
 }
 
-std::string fault_list(FaultSet faults) {
-  std::string s;
-  for_each_fault(faults, [&](Fault f) {
-    if (!s.empty()) s += '|';
-    s += fault_name(f);
-  });
-  return s;
-}
-
-const char* event_kind_name(EventKind k) {
-  switch (k) {
-    case EventKind::kFault: return "fault";
-    case EventKind::kLimit: return "limit";
-    case EventKind::kModeChange: return "mode_change";
-    case EventKind::kRefused: return "refused";
-  }
-  return "unknown";
-}
-
-std::string event_code_name(const Event& e) {
-  switch (e.kind) {
-    case EventKind::kFault: return std::string(fault_name(static_cast<Fault>(e.code)));
-    case EventKind::kLimit:
-      return std::string(limit_name(static_cast<Limit>(static_cast<std::uint32_t>(e.code))));
-    case EventKind::kModeChange:
-    case EventKind::kRefused: {
-      const auto from = static_cast<std::size_t>((e.code >> 8) & 0xff);
-      const auto to = static_cast<std::size_t>(e.code & 0xff);
-      if (from < kModeCount && to < kModeCount) {
-        return std::string(kModeNames[from]) + "->" + std::string(kModeNames[to]);
-      }
-      return "?";
-    }
-  }
-  return "?";
-}
 
 }  // namespace
 
@@ -87,7 +53,7 @@ void to_message(const TickOutput& t, const LoopStatsValues& loop, msg::ExoState&
   m.stamp_ns(t.stamp_ns);
   m.mode(std::string(mode_name(t.mode)));
   m.faults(t.faults.bits());
-  m.fault_names(fault_list(t.faults));
+  m.fault_names(log::format_faults(t.faults));
   m.limits(t.limits.bits());
   m.drives_enabled(t.drives_enabled);
   fill_leg(t.legs[index(Side::kLeft)], m.left());
@@ -102,9 +68,9 @@ void to_message(const TickOutput& t, const LoopStatsValues& loop, msg::ExoState&
 void to_message(const Event& e, msg::FaultEvent& m) {
   m.tick(e.tick);
   m.stamp_ns(e.stamp_ns);
-  m.kind(event_kind_name(e.kind));
+  m.kind(std::string(log::event_kind_name(e.kind)));
   m.code(e.code);
-  m.name(event_code_name(e));
+  m.name(log::event_code_name(e));
   m.side(e.side);
   m.device(e.device);
   m.value(e.value);
