@@ -93,6 +93,13 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
     std::istringstream words(line);
     std::string keyword;
     if (!(words >> keyword)) continue;
+    if (keyword == "name") {
+      std::string extra;
+      if (!(words >> scenario.name) || (words >> extra)) {
+        fail(source_name, line_no, "'name' takes one word, e.g. 'name walk_10min'");
+      }
+      continue;
+    }
     std::vector<std::pair<std::string, std::string>> kv;
     std::string word;
     while (words >> word) {
@@ -131,11 +138,6 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
         }
       }
     };
-    if (keyword == "name") {
-      std::istringstream again(line);
-      again >> keyword >> scenario.name;
-      continue;
-    }
     if (keyword == "option") {
       allow_only({"mounting_error_max_deg", "chip2_misalignment_max_deg", "ambient_c",
                   "warm_up_c", "warm_up_time_constant_s", "sample_loss_probability",
