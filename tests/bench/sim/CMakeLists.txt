@@ -1,0 +1,1 @@
+hesa_bench(bench_sim SOURCES bench_sim.cpp DEPS hesa::sim)
