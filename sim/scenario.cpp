@@ -254,6 +254,14 @@ walk duration_s=18 speed_m_s=1.2
 stop duration_s=6
 )";
 
+constexpr std::string_view kStaticThermalRamp = R"(# 20 minutes on a table while the devices warm by 25 C (time constant 400 s): the input of
+# `hesa calibrate --thermal`. The same seed gives the same devices (biases, slopes) as any
+# other scenario, so a fit from this log applies to e.g. walk_10min with that seed.
+name static_thermal_ramp
+option warm_up_c=25 warm_up_time_constant_s=400 ambient_c=22 mounting_error_max_deg=0
+stand duration_s=1200 sway=0
+)";
+
 struct Preset {
   const char* name;
   std::string_view text;
@@ -261,7 +269,8 @@ struct Preset {
 constexpr Preset kPresets[] = {{"static_1h", kStatic1h},
                                {"walk_10min", kWalk10min},
                                {"standing_60s_weight_shift", kStandingWeightShift},
-                               {"default_30s", kDefault30s}};
+                               {"default_30s", kDefault30s},
+                               {"static_thermal_ramp", kStaticThermalRamp}};
 
 }  // namespace
 
@@ -288,6 +297,12 @@ std::optional<Scenario> preset_scenario(std::string_view name) {
 
 Scenario resolve_scenario(const std::string& name_or_path) {
   if (auto p = preset_scenario(name_or_path)) return *p;
+  if (name_or_path.find('/') == std::string::npos && name_or_path.find('.') == std::string::npos) {
+    std::string names;
+    for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::runtime_error("scenario '" + name_or_path + "' is neither a preset (" + names +
+                             ") nor a file path");
+  }
   return load_scenario_file(name_or_path);
 }
 

@@ -60,7 +60,8 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name);
 /// Reads and parses a file (throws with the path on failure).
 Scenario load_scenario_file(const std::string& path);
 
-/// Built-in presets: static_1h, walk_10min, standing_60s_weight_shift, default_30s.
+/// Built-in presets: static_1h, walk_10min, standing_60s_weight_shift, default_30s,
+/// static_thermal_ramp.
 std::vector<std::string> preset_names();
 std::optional<Scenario> preset_scenario(std::string_view name);
 /// The text of a preset in the file format (docs, `hesa generate --list`).

@@ -63,7 +63,8 @@ TEST(SimScenario, PresetsExistWithTheirDurations) {
   EXPECT_DOUBLE_EQ(preset_scenario("standing_60s_weight_shift")->duration_s(), 60.0);
   EXPECT_DOUBLE_EQ(preset_scenario("default_30s")->duration_s(), 30.0);
   EXPECT_FALSE(preset_scenario("nope").has_value());
-  EXPECT_EQ(preset_names().size(), 4u);
+  EXPECT_DOUBLE_EQ(preset_scenario("static_thermal_ramp")->duration_s(), 1200.0);
+  EXPECT_EQ(preset_names().size(), 5u);
   const Scenario w = *preset_scenario("walk_10min");
   EXPECT_EQ(w.options.mounting_error_max_deg.value(), 15.0);
   EXPECT_GT(w.options.warm_up_c.value(), 0.0);
@@ -111,6 +112,54 @@ TEST(SimScenario, ResolveTakesAPresetOrAFileAndNamesAMissingFile) {
               std::string::npos);
     EXPECT_NE(std::string(e.what()).find("walk_10min"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace hesa::sim
+
+#include "sim/sim_config.hpp"
+
+namespace hesa::sim {
+namespace {
+
+TEST(SimConfig, SchemaDefaultsEqualTheStructDefaults) {
+  GeneratorConfig c;
+  schema::Section root("sim", "generator");
+  describe(root, c);
+  const GeneratorConfig defaults;
+  auto check = [](const schema::Section& s, const std::string& key, double expected) {
+    const schema::Field* f = s.find_field(key);
+    ASSERT_NE(f, nullptr) << key;
+    ASSERT_TRUE(f->default_number || f->default_bool) << key;
+    const double got = f->default_number ? *f->default_number : (*f->default_bool ? 1.0 : 0.0);
+    EXPECT_EQ(got, expected) << key;
+  };
+  check(root, "rate_hz", defaults.rate_hz);
+  const schema::Section* sensors = root.find_section("sensors");
+  ASSERT_NE(sensors, nullptr);
+  const SensorModelConfig& m = defaults.sensors;
+  check(*sensors, "accel_range_g", m.accel_range_g);
+  check(*sensors, "gyro_range_dps", m.gyro_range_dps);
+  check(*sensors, "dual_chip", m.dual_chip ? 1.0 : 0.0);
+  check(*sensors, "common_mode_share", m.common_mode_share);
+  check(*sensors, "markov_reference_rate_hz", m.markov_reference_rate_hz);
+  check(*sensors, "mounting_error_max_deg", m.mounting_error_max_deg);
+  check(*sensors, "chip2_misalignment_max_deg", m.chip2_misalignment_max_deg);
+  check(*sensors, "ambient_temperature_c", m.ambient_temperature_c);
+  check(*sensors, "warm_up_c", m.warm_up_c);
+  check(*sensors, "warm_up_time_constant_s", m.warm_up_time_constant_s);
+  check(*sensors, "temperature_slope_spread", m.temperature_slope_spread);
+  check(*sensors, "timestamp_jitter_std_us", m.timestamp_jitter_std_us);
+  check(*sensors, "device_stagger_us", m.device_stagger_us);
+  check(*sensors, "sample_loss_probability", m.sample_loss_probability);
+  check(*sensors, "sample_loss_burst_mean", m.sample_loss_burst_mean);
+  const schema::Section* plant = root.find_section("hip_plant");
+  ASSERT_NE(plant, nullptr);
+  const HipPlantConfig& p = defaults.wearer.hip_plant;
+  check(*plant, "enabled", p.enabled ? 1.0 : 0.0);
+  check(*plant, "stiffness_nm_per_rad", p.stiffness_nm_per_rad);
+  check(*plant, "damping_nm_s_per_rad", p.damping_nm_s_per_rad);
+  check(*plant, "thigh_inertia_kg_m2", p.thigh_inertia_kg_m2);
 }
 
 }  // namespace
