@@ -6,8 +6,6 @@
 namespace hesa::estimation {
 
 void describe(schema::Section& s, DeviceEstimatorConfig& c) {
-  describe(s.section("conversion", "MPU-6050 full-scale ranges"), c.conversion);
-  describe(s.section("fusion", "dual-chip common-mode fusion (chip 2 mounting)"), c.fusion);
   describe(s.section("filters", "accelerometer low-pass, gyro band limit, threshold"), c.filters);
   describe(s.section("rest", "rest detector (calibration is refused while moving)"), c.rest);
   describe(s.section("static_bias", "standing bias calibration"), c.static_bias);
@@ -154,7 +152,7 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
     orientation_.reset();
     filters_.reset();
     flags.set(DeviceFlag::kOrientationInvalid);
-  } else if (!orientation_.state().initialised) {
+  } else if ((orientation_.state().flags & kOrientationInvalidFlags) != 0) {
     flags.set(DeviceFlag::kOrientationInvalid);
   } else {
     state_.sensor_to_world = q;
@@ -200,6 +198,12 @@ bool DeviceEstimator::finish_calibration() noexcept {
                          : bias[0].accel_m_s2;
   if (!calibration_.bias_valid) g -= new_b; else g -= new_b - old_b;
   standing_gravity_ = g;
+  // The orientation filter tracks the gyro bias at rest on the samples it is given, and has
+  // learnt part of the bias that is now removed upstream (measured over the whole still period):
+  // restart its estimate from zero, or the bias would be removed twice.
+  OrientationFilterState os = orientation_.state();
+  os.gyro_bias_rad_s.setZero();
+  orientation_.set_state(os);
   set_bias(bias);
   return true;
 }

@@ -53,8 +53,11 @@ struct DeviceEstimatorConfig {
   double disagreement_gyro_rad_s = 0.3490658503988659;  ///< 20 °/s
 };
 
-/// Keys of one device's `estimation` section: conversion, fusion, filters, rest, static_bias,
-/// orientation sub-sections plus the few keys above.
+/// Keys of one device's `estimation` section: filters, rest, static_bias and orientation
+/// sub-sections plus the few keys above. `conversion` and `fusion` are NOT described here: the
+/// device file already has them as devices.<name>.accel_range_g / gyro_range_dps /
+/// chip2_rotation_xyz_deg, and the composition root copies them in (describe() of
+/// Mpu6050ConverterConfig and DualChipFusionConfig exist for stand-alone tools).
 void describe(schema::Section& section, DeviceEstimatorConfig& config);
 
 /// What a calibration file and the standing calibration provide.

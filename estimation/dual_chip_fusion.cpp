@@ -1,35 +1,36 @@
 #include "estimation/dual_chip_fusion.hpp"
 
+#include <cmath>
+
 #include "common/units.hpp"
 
 namespace hesa::estimation {
 
-void describe(schema::Section& s, DualChipFusionConfig& c) {
-  s.real("chip2_rotation_x_deg", c.chip2_rotation_x_deg, -360.0, 360.0,
-         "chip 2 -> chip 1 mounting rotation vector, x component (default: 180 deg about x)",
-         180.0);
-  s.real("chip2_rotation_y_deg", c.chip2_rotation_y_deg, -360.0, 360.0,
-         "chip 2 -> chip 1 mounting rotation vector, y component", 0.0);
-  s.real("chip2_rotation_z_deg", c.chip2_rotation_z_deg, -360.0, 360.0,
-         "chip 2 -> chip 1 mounting rotation vector, z component", 0.0);
-}
-
-DualChipFusion::DualChipFusion(const DualChipFusionConfig& c) {
-  const Vec3 v(deg_to_rad(c.chip2_rotation_x_deg), deg_to_rad(c.chip2_rotation_y_deg),
-               deg_to_rad(c.chip2_rotation_z_deg));
-  const double angle = v.norm();
-  chip2_to_chip1_ =
-      angle > 0.0 ? Eigen::AngleAxisd(angle, v / angle).toRotationMatrix() : Mat3::Identity();
+Mat3 rotation_from_intrinsic_xyz_deg(const schema::Triple& xyz) noexcept {
+  Mat3 r = (Eigen::AngleAxisd(deg_to_rad(xyz[0]), Vec3::UnitX()) *
+            Eigen::AngleAxisd(deg_to_rad(xyz[1]), Vec3::UnitY()) *
+            Eigen::AngleAxisd(deg_to_rad(xyz[2]), Vec3::UnitZ()))
+               .toRotationMatrix();
   // Exact signs for right angles (cos 180° is not exactly −1 in floating point).
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      double& m = chip2_to_chip1_(i, j);
+      double& m = r(i, j);
       if (std::abs(m) < 1e-12) m = 0.0;
       if (std::abs(m - 1.0) < 1e-12) m = 1.0;
       if (std::abs(m + 1.0) < 1e-12) m = -1.0;
     }
   }
+  return r;
 }
+
+void describe(schema::Section& s, DualChipFusionConfig& c) {
+  s.triple("chip2_rotation_xyz_deg", c.chip2_rotation_xyz_deg, -180.0, 180.0,
+           "mounting of chip 2 relative to chip 1: intrinsic rotations about x, y, z",
+           schema::Triple{180.0, 0.0, 0.0});
+}
+
+DualChipFusion::DualChipFusion(const DualChipFusionConfig& c)
+    : chip2_to_chip1_(rotation_from_intrinsic_xyz_deg(c.chip2_rotation_xyz_deg)) {}
 
 // rt-safe
 FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,

@@ -12,13 +12,15 @@
 namespace hesa::estimation {
 
 struct DualChipFusionConfig {
-  /// Rotation chip 2 → chip 1 as a rotation vector (axis × angle), degrees.
-  double chip2_rotation_x_deg = 180.0;
-  double chip2_rotation_y_deg = 0.0;
-  double chip2_rotation_z_deg = 0.0;
+  /// Rotation chip 2 → chip 1 as intrinsic rotations about x, y, z (R = Rx·Ry·Rz), degrees;
+  /// the same convention as devices.<name>.chip2_rotation_xyz_deg of the device file.
+  schema::Triple chip2_rotation_xyz_deg{180.0, 0.0, 0.0};
 };
 
 void describe(schema::Section& section, DualChipFusionConfig& config);
+
+/// R = Rx(x)·Ry(y)·Rz(z) from degrees, with right-angle entries made exact.
+Mat3 rotation_from_intrinsic_xyz_deg(const schema::Triple& xyz) noexcept;
 
 /// Which chips contributed to a fused value.
 enum class FusionSource : std::uint8_t { kBoth, kChip1Only, kChip2Only, kNone };

@@ -6,16 +6,14 @@
 #include <Eigen/Eigenvalues>
 
 #include "common/units.hpp"
+#include "estimation/dual_chip_fusion.hpp"
 
 namespace hesa::estimation {
 
 void describe(schema::Section& s, SegmentAlignmentConfig& c) {
-  s.real("nominal_rotation_x_deg", c.nominal_rotation_x_deg, -360.0, 360.0,
-         "nominal segment -> sensor mounting rotation vector, x component", 0.0);
-  s.real("nominal_rotation_y_deg", c.nominal_rotation_y_deg, -360.0, 360.0,
-         "nominal segment -> sensor mounting rotation vector, y component", 0.0);
-  s.real("nominal_rotation_z_deg", c.nominal_rotation_z_deg, -360.0, 360.0,
-         "nominal segment -> sensor mounting rotation vector, z component", 0.0);
+  s.triple("nominal_rotation_xyz_deg", c.nominal_rotation_xyz_deg, -180.0, 180.0,
+           "nominal segment -> sensor mounting: intrinsic rotations about x, y, z",
+           schema::Triple{0.0, 0.0, 0.0});
   s.boolean("learn_flexion_axis", c.learn_flexion_axis,
             "learn the flexion axis from the first strides (thighs)", true);
   s.real("learning_motion_s", c.learning_motion_s, 1.0, 120.0,
@@ -27,10 +25,7 @@ void describe(schema::Section& s, SegmentAlignmentConfig& c) {
 }
 
 SegmentAlignment::SegmentAlignment(const SegmentAlignmentConfig& c) : config_(c) {
-  const Vec3 v(deg_to_rad(c.nominal_rotation_x_deg), deg_to_rad(c.nominal_rotation_y_deg),
-               deg_to_rad(c.nominal_rotation_z_deg));
-  const double a = v.norm();
-  nominal_ = a > 0.0 ? Eigen::AngleAxisd(a, v / a).toRotationMatrix() : Mat3::Identity();
+  nominal_ = rotation_from_intrinsic_xyz_deg(c.nominal_rotation_xyz_deg);
   if (!(c.learning_motion_s > 0.0)) {
     throw std::invalid_argument("alignment.learning_motion_s must be > 0");
   }

@@ -20,10 +20,9 @@
 namespace hesa::estimation {
 
 struct SegmentAlignmentConfig {
-  /// Nominal segment → sensor mounting as a rotation vector, degrees (formats §4: identity).
-  double nominal_rotation_x_deg = 0.0;
-  double nominal_rotation_y_deg = 0.0;
-  double nominal_rotation_z_deg = 0.0;
+  /// Nominal segment → sensor mounting, intrinsic rotations about x, y, z in degrees
+  /// (formats §4: identity).
+  schema::Triple nominal_rotation_xyz_deg{0.0, 0.0, 0.0};
   bool learn_flexion_axis = true;        ///< thighs: true; torso: false
   double learning_motion_s = 8.0;        ///< moving time (|ω| above threshold) to learn from
   double motion_threshold_rad_s = 0.5;

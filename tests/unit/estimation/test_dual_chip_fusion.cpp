@@ -62,8 +62,7 @@ TEST(DualChipFusion, IndependentNoiseAveragesDown) {
 
 TEST(DualChipFusion, ArbitraryMountingAndSingleChipAndChip2Only) {
   DualChipFusionConfig cfg;
-  cfg.chip2_rotation_x_deg = 0.0;
-  cfg.chip2_rotation_z_deg = 90.0;
+  cfg.chip2_rotation_xyz_deg = {0.0, 0.0, 90.0};
   const DualChipFusion f{cfg};
   ImuSi c1, c2;
   c1.gyro_rad_s = Vec3(1, 0, 0);
