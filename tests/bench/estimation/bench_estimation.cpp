@@ -73,3 +73,22 @@ BENCHMARK(BM_BodyTickUpdateBothHips)->Repetitions(9)->ReportAggregatesOnly(true)
 
 }  // namespace
 }  // namespace hesa::estimation
+
+namespace hesa::estimation {
+namespace {
+
+// The orientation filter alone (owned by the orientation engineer), to attribute the total.
+void BM_OrientationFilterAlone(benchmark::State& st) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const double ph = 0.03 * static_cast<double>(k++ & 4095);
+    f.update(Vec3(0.2 * std::sin(ph), 0.1, 2.0 * std::sin(ph)),
+             Vec3(std::sin(ph), 0.5, 9.8 + std::cos(ph)), 0.005);
+  }
+  benchmark::DoNotOptimize(f.state().sensor_to_world.coeffs());
+}
+BENCHMARK(BM_OrientationFilterAlone)->Repetitions(9)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace hesa::estimation
