@@ -154,39 +154,38 @@ ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
 
 std::string emit_thermal_yaml(const ThermalModelConfig& c,
                               const std::array<ChipThermalFit, kChipCount>* fits,
-                              std::size_t chip_count, const std::string& source) {
+                              std::size_t chip_count, const std::string& indent) {
   std::string out;
   char buf[256];
-  out += "# hesa calibration v1 (written by hesa calibrate --thermal)\n";
-  out += "# source: " + source + "\n";
-  out += "# offset(T) = c1 t^3 + c2 t^2 + c3 t + c4, t = T - reference_temperature_c;\n";
-  out += "# accel in m/s^2, gyro in rad/s; accel c4 = 0 (measured by the standing calibration)\n";
-  out += "thermal:\n";
-  out += std::string("  enabled: ") + (c.enabled ? "true" : "false") + "\n";
-  std::snprintf(buf, sizeof buf, "  reference_temperature_c: %.17g\n", c.reference_temperature_c);
-  out += buf;
+  const std::string i1 = indent + "  ";
+  const std::string i2 = indent + "    ";
+  out += indent + "thermal:\n";
+  out += i1 + "enabled: " + (c.enabled ? "true" : "false") + "\n";
+  std::snprintf(buf, sizeof buf, "reference_temperature_c: %.17g\n", c.reference_temperature_c);
+  out += i1 + buf;
   for (std::size_t chip = 0; chip < chip_count && chip < kChipCount; ++chip) {
     const auto& cc = c.chips[chip];
-    out += chip == 0 ? "  chip1:\n" : "  chip2:\n";
+    out += i1 + (chip == 0 ? "chip1:\n" : "chip2:\n");
     if (fits != nullptr) {
-      std::snprintf(buf, sizeof buf, "    # %zu samples; residual rms / max (SI):\n",
+      std::snprintf(buf, sizeof buf, "# %zu samples; residual rms / max after the fit (SI):\n",
                     (*fits)[chip].sample_count);
-      out += buf;
+      out += i2 + buf;
       for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
         const auto& f = (*fits)[chip].channels[ch];
-        std::snprintf(buf, sizeof buf, "    #   %-7s rms %.4g  max %.4g  (std before %.4g)\n",
+        std::snprintf(buf, sizeof buf, "#   %-7s rms %.4g  max %.4g  (std before %.4g)\n",
                       kChannelNames[ch], f.rms_residual, f.max_abs_residual, f.raw_std);
-        out += buf;
+        out += i2 + buf;
       }
     }
-    std::snprintf(buf, sizeof buf, "    temperature_min_c: %.17g\n    temperature_max_c: %.17g\n",
-                  cc.temperature_min_c, cc.temperature_max_c);
-    out += buf;
+    std::snprintf(buf, sizeof buf, "temperature_min_c: %.17g\n", cc.temperature_min_c);
+    out += i2 + buf;
+    std::snprintf(buf, sizeof buf, "temperature_max_c: %.17g\n", cc.temperature_max_c);
+    out += i2 + buf;
     for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
       for (std::size_t k = 0; k < 4; ++k) {
-        std::snprintf(buf, sizeof buf, "    %s_c%zu: %.17g\n", kChannelNames[ch], k + 1,
+        std::snprintf(buf, sizeof buf, "%s_c%zu: %.17g\n", kChannelNames[ch], k + 1,
                       cc.channels[ch].c[k]);
-        out += buf;
+        out += i2 + buf;
       }
     }
   }

@@ -87,9 +87,11 @@ struct ChipThermalFit {
 ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
                                 double reference_temperature_c, double min_span_c = 3.0);
 
-/// CALIB.yaml text (plain emitter; config/ loads it with describe() above under `thermal`).
+/// The `thermal:` block of a calibration file (plain YAML emitter: only config/ may use the YAML
+/// library; config/ loads it with describe() above). Every line starts with `indent`; fits,
+/// when given, are written as comments (residuals per channel).
 std::string emit_thermal_yaml(const ThermalModelConfig& config,
                               const std::array<ChipThermalFit, kChipCount>* fits,
-                              std::size_t chip_count, const std::string& source);
+                              std::size_t chip_count, const std::string& indent);
 
 }  // namespace hesa::estimation

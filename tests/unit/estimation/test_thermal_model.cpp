@@ -91,7 +91,7 @@ TEST(ThermalModel, YamlCarriesEveryCoefficientAtFullPrecision) {
   ThermalModelConfig cfg;
   cfg.enabled = true;
   cfg.chips[0].channels[5].c = {1.25e-7, -3.5e-5, 0.000123456789012345, 0.0};
-  const std::string y = emit_thermal_yaml(cfg, nullptr, 2, "unit test");
+  const std::string y = emit_thermal_yaml(cfg, nullptr, 2, "");
   EXPECT_NE(y.find("thermal:\n  enabled: true\n"), std::string::npos);
   const auto at = y.find("    gyro_z_c3: ");
   ASSERT_NE(at, std::string::npos);
