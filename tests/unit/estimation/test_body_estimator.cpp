@@ -8,6 +8,7 @@
 
 #include "estimation/body_estimator.hpp"
 #include "synthetic_walk.hpp"
+#include "tests/support/data_dir.hpp"
 
 namespace hesa::estimation {
 namespace {
@@ -125,9 +126,7 @@ TEST(BodyEstimator, LogThatStartsWalkingAlignsFromTheWalkingItself) {
 
 /// tum_walk4: real walking, si, single chip, ~100 Hz, unaligned sensors, no standing period.
 TEST(BodyEstimator, RealWalkingLogReplaysWithPlausibleHipFlexion) {
-  const char* env = std::getenv("HESA_DATA_DIR");
-  const std::string dir = env ? env : HESA_DEFAULT_DATA_DIR;
-  const std::string path = dir + "/walking/tum_walk4.raw.csv";
+  const std::string path = test::require_data_file("walking/tum_walk4.raw.csv");
   std::ifstream in(path);
   ASSERT_TRUE(in.good()) << "cannot open " << path << " (set HESA_DATA_DIR)";
   BodyEstimatorConfig cfg;

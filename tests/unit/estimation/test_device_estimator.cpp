@@ -175,3 +175,64 @@ TEST(DeviceEstimator, StateRoundTripGivesTheSameAnswer) {
 
 }  // namespace
 }  // namespace hesa::estimation
+
+namespace hesa::estimation {
+namespace {
+
+/// Static device, each chip with its own white noise and first-order Markov drifting bias
+/// (thesis eq. 2.7–2.8, φ = 0.9995): the fused device's noise and its 1-s-average spread (bias
+/// instability proxy) are lower than either chip's alone.
+TEST(DeviceEstimator, FusedDeviceIsQuieterAndMoreStableThanEitherChip) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double phi = 0.9995;
+  const double sigma_w = 0.002 * std::sqrt(1.0 - phi * phi);  // stationary σ = 2 mrad/s
+  Vec3 m1 = Vec3::Zero(), m2 = Vec3::Zero();
+  DeviceEstimatorConfig cfg;
+  cfg.filters.gyro_lowpass_enabled = false;  // compare raw noise levels
+  DeviceEstimator fused(cfg, DeviceCalibration{});
+  DeviceEstimator alone1(cfg, DeviceCalibration{});
+  DeviceEstimator alone2(cfg, DeviceCalibration{});
+  struct Acc { double s = 0, s2 = 0, bin = 0, b = 0, b2 = 0; int k = 0, nb = 0; };
+  std::array<Acc, 3> acc{};
+  const auto add = [](Acc& a, double v) {
+    a.s += v; a.s2 += v * v; a.bin += v;
+    if (++a.k % 200 == 0) { const double m = a.bin / 200.0; a.b += m; a.b2 += m * m; ++a.nb; a.bin = 0; }
+  };
+  for (int k = 0; k < 120000; ++k) {  // 10 min at 200 Hz
+    for (int i = 0; i < 3; ++i) {
+      m1[i] = phi * m1[i] + sigma_w * n(rng);
+      m2[i] = phi * m2[i] + sigma_w * n(rng);
+    }
+    const DeviceSample s = testing::raw_dual_sample(k * kPeriodNs, kUp, Vec3::Zero(), m1, m2, rng, 3.0);
+    DeviceSample s1 = s, s2 = s;
+    s1.has_chip2 = false;
+    s2.has_chip2 = false;
+    s2.chip1 = s.chip2;  // chip 2 alone, in its own axes (z opposed: sign irrelevant for spread)
+    fused.update(s, SampleUnits::kRaw);
+    alone1.update(s1, SampleUnits::kRaw);
+    alone2.update(s2, SampleUnits::kRaw);
+    add(acc[0], fused.state().measurement.gyro_rad_s.z());
+    add(acc[1], alone1.state().measurement.gyro_rad_s.z());
+    add(acc[2], alone2.state().measurement.gyro_rad_s.z());
+  }
+  std::array<double, 3> noise{}, instability{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double mean = acc[i].s / acc[i].k;
+    noise[i] = std::sqrt(acc[i].s2 / acc[i].k - mean * mean);
+    const double bm = acc[i].b / acc[i].nb;
+    instability[i] = std::sqrt(acc[i].b2 / acc[i].nb - bm * bm);
+  }
+  std::printf("[ metric ] gyro z std (mrad/s): fused %.3f, chip1 %.3f, chip2 %.3f; 1-s mean std: "
+              "fused %.3f, chip1 %.3f, chip2 %.3f\n",
+              1e3 * noise[0], 1e3 * noise[1], 1e3 * noise[2], 1e3 * instability[0],
+              1e3 * instability[1], 1e3 * instability[2]);
+  for (std::size_t c = 1; c < 3; ++c) {
+    EXPECT_LT(noise[0], 0.8 * noise[c]);
+    EXPECT_GT(noise[0], 0.6 * noise[c]);  // ≈ 1/√2: two-sided
+    EXPECT_LT(instability[0], 0.85 * instability[c]);
+  }
+}
+
+}  // namespace
+}  // namespace hesa::estimation
