@@ -107,6 +107,10 @@ int run_one(const SimArgs& a) {
   const SimResult r = run_sim(config, o);
   if (!a.quiet && tty) std::fprintf(stderr, "\n");
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
+  if (!r.first_refusal.empty()) {
+    std::printf("assist was refused %s (failed pre-assist checks, S25)\n",
+                r.first_refusal.c_str());
+  }
   std::printf("hesa sim: scenario %s, %.1f s simulated (%llu ticks); %.1f s in assist; peak "
               "|torque| %.2f Nm; final mode %s; faults: %s; %llu events\n",
               a.scenario.c_str(), r.duration_s, static_cast<unsigned long long>(r.ticks),

@@ -245,7 +245,8 @@ class Validator {
     }
     for (const auto& sub : s.sections()) {
       if (seen.count(sub.key())) continue;
-      if (!sub.optional()) {
+      // A section may be left out when nothing in it is required: its keys take their defaults.
+      if (!sub.optional() && has_required(sub)) {
         fail(map, join(path, sub.key()),
              "missing required section; add '" + sub.key() + ":' with its keys (" +
                  sub.description() + ")");
@@ -448,6 +449,16 @@ class Validator {
         writes_.push_back([t = f.triple, d = *f.default_triple] { *t = d; });
         return;
     }
+  }
+
+  static bool has_required(const Section& s) {
+    for (const auto& f : s.fields()) {
+      if (f.required) return true;
+    }
+    for (const auto& sub : s.sections()) {
+      if (!sub.optional() && has_required(sub)) return true;
+    }
+    return false;
   }
 
   /// An optional section the file does not have: present = false, its keys back to defaults

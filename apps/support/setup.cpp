@@ -19,9 +19,7 @@ controller::CycleConfig make_cycle_config(const HesaConfig& file, SampleUnits un
     // The devices section is the one source of ranges and chip-2 mounting.
     est.conversion.accel_range_g = static_cast<double>(dev.accel_range_g);
     est.conversion.gyro_range_dps = static_cast<double>(dev.gyro_range_dps);
-    est.fusion.chip2_rotation_x_deg = dev.chip2_rotation_xyz_deg[0];
-    est.fusion.chip2_rotation_y_deg = dev.chip2_rotation_xyz_deg[1];
-    est.fusion.chip2_rotation_z_deg = dev.chip2_rotation_xyz_deg[2];
+    est.fusion.chip2_rotation_xyz_deg = dev.chip2_rotation_xyz_deg;
     if (recorded && units == SampleUnits::kRaw) {
       if ((recorded->accel_range_g != dev.accel_range_g ||
            recorded->gyro_range_dps != dev.gyro_range_dps) &&

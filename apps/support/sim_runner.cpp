@@ -239,6 +239,17 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
       result.peak_abs_torque_nm = std::max(result.peak_abs_torque_nm, std::abs(command[s]));
     }
     result.events += out->event_count;
+    for (std::uint8_t e = 0; e < out->event_count; ++e) {
+      if (out->events[e].kind == EventKind::kRefused && result.first_refusal.empty()) {
+        const auto failures = cycle->pre_assist_failures();
+        result.first_refusal = "at t = " + std::to_string(t_s) + " s:";
+        for (std::size_t c = 0; c < safety::kPreAssistCheckCount; ++c) {
+          if (failures.test(static_cast<safety::PreAssistCheck>(1u << c))) {
+            result.first_refusal += " " + std::string(safety::kPreAssistCheckNames[c]);
+          }
+        }
+      }
+    }
     if (out_writer) out_writer->write(*out);
     if (event_writer) event_writer->write(*out);
     if (options.on_tick) options.on_tick(*out, generator->truth());

@@ -47,6 +47,7 @@ struct SimResult {
   double peak_abs_torque_nm = 0.0;
   std::uint64_t events = 0;
   std::string notes;
+  std::string first_refusal;  ///< the pre-assist checks that failed when assist was refused
 };
 
 /// Throws std::runtime_error on a config the controller refuses or an unwritable output.
