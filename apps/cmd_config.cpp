@@ -15,6 +15,7 @@ namespace {
 struct ConfigOptions {
   std::string file;
   bool markdown = false;
+  bool yaml = false;
 };
 
 int run_check(const ConfigOptions& o) {
@@ -35,7 +36,9 @@ int run_schema(const ConfigOptions& o) {
   auto config = std::make_unique<HesaConfig>();
   schema::Section root;
   describe(root, *config);
-  const std::string text = o.markdown ? config::schema_markdown(root) : config::schema_text(root);
+  const std::string text = o.markdown ? config::schema_markdown(root)
+                           : o.yaml   ? config::schema_yaml_skeleton(root)
+                                      : config::schema_text(root);
   std::fwrite(text.data(), 1, text.size(), stdout);
   return kExitOk;
 }
@@ -55,6 +58,9 @@ void register_config(CLI::App& root, Commands& commands) {
       "schema", "print every key: path, type, unit, allowed values, default or REQUIRED");
   schema_cmd->add_flag("--markdown", options->markdown,
                        "print the generated part of docs/config.md instead");
+  schema_cmd->add_flag("--yaml", options->yaml,
+                       "print a commented device-file skeleton with every default instead")
+      ->excludes("--markdown");
   commands.push_back({schema_cmd, [options] { return run_schema(*options); }});
 }
 

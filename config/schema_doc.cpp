@@ -103,7 +103,33 @@ void yaml_section(const Section& s, std::size_t indent, std::string& out) {
   }
 }
 
+void skeleton_section(const Section& s, std::size_t indent, std::string& out) {
+  const std::string pad(indent, ' ');
+  for (const auto& f : s.fields()) {
+    std::string line = pad + f.key + ":";
+    if (!f.required) line += " " + schema::default_text(f);
+    if (line.size() < 40) line += std::string(40 - line.size(), ' ');
+    line += "  # ";
+    if (f.required) line += "REQUIRED, " + schema::allowed_text(f) + ": ";
+    out += line + f.description + "\n";
+  }
+  for (const auto& sub : s.sections()) {
+    out += pad + sub.key() + ":" + std::string(indent + sub.key().size() + 1 < 40
+                                                   ? 40 - indent - sub.key().size() - 1
+                                                   : 0,
+                                               ' ') +
+           "  # " + sub.description() + (sub.optional() ? " (optional)" : "") + "\n";
+    skeleton_section(sub, indent + 2, out);
+  }
+}
+
 }  // namespace
+
+std::string schema_yaml_skeleton(const Section& root) {
+  std::string out;
+  skeleton_section(root, 0, out);
+  return out;
+}
 
 std::string schema_text(const Section& root) {
   struct Row {

@@ -18,6 +18,11 @@ std::string schema_markdown(const schema::Section& root);
 /// values (optional sections whose present flag is false are left out).
 std::string to_yaml(const schema::Section& root);
 
+/// A commented device-file skeleton: every key with its default and its description as a
+/// comment; required keys are left empty with "REQUIRED" (so the skeleton does not load until
+/// they are filled in).
+std::string schema_yaml_skeleton(const schema::Section& root);
+
 /// Number of value keys in the tree (all sections), and of safety keys.
 std::size_t count_keys(const schema::Section& root);
 std::size_t count_safety_keys(const schema::Section& root);

@@ -118,6 +118,14 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("actuators", "the hip drives", &c.actuators_present), c.actuators);
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
+  describe(root.section("orientation", "the orientation filter of each yIMU device (estimation)",
+                        &c.orientation_present),
+           c.orientation);
+  describe(root.section("gait_phase", "gait phase and walking detection per hip (estimation)",
+                        &c.gait_phase_present),
+           c.gait_phase);
+  describe(root.section("assist", "the assist strategy (controller)", &c.assist_present),
+           c.assist);
 }
 
 HesaConfig load_hesa_config(const std::string& path) {

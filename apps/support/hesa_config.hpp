@@ -12,6 +12,9 @@
 
 #include "common/body.hpp"
 #include "common/schema.hpp"
+#include "controller/assist_strategy.hpp"
+#include "estimation/gait_phase.hpp"
+#include "estimation/orientation_filter.hpp"
 #include "safety/safety_config.hpp"
 
 namespace hesa {
@@ -116,6 +119,12 @@ struct HesaConfig {
   TelemetryConfig telemetry;
   bool recording_present = false;
   RecordingConfig recording;
+  bool orientation_present = false;
+  estimation::OrientationFilterConfig orientation;  ///< one filter per yIMU device, same config
+  bool gait_phase_present = false;
+  estimation::GaitPhaseConfig gait_phase;           ///< per hip, same config
+  bool assist_present = false;
+  controller::AssistConfig assist;
   // Sections of later modules go here, each with its `bool <name>_present` when optional.
 };
 

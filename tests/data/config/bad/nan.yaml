@@ -88,3 +88,78 @@ telemetry:
 recording:
   enabled: false                # record a raw log of every run
   directory: recordings         # where recordings go
+
+# The modules' sections below are optional; these are their defaults (from each module's
+# describe(), `hesa config schema --yaml`). Delete a section to take the defaults silently.
+orientation:                              # the orientation filter of each yIMU device (estimation)
+  accel_time_constant_s: 2.5              # tilt correction: time constant of the low-pass on the specific force (inertial frame)
+  accel_trust_time_constant_s: 1          # accel trust: time constant of the low-passed deviation of |a| from 1 g (0: none)
+  accel_trust_attack_time_constant_s: 0.05  # accel trust: time constant while the deviation rises (an envelope: fast attack)
+  accel_trust_full_m_s2: 15               # accel trust: low-passed deviation from 1 g below this means full trust
+  accel_trust_zero_m_s2: 40               # accel trust: low-passed deviation at or above this means none (linear in between)
+  init_time_s: 1                          # initialisation from gravity: the specific force is averaged over this long
+  rest_filter_time_constant_s: 0.5        # rest detector: time constant of its low-passes
+  rest_gyro_threshold_rad_s: 0.035        # rest detector: RMS gyro deviation from its low-pass below this
+  rest_accel_threshold_m_s2: 0.5          # rest detector: RMS accel deviation from its low-pass below this
+  rest_gyro_bias_max_rad_s: 0.044         # rest detector: low-passed gyro (the bias, if at rest) below this
+  rest_min_time_s: 1.5                    # rest detector: conditions held this long mean rest
+  bias_time_constant_s: 2                 # at rest the gyro bias estimate follows the gyro with this time constant
+  nominal_time_step_s: 0.001              # time step the coefficients are first computed for (others recompute them)
+  max_time_step_s: 0.1                    # a sample whose time step is outside (0, this] is ignored and flagged
+  norm_error_limit: 0.01                  # S24: quaternion norm error that flags the orientation invalid
+  gravity_plausible_deviation_m_s2: 2.5   # S24: low-passed specific force further than this from 1 g flags it invalid
+  gyro_saturation_rad_s: 0                # a gyro axis at or above this is flagged saturated (0: not checked)
+  accel_saturation_m_s2: 0                # an accel axis at or above this is saturated and not used for tilt (0: not checked)
+gait_phase:                               # gait phase and walking detection per hip (estimation)
+  estimator: phase_portrait               # gait phase estimator
+  max_flexion_phase: 0.87                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
+  table_learning_rate: 0.5                # weight of the newest stride in the phase linearising map
+  events:                                 # stride segmentation and walking logic
+    min_stride_amplitude_deg: 15          # peak-to-peak hip flexion a stride must reach to count as walking
+    velocity_hysteresis_deg_s: 15         # hip speed that must be exceeded between two extremum events
+    stride_period_min_s: 0.6              # shortest plausible stride period
+    stride_period_max_s: 2.5              # longest plausible stride period
+    strides_to_confirm: 2                 # consecutive plausible strides before walking is declared
+    stop_timeout_factor: 1.5              # walking stops when no stride ends within this many running periods
+    period_smoothing: 0.5                 # weight of the newest stride in the running stride period
+    range_window_s: 2.5                   # window of the running hip angle range
+  adaptive_oscillator:                    # adaptive oscillator parameters
+    harmonics: 3                          # number of harmonic oscillators learning the hip trajectory
+    phase_gain: 12                        # coupling gain of the phases (nu_phi)
+    frequency_gain: 12                    # adaptation gain of the frequency (nu_omega)
+    amplitude_gain: 4                     # adaptation gain of the amplitudes (nu_a)
+    initial_frequency_hz: 0.9             # stride frequency the oscillators start from
+    min_frequency_hz: 0.3                 # lowest stride frequency
+    max_frequency_hz: 2                   # highest stride frequency
+assist:                                   # the assist strategy (controller)
+  strategy: zero                          # assist strategy (zero = transparent)
+  torque_unit: nm_per_kg                  # unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass
+  ramp_in_s: 1                            # S5: ramp from zero on every entry to assist and every parameter change
+  ramp_out_s: 0.3                         # ramp to zero when assistance is withdrawn
+  min_phase_confidence: 0.6               # gait phase confidence below which phase strategies give zero torque
+  bench_mode: false                       # allow bench profiles (constant, sine, chirp); never on a wearer
+  hesa_phase:                             # tau = peak * (sin 2pi(phase - shift) + r2 sin 4pi(...))
+    peak_torque: 0.08                     # peak torque, in torque_unit
+    phase_shift: 0.35                     # cycle fraction: flexion torque peaks at phase_shift + 0.25
+    second_harmonic_ratio: 0              # relative amplitude of the second harmonic
+    second_harmonic_shift: 0              # cycle fraction shift of the second harmonic
+  spline_profile:                         # extension and flexion bursts over the gait cycle
+    extension_onset: 0.9                  # extension burst start, cycle
+    extension_peak: 0.05                  # extension burst peak, cycle
+    extension_offset: 0.3                 # extension burst end, cycle
+    extension_peak_torque: 0.1            # extension burst magnitude, in torque_unit
+    flexion_onset: 0.45                   # flexion burst start, cycle
+    flexion_peak: 0.6                     # flexion burst peak, cycle
+    flexion_offset: 0.8                   # flexion burst end, cycle
+    flexion_peak_torque: 0.08             # flexion burst magnitude, in torque_unit
+  delayed_feedback:                       # tau_R = k y(t - dt), tau_L = -k y(t - dt)
+    gain: 0.15                            # kappa, in torque_unit
+    delay_s: 0.25                         # delay of the feedback
+  bench:                                  # bench profiles (bench_mode only)
+    profile: constant                     # bench torque profile
+    amplitude_nm: 1                       # amplitude
+    offset_nm: 0                          # constant part
+    frequency_hz: 1                       # sine frequency, chirp start
+    chirp_end_frequency_hz: 10            # chirp end frequency
+    chirp_duration_s: 10                  # chirp sweep time
+    torque_max_nm: 3                      # bench mode's own torque limit (below the safety limit)
