@@ -26,6 +26,9 @@ struct Field {
   std::string description;  ///< one line
   bool required = false;    ///< safety keys: required, never default-filled (SAFETY.md)
   bool safety = false;      ///< named in SAFETY.md
+  /// Validated before every other key of its section (a format version: a file written for
+  /// another version is refused for that, not for the keys that version changed).
+  bool check_first = false;
   double min = 0.0;         ///< inclusive, kReal and kInteger
   double max = 0.0;         ///< inclusive
   std::vector<std::string> choices;  ///< kChoice

@@ -190,9 +190,36 @@ class Validator {
                          : "expected a section (a map of keys)") +
                ", found " + describe_found(map));
     }
+    if (map.children.size() % 2 != 0) fail(map, path, "a key without a value");
     std::map<std::string, std::size_t> seen;  // key -> line
     std::map<std::string, double> reals;      // for orderings
     std::map<std::string, const YamlNode*> real_nodes;
+    for (const auto& f : s.fields()) {
+      if (!f.check_first) continue;
+      const YamlNode* given = nullptr;
+      YamlNode null_at_key;
+      for (std::size_t i = 0; i + 1 < map.children.size(); i += 2) {
+        const YamlNode& k = map.children[i];
+        if (k.kind == YamlNode::Kind::kScalar && k.value == f.key) {
+          given = &map.children[i + 1];
+          if (given->kind == YamlNode::Kind::kNull) {
+            null_at_key.line = k.line;
+            null_at_key.column = k.column;
+            given = &null_at_key;
+          }
+          break;
+        }
+      }
+      if (given == nullptr && f.required) missing(f, map, join(path, f.key));
+      if (given != nullptr) {
+        LoadReport ignored;
+        Validator first(source_, ignored);
+        first.root_ = root_;
+        std::map<std::string, double> r;
+        std::map<std::string, const YamlNode*> n;
+        first.field(f, *given, join(path, f.key), r, n);
+      }
+    }
     for (std::size_t i = 0; i + 1 < map.children.size(); i += 2) {
       const YamlNode& k = map.children[i];
       const YamlNode& value = map.children[i + 1];
@@ -232,14 +259,7 @@ class Validator {
     for (const auto& f : s.fields()) {
       if (seen.count(f.key)) continue;
       const std::string key_path = join(path, f.key);
-      if (f.required) {
-        fail(map, key_path,
-             std::string("missing required key") + (f.safety ? " (a safety key, SAFETY.md: no "
-                                                              "default)"
-                                                            : "") +
-                 "; add '" + f.key + ": <value>' with " + schema::allowed_text(f) + " (" +
-                 f.description + ")");
-      }
+      if (f.required) missing(f, map, key_path);
       if (f.type == Type::kReal && f.default_number) reals[f.key] = *f.default_number;
       write_default(f);
     }
@@ -277,6 +297,14 @@ class Validator {
   [[noreturn]] void fail(const YamlNode& at, const std::string& key_path,
                          const std::string& problem) const {
     throw ConfigError(source_, at.line, at.column, key_path, problem);
+  }
+
+  [[noreturn]] void missing(const Field& f, const YamlNode& map,
+                            const std::string& key_path) const {
+    fail(map, key_path,
+         std::string("missing required key") +
+             (f.safety ? " (a safety key, SAFETY.md: no default)" : "") + "; add '" + f.key +
+             ": <value>' with " + schema::allowed_text(f) + " (" + f.description + ")");
   }
 
   void unknown_key(const Section& s, const YamlNode& k, const std::string& key_path) const {

@@ -107,7 +107,8 @@ void describe(schema::Section& s, RecordingConfig& c) {
 
 void describe(schema::Section& root, HesaConfig& c) {
   root.integer("hesa_config_version", c.hesa_config_version, kHesaConfigVersion,
-               kHesaConfigVersion, "version of the device-file format this file is written for");
+               kHesaConfigVersion, "version of the device-file format this file is written for")
+      .check_first = true;
   // One line per section. A module's section: describe(root.section("<name>", "<what>",
   // &c.<name>_present), c.<name>); with the module's own describe(Section&, XConfig&).
   describe(root.section("wearer", "the person wearing the exoskeleton"), c.wearer);

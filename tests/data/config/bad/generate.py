@@ -86,7 +86,8 @@ add("top_level_sequence.yaml", "- torso\n- thigh_left\n", 1,
 add("top_level_scalar.yaml", "hesa\n", 1, "the top level must be a map of sections, found 'hesa'")
 add("deep_nesting.yaml", BASE + "extra: " + "[" * 40 + "]" * 40 + "\n", len(LINES),
     "nesting deeper than 16 levels")
-add("non_scalar_key.yaml", "? [torso, thigh_left]\n: 1\n", 1, "a key must be a plain word")
+add("non_scalar_key.yaml", "hesa_config_version: 1\n? [torso, thigh_left]\n: 1\n", 2,
+    "a key must be a plain word")
 
 # --- plain YAML only
 add_value("anchor.yaml", "torque_max_nm", "&limit 12.0", "YAML anchors (&limit) are not allowed")
@@ -150,6 +151,12 @@ add("missing_wearer_mass.yaml", t, line_of("height_m") - 1, "wearer.mass_kg: mis
 # --- types
 add_value("version_2.yaml", "hesa_config_version", "2",
           "hesa_config_version: value 2 is out of range; allowed: integer in [1, 1]")
+t, n = set_value("hesa_config_version", "2")
+add("version_2_with_new_keys.yaml", t.replace("\nwearer:", "\nwearer_v2:"), n,
+    "hesa_config_version: value 2 is out of range; allowed: integer in [1, 1]")
+t, _ = delete_key("hesa_config_version")
+add("missing_version_with_unknown_key.yaml", t.replace("\nwearer:", "\nwearer_v2:"), None,
+    "hesa_config_version: missing required key")
 add_value("version_quoted.yaml", "hesa_config_version", '"1"',
           'expected an integer (unquoted), found the string "1"')
 add_value("string_for_real.yaml", "torque_max_nm", "twelve",

@@ -1,2 +1,3 @@
+hesa_config_version: 1
 ? [torso, thigh_left]
 : 1
