@@ -58,8 +58,9 @@ void register_config(CLI::App& root, Commands& commands) {
       "schema", "print every key: path, type, unit, allowed values, default or REQUIRED");
   schema_cmd->add_flag("--markdown", options->markdown,
                        "print the generated part of docs/config.md instead");
-  schema_cmd->add_flag("--yaml", options->yaml,
-                       "print a commented device-file skeleton with every default instead")
+  schema_cmd
+      ->add_flag("--yaml", options->yaml,
+                 "print a commented device-file skeleton with every default instead")
       ->excludes("--markdown");
   commands.push_back({schema_cmd, [options] { return run_schema(*options); }});
 }

@@ -9,8 +9,7 @@ namespace hesa::schema {
 namespace {
 void check_new_key(const Section& s, const std::string& key) {
   if (s.find_field(key) != nullptr || s.find_section(key) != nullptr) {
-    throw std::logic_error("schema: key '" + key + "' declared twice in section '" + s.key() +
-                           "'");
+    throw std::logic_error("schema: key '" + key + "' declared twice in section '" + s.key() + "'");
   }
 }
 }  // namespace
@@ -40,9 +39,8 @@ Field& Section::real(std::string key, double& target, double min, double max,
   return fields_.back();
 }
 
-Field& Section::integer(std::string key, std::int64_t& target, std::int64_t min,
-                        std::int64_t max, std::string description,
-                        std::optional<std::int64_t> default_value) {
+Field& Section::integer(std::string key, std::int64_t& target, std::int64_t min, std::int64_t max,
+                        std::string description, std::optional<std::int64_t> default_value) {
   check_new_key(*this, key);
   if (!(min <= max)) throw std::logic_error("schema: empty range for '" + key + "'");
   Field f;
@@ -111,13 +109,11 @@ Field& Section::string(std::string key, std::string& target, std::string descrip
   return fields_.back();
 }
 
-Field& Section::integer_of(std::string key, std::int64_t& target,
-                           std::vector<std::int64_t> allowed, std::string description,
-                           std::optional<std::int64_t> default_value) {
+Field& Section::integer_of(std::string key, std::int64_t& target, std::vector<std::int64_t> allowed,
+                           std::string description, std::optional<std::int64_t> default_value) {
   if (allowed.empty()) throw std::logic_error("schema: no allowed values for '" + key + "'");
   std::sort(allowed.begin(), allowed.end());
-  if (default_value &&
-      std::find(allowed.begin(), allowed.end(), *default_value) == allowed.end()) {
+  if (default_value && std::find(allowed.begin(), allowed.end(), *default_value) == allowed.end()) {
     throw std::logic_error("schema: default not among the allowed values of '" + key + "'");
   }
   Field& f = integer(std::move(key), target, allowed.front(), allowed.back(),
@@ -217,19 +213,23 @@ std::string format_triple(const Triple& t) {
 }
 
 namespace {
-std::string format_integer(double value) {
-  return std::to_string(static_cast<long long>(value));
-}
+std::string format_integer(double value) { return std::to_string(static_cast<long long>(value)); }
 }  // namespace
 
 std::string type_name(const Field& f) {
   switch (f.type) {
-    case Type::kReal: return "real";
-    case Type::kInteger: return "integer";
-    case Type::kBool: return "bool";
-    case Type::kChoice: return "choice";
-    case Type::kString: return "string";
-    case Type::kTriple: return "triple of reals";
+    case Type::kReal:
+      return "real";
+    case Type::kInteger:
+      return "integer";
+    case Type::kBool:
+      return "bool";
+    case Type::kChoice:
+      return "choice";
+    case Type::kString:
+      return "string";
+    case Type::kTriple:
+      return "triple of reals";
   }
   return "?";
 }
@@ -239,8 +239,7 @@ std::string allowed_text(const Field& f) {
   const std::string unit_suffix = unit.empty() ? "" : " " + unit;
   switch (f.type) {
     case Type::kReal:
-      return "real in [" + format_number(f.min) + ", " + format_number(f.max) + "]" +
-             unit_suffix;
+      return "real in [" + format_number(f.min) + ", " + format_number(f.max) + "]" + unit_suffix;
     case Type::kInteger: {
       if (!f.allowed_integers.empty()) {
         std::string s = "one of {";
@@ -252,16 +251,18 @@ std::string allowed_text(const Field& f) {
       return "integer in [" + format_integer(f.min) + ", " + format_integer(f.max) + "]" +
              unit_suffix;
     }
-    case Type::kBool: return "true or false";
+    case Type::kBool:
+      return "true or false";
     case Type::kChoice: {
       std::string s = "one of {";
       for (std::size_t i = 0; i < f.choices.size(); ++i) s += (i ? ", " : "") + f.choices[i];
       return s + "}";
     }
-    case Type::kString: return "a non-empty string";
+    case Type::kString:
+      return "a non-empty string";
     case Type::kTriple:
-      return "[x, y, z], each a real in [" + format_number(f.min) + ", " +
-             format_number(f.max) + "]" + unit_suffix;
+      return "[x, y, z], each a real in [" + format_number(f.min) + ", " + format_number(f.max) +
+             "]" + unit_suffix;
   }
   return "?";
 }
@@ -272,9 +273,12 @@ std::string default_text(const Field& f) {
       return f.default_number ? format_number(*f.default_number) : std::string();
     case Type::kInteger:
       return f.default_number ? format_integer(*f.default_number) : std::string();
-    case Type::kBool: return f.default_bool ? (*f.default_bool ? "true" : "false") : "";
-    case Type::kChoice: return f.default_choice ? f.choices[*f.default_choice] : std::string();
-    case Type::kString: return f.default_string ? *f.default_string : std::string();
+    case Type::kBool:
+      return f.default_bool ? (*f.default_bool ? "true" : "false") : "";
+    case Type::kChoice:
+      return f.default_choice ? f.choices[*f.default_choice] : std::string();
+    case Type::kString:
+      return f.default_string ? *f.default_string : std::string();
     case Type::kTriple:
       if (!f.default_triple) return {};
       return format_triple(*f.default_triple);

@@ -29,9 +29,9 @@ struct Field {
   /// Validated before every other key of its section (a format version: a file written for
   /// another version is refused for that, not for the keys that version changed).
   bool check_first = false;
-  double min = 0.0;         ///< inclusive, kReal and kInteger
-  double max = 0.0;         ///< inclusive
-  std::vector<std::string> choices;  ///< kChoice
+  double min = 0.0;                            ///< inclusive, kReal and kInteger
+  double max = 0.0;                            ///< inclusive
+  std::vector<std::string> choices;            ///< kChoice
   std::vector<std::int64_t> allowed_integers;  ///< kInteger: when not empty, the only values
   // Exactly one target is set, matching type.
   double* real = nullptr;
@@ -68,8 +68,7 @@ class Section {
   Field& real(std::string key, double& target, double min, double max, std::string description,
               std::optional<double> default_value = std::nullopt);
   Field& integer(std::string key, std::int64_t& target, std::int64_t min, std::int64_t max,
-                 std::string description,
-                 std::optional<std::int64_t> default_value = std::nullopt);
+                 std::string description, std::optional<std::int64_t> default_value = std::nullopt);
   Field& boolean(std::string key, bool& target, std::string description,
                  std::optional<bool> default_value = std::nullopt);
   Field& choice(std::string key, std::size_t& target, std::vector<std::string> choices,
@@ -81,8 +80,8 @@ class Section {
                     std::string description,
                     std::optional<std::int64_t> default_value = std::nullopt);
   /// Three reals, each in [min, max], written `[x, y, z]`.
-  Field& triple(std::string key, Triple& target, double min, double max,
-                std::string description, std::optional<Triple> default_value = std::nullopt);
+  Field& triple(std::string key, Triple& target, double min, double max, std::string description,
+                std::optional<Triple> default_value = std::nullopt);
 
   /// A safety key (SAFETY.md): required, no default. Returns the field for chaining.
   Field& safety_real(std::string key, double& target, double min, double max,

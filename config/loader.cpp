@@ -101,9 +101,12 @@ void find_key_paths(const Section& s, const std::string& path, const std::string
 
 std::string describe_found(const YamlNode& n) {
   switch (n.kind) {
-    case YamlNode::Kind::kNull: return "no value";
-    case YamlNode::Kind::kMap: return "a map (nested keys)";
-    case YamlNode::Kind::kSequence: return "a sequence";
+    case YamlNode::Kind::kNull:
+      return "no value";
+    case YamlNode::Kind::kMap:
+      return "a map (nested keys)";
+    case YamlNode::Kind::kSequence:
+      return "a sequence";
     case YamlNode::Kind::kScalar:
       return n.quoted ? "the string \"" + shown(n.value) + "\"" : "'" + shown(n.value) + "'";
   }
@@ -113,8 +116,8 @@ std::string describe_found(const YamlNode& n) {
 bool is_non_finite_spelling(std::string text) {
   for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (!text.empty() && (text[0] == '+' || text[0] == '-')) text.erase(0, 1);
-  return text == ".nan" || text == ".inf" || text == "nan" || text == "inf" ||
-         text == "infinity" || text == ".infinity";
+  return text == ".nan" || text == ".inf" || text == "nan" || text == "inf" || text == "infinity" ||
+         text == ".infinity";
 }
 
 /// A YAML core-schema decimal real. nullopt when the text is not a number at all.
@@ -335,8 +338,9 @@ class Validator {
 
   [[noreturn]] void wrong_type(const Field& f, const YamlNode& v, const std::string& key_path,
                                const std::string& expected) const {
-    fail(v, key_path, "expected " + expected + ", found " + describe_found(v) + "; allowed: " +
-                          schema::allowed_text(f));
+    fail(v, key_path,
+         "expected " + expected + ", found " + describe_found(v) +
+             "; allowed: " + schema::allowed_text(f));
   }
 
   const YamlNode& scalar(const Field& f, const YamlNode& v, const std::string& key_path,
@@ -351,13 +355,13 @@ class Validator {
     const auto parsed = parse_real(v.value);
     if (!parsed) wrong_type(f, v, key_path, "a real number");
     if (!parsed->finite) {
-      fail(v, key_path, "non-finite value '" + shown(v.value) +
-                            "' (NaN and infinities are refused); allowed: " +
-                            schema::allowed_text(f));
+      fail(v, key_path,
+           "non-finite value '" + shown(v.value) +
+               "' (NaN and infinities are refused); allowed: " + schema::allowed_text(f));
     }
     if (!(parsed->value >= f.min && parsed->value <= f.max)) {
-      fail(v, key_path, "value " + shown(v.value) + " is out of range; allowed: " +
-                            schema::allowed_text(f));
+      fail(v, key_path,
+           "value " + shown(v.value) + " is out of range; allowed: " + schema::allowed_text(f));
     }
     return parsed->value;
   }
@@ -386,18 +390,17 @@ class Validator {
         if (!x) {
           const auto as_real = parse_real(v.value);
           if (as_real && !as_real->finite) {
-            fail(v, key_path, "non-finite value '" + shown(v.value) +
-                                  "' (NaN and infinities are refused); allowed: " +
-                                  schema::allowed_text(f));
+            fail(v, key_path,
+                 "non-finite value '" + shown(v.value) +
+                     "' (NaN and infinities are refused); allowed: " + schema::allowed_text(f));
           }
           wrong_type(f, v, key_path,
                      as_real ? "an integer (no fraction or exponent)" : "an integer");
         }
-        const bool ok =
-            f.allowed_integers.empty()
-                ? (static_cast<double>(*x) >= f.min && static_cast<double>(*x) <= f.max)
-                : std::find(f.allowed_integers.begin(), f.allowed_integers.end(), *x) !=
-                      f.allowed_integers.end();
+        const bool ok = f.allowed_integers.empty()
+                            ? (static_cast<double>(*x) >= f.min && static_cast<double>(*x) <= f.max)
+                            : std::find(f.allowed_integers.begin(), f.allowed_integers.end(), *x) !=
+                                  f.allowed_integers.end();
         if (!ok) {
           fail(v, key_path,
                "value " + shown(v.value) +
@@ -421,9 +424,11 @@ class Validator {
         const auto it = std::find(f.choices.begin(), f.choices.end(), v.value);
         if (it == f.choices.end()) {
           std::string hint;
-          if (const auto near = nearest(v.value, f.choices)) hint = "; did you mean '" + *near + "'?";
-          fail(v, key_path, "value '" + shown(v.value) + "' is not allowed; allowed: " +
-                                schema::allowed_text(f) + hint);
+          if (const auto near = nearest(v.value, f.choices))
+            hint = "; did you mean '" + *near + "'?";
+          fail(v, key_path,
+               "value '" + shown(v.value) +
+                   "' is not allowed; allowed: " + schema::allowed_text(f) + hint);
         }
         writes_.push_back(
             [t = f.choice, i = static_cast<std::size_t>(it - f.choices.begin())] { *t = i; });
@@ -440,9 +445,9 @@ class Validator {
       case Type::kTriple: {
         if (v.kind != YamlNode::Kind::kSequence) wrong_type(f, v, key_path, "a sequence [x, y, z]");
         if (v.children.size() != 3) {
-          fail(v, key_path, "expected 3 values [x, y, z], found " +
-                                std::to_string(v.children.size()) +
-                                "; allowed: " + schema::allowed_text(f));
+          fail(v, key_path,
+               "expected 3 values [x, y, z], found " + std::to_string(v.children.size()) +
+                   "; allowed: " + schema::allowed_text(f));
         }
         schema::Triple t{};
         for (std::size_t i = 0; i < 3; ++i) {

@@ -34,8 +34,10 @@ std::string unit_or_dash(const Field& f) {
 std::string cell(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
@@ -44,16 +46,17 @@ void markdown_section(const Section& s, const std::string& path, std::string& ou
   if (!s.fields().empty()) {
     out += "### `" + (path.empty() ? std::string("(top level)") : path) + "`\n\n";
     if (!s.description().empty()) {
-      out += s.description() + (s.optional() ? ". Optional section." : ". Required section.") +
-             "\n\n";
+      out +=
+          s.description() + (s.optional() ? ". Optional section." : ". Required section.") + "\n\n";
     }
     out += "| key | type | unit | allowed | default | description |\n";
     out += "|---|---|---|---|---|---|\n";
     for (const auto& f : s.fields()) {
-      out += "| `" + f.key + "` | " + schema::type_name(f) + " | " + unit_or_dash(f) + " | " +
-             cell(schema::allowed_text(f)) + " | " +
-             (f.required ? std::string("**REQUIRED**") : "`" + cell(schema::default_text(f)) + "`") +
-             " | " + cell(f.description) + (f.safety ? " (safety key)" : "") + " |\n";
+      out +=
+          "| `" + f.key + "` | " + schema::type_name(f) + " | " + unit_or_dash(f) + " | " +
+          cell(schema::allowed_text(f)) + " | " +
+          (f.required ? std::string("**REQUIRED**") : "`" + cell(schema::default_text(f)) + "`") +
+          " | " + cell(f.description) + (f.safety ? " (safety key)" : "") + " |\n";
     }
     for (const auto& o : s.orderings()) {
       out += "\nConstraint: `" + o.lower_key + "` < `" + o.upper_key + "`.\n";
@@ -74,9 +77,12 @@ std::string yaml_value(const Field& f) {
       if (s.find_first_of(".e") == std::string::npos) s += ".0";
       return s;
     }
-    case Type::kInteger: return std::to_string(*f.integer);
-    case Type::kBool: return *f.boolean ? "true" : "false";
-    case Type::kChoice: return f.choices.at(*f.choice);
+    case Type::kInteger:
+      return std::to_string(*f.integer);
+    case Type::kBool:
+      return *f.boolean ? "true" : "false";
+    case Type::kChoice:
+      return f.choices.at(*f.choice);
     case Type::kString: {
       std::string q = "\"";
       for (char c : *f.string) {
@@ -85,7 +91,8 @@ std::string yaml_value(const Field& f) {
       }
       return q + "\"";
     }
-    case Type::kTriple: return schema::format_triple(*f.triple);
+    case Type::kTriple:
+      return schema::format_triple(*f.triple);
   }
   return {};
 }
@@ -114,10 +121,9 @@ void skeleton_section(const Section& s, std::size_t indent, std::string& out) {
     out += line + f.description + "\n";
   }
   for (const auto& sub : s.sections()) {
-    out += pad + sub.key() + ":" + std::string(indent + sub.key().size() + 1 < 40
-                                                   ? 40 - indent - sub.key().size() - 1
-                                                   : 0,
-                                               ' ') +
+    out += pad + sub.key() + ":" +
+           std::string(indent + sub.key().size() + 1 < 40 ? 40 - indent - sub.key().size() - 1 : 0,
+                       ' ') +
            "  # " + sub.description() + (sub.optional() ? " (optional)" : "") + "\n";
     skeleton_section(sub, indent + 2, out);
   }

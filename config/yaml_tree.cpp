@@ -76,15 +76,15 @@ void check_bytes(std::string_view text, const std::string& source) {
                         "binary file: NUL byte; a device file is UTF-8 text");
     }
     if ((b < 0x20 && b != '\n' && b != '\t' && b != '\r') || b == 0x7F) {
-      throw ConfigError(source, line, column, "",
-                        "control character " + hex_byte(b) +
-                            " in the text; a device file is plain UTF-8 text");
+      throw ConfigError(
+          source, line, column, "",
+          "control character " + hex_byte(b) + " in the text; a device file is plain UTF-8 text");
     }
     const std::size_t n = utf8_length(text, i);
     if (n == 0) {
-      throw ConfigError(source, line, column, "",
-                        "invalid UTF-8 (byte " + hex_byte(b) +
-                            "); a device file is UTF-8 text, not binary");
+      throw ConfigError(
+          source, line, column, "",
+          "invalid UTF-8 (byte " + hex_byte(b) + "); a device file is UTF-8 text, not binary");
     }
     if (b == '\t' && at_line_start) {
       throw ConfigError(source, line, column, "",
@@ -115,8 +115,9 @@ class TreeBuilder : public YAML::EventHandler {
     attach(std::move(n));
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    fail(mark, "YAML aliases (*name) are not allowed: a device file must be plain, every value "
-               "written out where it is used");
+    fail(mark,
+         "YAML aliases (*name) are not allowed: a device file must be plain, every value "
+         "written out where it is used");
   }
   void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
     fail(mark, "YAML anchors (&" + shown(name) +

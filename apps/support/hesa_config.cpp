@@ -45,8 +45,7 @@ void describe(schema::Section& s, ImuDeviceConfig& c) {
   s.string("i2c_bus", c.i2c_bus, "i2c-dev bus of the chips (source: i2c)",
            std::string("/dev/i2c-1"));
   s.integer_of("i2c_chip1_address", c.i2c_chip1_address, {0x68, 0x69},
-               "7-bit i2c address of chip 1 (MPU6050: 0x68 = 104 with AD0 low; source: i2c)",
-               0x68);
+               "7-bit i2c address of chip 1 (MPU6050: 0x68 = 104 with AD0 low; source: i2c)", 0x68);
   s.integer_of("i2c_chip2_address", c.i2c_chip2_address, {0x68, 0x69},
                "7-bit i2c address of chip 2 (0x69 = 105 with AD0 high; source: i2c)", 0x69);
 }
@@ -55,9 +54,9 @@ void describe(schema::Section& s, DevicesConfig& c) {
   for (std::size_t i = 0; i < kDeviceCount; ++i) {
     ImuDeviceConfig& d = c.device[i];
     const std::string name(kDeviceNames[i]);
-    describe(s.section(name, "the " + name + " yIMU (optional: absent means not fitted)",
-                       &d.present),
-             d);
+    describe(
+        s.section(name, "the " + name + " yIMU (optional: absent means not fitted)", &d.present),
+        d);
   }
 }
 
@@ -84,9 +83,9 @@ void describe(schema::Section& s, ActuatorsConfig& c) {
   for (std::size_t i = 0; i < kSideCount; ++i) {
     ActuatorConfig& a = c.hip[i];
     const std::string name = std::string(kSideNames[i]) + "_hip";
-    describe(s.section(name, "the " + name + " drive (optional: absent means not fitted)",
-                       &a.present),
-             a);
+    describe(
+        s.section(name, "the " + name + " drive (optional: absent means not fitted)", &a.present),
+        a);
   }
 }
 
@@ -99,15 +98,17 @@ void describe(schema::Section& s, TelemetryConfig& c) {
 
 void describe(schema::Section& s, RecordingConfig& c) {
   s.boolean("enabled", c.enabled, "record a raw log of every run", false);
-  s.string("directory", c.directory, "directory of the recordings (relative: to the working "
-           "directory)", std::string("recordings"));
+  s.string("directory", c.directory,
+           "directory of the recordings (relative: to the working "
+           "directory)",
+           std::string("recordings"));
 }
 
 }  // namespace
 
 void describe(schema::Section& root, HesaConfig& c) {
-  root.integer("hesa_config_version", c.hesa_config_version, kHesaConfigVersion,
-               kHesaConfigVersion, "version of the device-file format this file is written for")
+  root.integer("hesa_config_version", c.hesa_config_version, kHesaConfigVersion, kHesaConfigVersion,
+               "version of the device-file format this file is written for")
       .check_first = true;
   // One line per section. A module's section: describe(root.section("<name>", "<what>",
   // &c.<name>_present), c.<name>); with the module's own describe(Section&, XConfig&).
@@ -125,8 +126,7 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("gait_phase", "gait phase and walking detection per hip (estimation)",
                         &c.gait_phase_present),
            c.gait_phase);
-  describe(root.section("assist", "the assist strategy (controller)", &c.assist_present),
-           c.assist);
+  describe(root.section("assist", "the assist strategy (controller)", &c.assist_present), c.assist);
 }
 
 HesaConfig load_hesa_config(const std::string& path) {

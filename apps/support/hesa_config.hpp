@@ -36,11 +36,11 @@ enum class ImuSource : std::size_t { kSimulated = 0, kSerial = 1, kI2c = 2 };
 inline constexpr std::array<const char*, 3> kImuSourceNames = {"simulated", "serial", "i2c"};
 
 struct ImuDeviceConfig {
-  bool present = false;           ///< the file has this device
-  std::size_t source_index = 0;   ///< index into kImuSourceNames; read it with source()
-  std::int64_t chips = 2;         ///< 1 or 2 MPU6050 chips
-  std::int64_t accel_range_g = 4;       ///< full scale, ±g: 2, 4, 8 or 16
-  std::int64_t gyro_range_dps = 500;    ///< full scale, ±°/s: 250, 500, 1000 or 2000
+  bool present = false;               ///< the file has this device
+  std::size_t source_index = 0;       ///< index into kImuSourceNames; read it with source()
+  std::int64_t chips = 2;             ///< 1 or 2 MPU6050 chips
+  std::int64_t accel_range_g = 4;     ///< full scale, ±g: 2, 4, 8 or 16
+  std::int64_t gyro_range_dps = 500;  ///< full scale, ±°/s: 250, 500, 1000 or 2000
   /// Chip 2's axes relative to chip 1's, intrinsic x-y-z rotation angles (formats.md: default
   /// 180° about x, so y and z oppose).
   schema::Triple chip2_rotation_xyz_deg{180.0, 0.0, 0.0};
@@ -63,17 +63,17 @@ enum class ActuatorProtocol : std::size_t { kSimulated = 0, kAkMit = 1, kCia402 
 inline constexpr std::array<const char*, 3> kActuatorProtocolNames = {"simulated", "ak_mit",
                                                                       "cia402"};
 enum class ActuatorModel : std::size_t { kAk80_9 = 0, kAk60_6 = 1, kAk70_10 = 2, kAk10_9 = 3 };
-inline constexpr std::array<const char*, 4> kActuatorModelNames = {"ak80_9", "ak60_6",
-                                                                   "ak70_10", "ak10_9"};
+inline constexpr std::array<const char*, 4> kActuatorModelNames = {"ak80_9", "ak60_6", "ak70_10",
+                                                                   "ak10_9"};
 
 struct ActuatorConfig {
-  bool present = false;           ///< the file has this actuator
-  std::size_t protocol_index = 0; ///< index into kActuatorProtocolNames; read it with protocol()
-  std::int64_t can_node_id = 0;   ///< required
-  double gear_ratio = 0.0;        ///< required, output turns per motor turn inverted (e.g. 9)
-  std::int64_t direction = 0;     ///< required, +1 or -1: sign from drive torque to hip flexion
-  double zero_offset_deg = 0.0;   ///< drive position that is the calibrated hip zero
-  std::size_t model_index = 0;    ///< index into kActuatorModelNames; read it with model()
+  bool present = false;            ///< the file has this actuator
+  std::size_t protocol_index = 0;  ///< index into kActuatorProtocolNames; read it with protocol()
+  std::int64_t can_node_id = 0;    ///< required
+  double gear_ratio = 0.0;         ///< required, output turns per motor turn inverted (e.g. 9)
+  std::int64_t direction = 0;      ///< required, +1 or -1: sign from drive torque to hip flexion
+  double zero_offset_deg = 0.0;    ///< drive position that is the calibrated hip zero
+  std::size_t model_index = 0;     ///< index into kActuatorModelNames; read it with model()
 
   ActuatorProtocol protocol() const noexcept {
     return static_cast<ActuatorProtocol>(protocol_index);
@@ -122,7 +122,7 @@ struct HesaConfig {
   bool orientation_present = false;
   estimation::OrientationFilterConfig orientation;  ///< one filter per yIMU device, same config
   bool gait_phase_present = false;
-  estimation::GaitPhaseConfig gait_phase;           ///< per hip, same config
+  estimation::GaitPhaseConfig gait_phase;  ///< per hip, same config
   bool assist_present = false;
   controller::AssistConfig assist;
   // Sections of later modules go here, each with its `bool <name>_present` when optional.

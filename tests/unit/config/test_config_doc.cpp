@@ -25,8 +25,8 @@ TEST(ConfigDoc, DocsConfigMdMatchesTheSchema) {
   const auto e = doc.find(kEnd);
   ASSERT_NE(b, std::string::npos);
   ASSERT_NE(e, std::string::npos);
-  const std::string generated = doc.substr(b + std::string(kBegin).size(),
-                                           e - b - std::string(kBegin).size());
+  const std::string generated =
+      doc.substr(b + std::string(kBegin).size(), e - b - std::string(kBegin).size());
   auto c = std::make_unique<HesaConfig>();
   schema::Section root;
   describe(root, *c);

@@ -24,33 +24,33 @@ TEST(HesaYaml, LoadsWithSafetyMdDefaults) {
   EXPECT_EQ(r.keys, 129u);
   EXPECT_EQ(c.hesa_config_version, 1);
   const SafetyConfig& s = c.safety;
-  EXPECT_DOUBLE_EQ(s.torque_max_nm, 12.0);             // S1
-  EXPECT_DOUBLE_EQ(s.measured_torque_factor, 1.15);    // S2
+  EXPECT_DOUBLE_EQ(s.torque_max_nm, 12.0);           // S1
+  EXPECT_DOUBLE_EQ(s.measured_torque_factor, 1.15);  // S2
   EXPECT_EQ(s.measured_torque_ticks, 3);
-  EXPECT_DOUBLE_EQ(s.torque_rate_max_nm_s, 150.0);     // S4
-  EXPECT_GE(s.ramp_time_s, 0.5);                       // S5
-  EXPECT_DOUBLE_EQ(s.flexion_soft_limit_deg, 100.0);   // S6
+  EXPECT_DOUBLE_EQ(s.torque_rate_max_nm_s, 150.0);    // S4
+  EXPECT_GE(s.ramp_time_s, 0.5);                      // S5
+  EXPECT_DOUBLE_EQ(s.flexion_soft_limit_deg, 100.0);  // S6
   EXPECT_DOUBLE_EQ(s.extension_soft_limit_deg, 40.0);
-  EXPECT_DOUBLE_EQ(s.range_of_motion_margin_deg, 5.0);  // S7
-  EXPECT_DOUBLE_EQ(s.hip_speed_limit_deg_s, 450.0);    // S8
+  EXPECT_DOUBLE_EQ(s.range_of_motion_margin_deg, 5.0);                         // S7
+  EXPECT_DOUBLE_EQ(s.hip_speed_limit_deg_s, 450.0);                            // S8
   EXPECT_LT(s.drive_temperature_derate_start_c, s.drive_temperature_limit_c);  // S9
-  EXPECT_DOUBLE_EQ(s.sign_check_torque_nm, 1.0);       // S10
+  EXPECT_DOUBLE_EQ(s.sign_check_torque_nm, 1.0);                               // S10
   EXPECT_DOUBLE_EQ(s.sign_check_duration_s, 0.2);
-  EXPECT_EQ(s.overrun_consecutive_limit, 2);           // S11
+  EXPECT_EQ(s.overrun_consecutive_limit, 2);  // S11
   EXPECT_DOUBLE_EQ(s.overrun_share_limit, 0.001);
-  EXPECT_DOUBLE_EQ(s.stream_timeout_s, 0.02);          // S12
-  EXPECT_DOUBLE_EQ(s.operator_link_timeout_s, 1.0);    // S18
-  EXPECT_DOUBLE_EQ(s.timestamp_jump_limit_s, 1.0);     // S19
-  EXPECT_EQ(s.lost_samples_burst_limit, 3);            // S20
-  EXPECT_EQ(s.stuck_samples_limit, 100);               // S21
-  EXPECT_DOUBLE_EQ(s.saturation_share_limit, 0.5);     // S22
+  EXPECT_DOUBLE_EQ(s.stream_timeout_s, 0.02);             // S12
+  EXPECT_DOUBLE_EQ(s.operator_link_timeout_s, 1.0);       // S18
+  EXPECT_DOUBLE_EQ(s.timestamp_jump_limit_s, 1.0);        // S19
+  EXPECT_EQ(s.lost_samples_burst_limit, 3);               // S20
+  EXPECT_EQ(s.stuck_samples_limit, 100);                  // S21
+  EXPECT_DOUBLE_EQ(s.saturation_share_limit, 0.5);        // S22
   EXPECT_DOUBLE_EQ(s.chip_disagreement_accel_m_s2, 2.0);  // S23
   EXPECT_DOUBLE_EQ(s.chip_disagreement_gyro_deg_s, 20.0);
   EXPECT_DOUBLE_EQ(s.chip_disagreement_time_s, 0.05);
   EXPECT_DOUBLE_EQ(s.quaternion_norm_error_limit, 0.01);  // S24
-  EXPECT_DOUBLE_EQ(s.stride_period_ratio_min, 0.7);    // S26
+  EXPECT_DOUBLE_EQ(s.stride_period_ratio_min, 0.7);       // S26
   EXPECT_DOUBLE_EQ(s.stride_period_ratio_max, 1.3);
-  EXPECT_DOUBLE_EQ(s.trunk_rate_limit_deg_s, 47.0);    // S27
+  EXPECT_DOUBLE_EQ(s.trunk_rate_limit_deg_s, 47.0);  // S27
   EXPECT_DOUBLE_EQ(s.trunk_tilt_limit_deg, 25.0);
 
   for (std::size_t i = 0; i < kDeviceCount; ++i) {
@@ -79,8 +79,7 @@ TEST(HesaYaml, LoadsWithSafetyMdDefaults) {
 TEST(HesaYaml, LoadHesaConfigHelper) {
   const HesaConfig c = load_hesa_config(kDefaultFile);
   EXPECT_DOUBLE_EQ(c.safety.torque_max_nm, 12.0);
-  EXPECT_THROW(load_hesa_config(std::string(HESA_SOURCE_DIR) +
-                                "/tests/data/config/bad/nan.yaml"),
+  EXPECT_THROW(load_hesa_config(std::string(HESA_SOURCE_DIR) + "/tests/data/config/bad/nan.yaml"),
                config::ConfigError);
 }
 

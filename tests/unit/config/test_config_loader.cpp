@@ -60,8 +60,9 @@ ConfigError refusal(const std::string& text) {
 
 TEST(ConfigLoader, FillsTargetsAndDefaults) {
   Fixture f;
-  const LoadReport r = f.load("gain_nm: 2.5\nrange_g: 8\nmode: fast\nname: abc\n"
-                              "angles_deg: [10, -20.5, 3e1]\nextra:\n  scale: 1.5\n");
+  const LoadReport r = f.load(
+      "gain_nm: 2.5\nrange_g: 8\nmode: fast\nname: abc\n"
+      "angles_deg: [10, -20.5, 3e1]\nextra:\n  scale: 1.5\n");
   EXPECT_EQ(r.keys, 6u);
   EXPECT_DOUBLE_EQ(f.c.gain_nm, 2.5);
   EXPECT_DOUBLE_EQ(f.c.low_s, 1.0);
@@ -98,8 +99,7 @@ TEST(ConfigLoader, MessageNamesFileLineColumnKeyValueAndRange) {
   EXPECT_EQ(e.line(), 2u);
   EXPECT_EQ(e.column(), 10u);
   EXPECT_EQ(e.key(), "count");
-  EXPECT_STREQ(e.what(),
-               "t.yaml:2:10: count: value 7 is out of range; allowed: integer in [1, 5]");
+  EXPECT_STREQ(e.what(), "t.yaml:2:10: count: value 7 is out of range; allowed: integer in [1, 5]");
 }
 
 TEST(ConfigLoader, RequiredKeyOfAPresentOptionalSection) {
@@ -136,16 +136,16 @@ TEST(ConfigLoader, NumbersAreStrict) {
         << bad;
   }
   for (const char* bad : {".nan", ".NaN", ".inf", "-.Inf", "+.INF", "nan", "inf", "1e400"}) {
-    EXPECT_NE(std::string(refusal(std::string("gain_nm: ") + bad + "\n").what())
-                  .find("non-finite value"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(refusal(std::string("gain_nm: ") + bad + "\n").what()).find("non-finite value"),
+        std::string::npos)
         << bad;
   }
   EXPECT_NE(std::string(refusal("gain_nm: 1\ncount: 2.0\n").what()).find("no fraction"),
             std::string::npos);
-  EXPECT_NE(std::string(refusal("gain_nm: 1\ncount: -9223372036854775809\n").what())
-                .find("out of range"),
-            std::string::npos);
+  EXPECT_NE(
+      std::string(refusal("gain_nm: 1\ncount: -9223372036854775809\n").what()).find("out of range"),
+      std::string::npos);
 }
 
 TEST(ConfigLoader, BooleansOnlyTrueOrFalse) {
@@ -215,8 +215,9 @@ TEST(ConfigLoader, LoadFileReportsMissingFile) {
 
 TEST(ConfigLoader, ToYamlRoundTrips) {
   Fixture a;
-  a.load("gain_nm: 0.1\nlow_s: 0.30000000000000004\nflag: true\nmode: slow\n"
-         "name: \"a \\\"q\\\" b\"\nangles_deg: [1e-7, -180, 180]\nextra: {scale: 2}\n");
+  a.load(
+      "gain_nm: 0.1\nlow_s: 0.30000000000000004\nflag: true\nmode: slow\n"
+      "name: \"a \\\"q\\\" b\"\nangles_deg: [1e-7, -180, 180]\nextra: {scale: 2}\n");
   const std::string text = to_yaml(a.root);
   Fixture b;
   b.load(text);
