@@ -89,6 +89,9 @@ bool LineSource::check_and_return(std::string_view raw, std::string_view& line) 
     fail_line(
         "CRLF line end; formats.md requires '\\n' line ends (convert the file, e.g. dos2unix)");
   }
+  if (std::memchr(raw.data(), '\r', raw.size()) != nullptr) {
+    fail_line("carriage return ('\\r') inside the line; expected UTF-8 text, '\\n' line ends");
+  }
   if (std::memchr(raw.data(), '\0', raw.size()) != nullptr) {
     fail_line("NUL byte in line; expected UTF-8 text (binary file?)");
   }

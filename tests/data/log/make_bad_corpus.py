@@ -100,6 +100,9 @@ case("raw_duplicate_metadata.csv", RAW_PRE.replace("# units: raw\n", "# units: r
 case("raw_utf8_bom.csv", b"\xef\xbb\xbf" + (RAW_PRE + R1).encode(), 1, 0, "byte-order mark")
 case("raw_nul_byte.csv", (RAW_PRE + R1).encode().replace(b",-5,", b",-\x005,", 1), 6, 0,
      "NUL byte")
+case("raw_carriage_return_in_metadata.csv",
+     RAW_PRE.replace("# gyro_range_dps: 500\n", "# gyro_range_dps: 500\n# note: a\rb\n") + R1, 5, 0,
+     "carriage return")
 case("raw_space_in_cell.csv", RAW_PRE + R1.replace(",-5,", ", -5,", 1), 6, 7,
      "' -5' is not an integer")
 case("raw_plus_sign.csv", RAW_PRE + R1.replace(",300,", ",+300,", 1), 6, 6,
