@@ -38,8 +38,7 @@ void write_header(detail::TextOut& out, const std::array<std::string_view, N>& c
 
 void require_finite(double v, const char* who, std::string_view column) {
   if (!std::isfinite(v)) {
-    throw std::invalid_argument(std::string(who) + ": " + std::string(column) +
-                                " is not finite");
+    throw std::invalid_argument(std::string(who) + ": " + std::string(column) + " is not finite");
   }
 }
 
@@ -146,9 +145,10 @@ ImuCsvWriter::ImuCsvWriter(std::ostream& os,
 }
 
 void ImuCsvWriter::write(const ImuCsvSample& s) {
-  const std::array<double, 7> v = {s.t_s,        s.gyr_rad_s[0], s.gyr_rad_s[1], s.gyr_rad_s[2],
-                                   s.acc_m_s2[0], s.acc_m_s2[1], s.acc_m_s2[2]};
-  for (std::size_t i = 0; i < v.size(); ++i) require_finite(v[i], "imu-csv writer", kImuCsvColumns[i]);
+  const std::array<double, 7> v = {s.t_s,         s.gyr_rad_s[0], s.gyr_rad_s[1], s.gyr_rad_s[2],
+                                   s.acc_m_s2[0], s.acc_m_s2[1],  s.acc_m_s2[2]};
+  for (std::size_t i = 0; i < v.size(); ++i)
+    require_finite(v[i], "imu-csv writer", kImuCsvColumns[i]);
   if (have_row_ && s.t_s < last_t_s_) {
     throw std::invalid_argument("imu-csv writer: t_s " + detail::format_double(s.t_s) +
                                 " is before the previous row's " +
@@ -254,8 +254,9 @@ TruthCsv read_truth(detail::LineSource& src) {
       if (std::isnan(q)) ++nan_count;
     }
     if (nan_count != 0 && nan_count != 4) {
-      row.fail_at(1, "quaternion partly NaN; expected all four of q_w..q_z NaN (markers lost) "
-                     "or all four finite");
+      row.fail_at(1,
+                  "quaternion partly NaN; expected all four of q_w..q_z NaN (markers lost) "
+                  "or all four finite");
     }
     r.movement = row.int_in_range(row.take(), 0, 1, "movement flag") == 1;
     for (std::size_t i = 0; i < pre.extra_columns.size(); ++i) (void)row.take();

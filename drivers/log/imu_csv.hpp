@@ -82,8 +82,8 @@ class ImuCsvWriter {
 
 // ---- Orientation output (`hesa orientation`) and quaternion files --------------------------
 
-inline constexpr std::array<std::string_view, 5> kOrientationColumns = {"t_s", "q_w", "q_x",
-                                                                        "q_y", "q_z"};
+inline constexpr std::array<std::string_view, 5> kOrientationColumns = {"t_s", "q_w", "q_x", "q_y",
+                                                                        "q_z"};
 
 /// One row of an orientation file: sensor→world quaternion (w, x, y, z) and the extra columns.
 struct OrientationRow {
@@ -106,8 +106,7 @@ class OrientationWriter {
                     const std::vector<std::pair<std::string, std::string>>& metadata = {});
   /// extras.size() must equal the number of extra columns (else std::invalid_argument).
   /// Non-finite values are refused (std::invalid_argument).
-  void write(double t_s, const std::array<double, 4>& q_wxyz,
-             std::span<const double> extras = {});
+  void write(double t_s, const std::array<double, 4>& q_wxyz, std::span<const double> extras = {});
   void flush();
 
  private:
@@ -124,7 +123,7 @@ OrientationCsv read_orientation_csv_from_string(std::string_view text, std::stri
 struct TruthRow {
   double t_s = 0.0;
   std::array<double, 4> q_wxyz{};
-  bool movement = false;  ///< this sample is scored
+  bool movement = false;        ///< this sample is scored
   bool valid() const noexcept;  ///< quaternion present (not NaN)
 };
 struct TruthCsv {

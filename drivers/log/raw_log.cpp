@@ -37,8 +37,8 @@ std::optional<int> parse_range(const std::string& value, const std::array<int, 4
 void check_range_config(const std::optional<int>& v, const std::array<int, 4>& allowed,
                         const char* key) {
   if (v && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
-    throw std::invalid_argument(std::string("raw-log writer: ") + key + " = " +
-                                std::to_string(*v) + " is not one of " + allowed_list(allowed));
+    throw std::invalid_argument(std::string("raw-log writer: ") + key + " = " + std::to_string(*v) +
+                                " is not one of " + allowed_list(allowed));
   }
 }
 
@@ -169,8 +169,9 @@ bool RawLogReader::next(DeviceSample& s) {
   if (row.next_is_empty()) {
     for (std::size_t i = 0; i < 7; ++i) {
       if (!row.take().empty()) {
-        row.fail("filled cell while a2x is empty; chip-2 columns (a2x..temp2) must be all "
-                 "empty (single-chip device) or all filled");
+        row.fail(
+            "filled cell while a2x is empty; chip-2 columns (a2x..temp2) must be all "
+            "empty (single-chip device) or all filled");
       }
     }
     s.has_chip2 = false;
@@ -179,8 +180,9 @@ bool RawLogReader::next(DeviceSample& s) {
     auto value2 = [&]() -> double {
       if (row.next_is_empty()) {
         (void)row.take();
-        row.fail("empty cell while a2x is filled; chip-2 columns (a2x..temp2) must be all "
-                 "empty (single-chip device) or all filled");
+        row.fail(
+            "empty cell while a2x is filled; chip-2 columns (a2x..temp2) must be all "
+            "empty (single-chip device) or all filled");
       }
       return value();
     };
@@ -230,8 +232,7 @@ RawLogWriter::RawLogWriter(std::ostream& os, const RawLogWriterConfig& config)
   check_range_config(config.accel_range_g, kAccelRangesG, "accel_range_g");
   check_range_config(config.gyro_range_dps, kGyroRangesDps, "gyro_range_dps");
   if (units_ == SampleUnits::kRaw && (!config.accel_range_g || !config.gyro_range_dps)) {
-    throw std::invalid_argument(
-        "raw-log writer: units raw needs accel_range_g and gyro_range_dps");
+    throw std::invalid_argument("raw-log writer: units raw needs accel_range_g and gyro_range_dps");
   }
   out_.text(kRawLogMagic);
   out_.end_line();
@@ -288,10 +289,10 @@ void RawLogWriter::check_chip(const ChipReading& c, int chip_no) const {
     if (cell_ok(v[i])) continue;
     if (i == 6 && units_ == SampleUnits::kSi && std::isnan(v[i])) continue;  // no temperature
     const std::size_t col = static_cast<std::size_t>(3 + 7 * (chip_no - 1)) + i;
-    throw std::invalid_argument(
-        "raw-log writer: " + std::string(kRawLogColumns[col]) + " = " +
-        detail::format_double(v[i]) +
-        (units_ == SampleUnits::kRaw ? " is not an int16 register value (units raw)"
+    throw std::invalid_argument("raw-log writer: " + std::string(kRawLogColumns[col]) + " = " +
+                                detail::format_double(v[i]) +
+                                (units_ == SampleUnits::kRaw
+                                     ? " is not an int16 register value (units raw)"
                                      : " is not finite (units si)"));
   }
 }

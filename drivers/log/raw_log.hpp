@@ -36,8 +36,8 @@ namespace hesa::log {
 inline constexpr std::string_view kRawLogMagic = "# hesa raw-log v1";
 inline constexpr std::size_t kRawLogColumnCount = 17;
 inline constexpr std::array<std::string_view, kRawLogColumnCount> kRawLogColumns = {
-    "t_ns", "device", "seq", "a1x", "a1y", "a1z", "g1x", "g1y", "g1z",
-    "temp1", "a2x", "a2y", "a2z", "g2x", "g2y", "g2z", "temp2"};
+    "t_ns",  "device", "seq", "a1x", "a1y", "a1z", "g1x", "g1y",  "g1z",
+    "temp1", "a2x",    "a2y", "a2z", "g2x", "g2y", "g2z", "temp2"};
 
 /// The MPU-6050 full-scale ranges formats.md allows.
 inline constexpr std::array<int, 4> kAccelRangesG = {2, 4, 8, 16};
@@ -45,9 +45,9 @@ inline constexpr std::array<int, 4> kGyroRangesDps = {250, 500, 1000, 2000};
 
 struct RawLogHeader {
   SampleUnits units = SampleUnits::kRaw;
-  std::optional<int> accel_range_g;   ///< required for raw units, optional for si
-  std::optional<int> gyro_range_dps;  ///< required for raw units, optional for si
-  Metadata metadata;                  ///< every `# key: value` line, units and ranges included
+  std::optional<int> accel_range_g;        ///< required for raw units, optional for si
+  std::optional<int> gyro_range_dps;       ///< required for raw units, optional for si
+  Metadata metadata;                       ///< every `# key: value` line, units and ranges included
   std::vector<std::string> extra_columns;  ///< header columns after temp2 (not interpreted)
 };
 
@@ -66,7 +66,8 @@ class RawLogReader {
 
   const RawLogHeader& header() const noexcept { return header_; }
 
-  /// The next row; false at the end of the file. Throws FormatError on a malformed row.
+  /// The next row; false at the end of the file. Throws FormatError on a malformed row (the
+  /// sample's content is then unspecified). Not rt-safe (file I/O): a tool / replay-thread API.
   bool next(DeviceSample& sample);
 
   std::size_t line_number() const noexcept;  ///< line of the row last returned
@@ -104,7 +105,9 @@ struct RawLogWriterConfig {
 /// values exactly (a value that is not an int16 integer throws std::invalid_argument: nothing is
 /// clamped or rounded); si units write the shortest decimal that reads back as the identical
 /// double (std::to_chars), and refuse non-finite values. Rows must come in non-decreasing
-/// stamp_ns (else std::invalid_argument). Output is buffered; call flush() to see I/O errors.
+/// stamp_ns (else std::invalid_argument). Output is buffered (64 KiB, reserved up front: no
+/// allocation per row); call flush() to see I/O errors. Not rt-safe: the live recorder calls it
+/// from its logging thread, fed through an SPSC queue.
 class RawLogWriter {
  public:
   RawLogWriter(std::ostream& os, const RawLogWriterConfig& config);

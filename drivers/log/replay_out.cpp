@@ -88,8 +88,8 @@ std::string format_replay_row(const TickOutput& tick) {
 // ---------------------------------------------------------------------------------------------
 // Writer
 
-ReplayOutWriter::ReplayOutWriter(
-    std::ostream& os, const std::vector<std::pair<std::string, std::string>>& metadata)
+ReplayOutWriter::ReplayOutWriter(std::ostream& os,
+                                 const std::vector<std::pair<std::string, std::string>>& metadata)
     : out_(os) {
   out_.text(kReplayOutMagic);
   out_.end_line();
@@ -200,8 +200,9 @@ ReplayOut read_replay(detail::LineSource& src) {
       if (angle_empty != 0 && angle_empty != 4) {
         std::size_t i = 0;
         while (!cells[i].empty()) ++i;
-        row.fail_at(c + i, "empty angle cell while other angle cells of the side are filled; "
-                           "expected all four empty (angles not valid) or all filled");
+        row.fail_at(c + i,
+                    "empty angle cell while other angle cells of the side are filled; "
+                    "expected all four empty (angles not valid) or all filled");
       }
       if (angle_empty == 0) {
         s.hip_flexion_deg = row.double_cell(cells[0], false, c);

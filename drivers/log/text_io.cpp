@@ -31,9 +31,9 @@ void LineSource::open_file(const std::string& path) {
   source_ = path;
   file_ = std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) {
-    throw FormatError(path, 0, 0, "",
-                      std::string("cannot open for reading: ") + std::strerror(errno) +
-                          "; check the path");
+    throw FormatError(
+        path, 0, 0, "",
+        std::string("cannot open for reading: ") + std::strerror(errno) + "; check the path");
   }
   std::setvbuf(file_, nullptr, _IONBF, 0);  // we read in large blocks ourselves
   if (!buffer_) buffer_ = std::make_unique<char[]>(kBlockBytes);
@@ -172,8 +172,7 @@ std::string quote_cell(std::string_view cell) {
 
 void CsvRow::fail_at(std::size_t index0, std::string message) const {
   const std::string name = index0 < columns_.size() ? columns_[index0] : std::string();
-  throw FormatError(source_.source(), source_.line_number(), index0 + 1, name,
-                    std::move(message));
+  throw FormatError(source_.source(), source_.line_number(), index0 + 1, name, std::move(message));
 }
 
 void CsvRow::fail(std::string message) const {
@@ -211,8 +210,8 @@ std::int64_t CsvRow::int_in_range(std::string_view cell, std::int64_t lo, std::i
   const std::size_t at = col == kLast ? (index_ == 0 ? 0 : index_ - 1) : col;
   const std::int64_t v = int64_cell(cell, at);
   if (v < lo || v > hi) {
-    fail_at(at, quote_cell(cell) + " is outside the " + what + " range [" + std::to_string(lo) + ", " +
-         std::to_string(hi) + "]");
+    fail_at(at, quote_cell(cell) + " is outside the " + what + " range [" + std::to_string(lo) +
+                    ", " + std::to_string(hi) + "]");
   }
   return v;
 }
@@ -232,8 +231,9 @@ double CsvRow::double_cell(std::string_view cell, bool allow_nan, std::size_t co
   }
   if (!std::isfinite(v)) {
     if (std::isnan(v) && allow_nan) return v;
-    fail_at(at, quote_cell(cell) + (allow_nan ? " is infinite; expected a finite number or nan"
-                                       : " is not finite; expected a finite decimal number"));
+    fail_at(at,
+            quote_cell(cell) + (allow_nan ? " is infinite; expected a finite number or nan"
+                                          : " is not finite; expected a finite decimal number"));
   }
   return v;
 }
@@ -283,14 +283,14 @@ Preamble read_preamble(LineSource& source, std::string_view magic,
                         "empty file; expected the first line '" + std::string(magic) + "'");
     }
     if (line.size() >= 3 && static_cast<unsigned char>(line[0]) == 0xEF &&
-        static_cast<unsigned char>(line[1]) == 0xBB && static_cast<unsigned char>(line[2]) == 0xBF) {
+        static_cast<unsigned char>(line[1]) == 0xBB &&
+        static_cast<unsigned char>(line[2]) == 0xBF) {
       source.fail_line("file starts with a UTF-8 byte-order mark; expected the first line '" +
                        std::string(magic) + "' (remove the BOM)");
     }
     if (line != magic) {
       source.fail_line("first line is " + quote_cell(line) + "; expected the magic comment '" +
-                       std::string(magic) + "' (is this a " + std::string(format_name) +
-                       " file?)");
+                       std::string(magic) + "' (is this a " + std::string(format_name) + " file?)");
     }
   }
   for (;;) {
@@ -316,8 +316,8 @@ Preamble read_preamble(LineSource& source, std::string_view magic,
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    const std::string_view name =
-        line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view name = line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     pre.columns.emplace_back(name);
     if (comma == std::string_view::npos) break;
     start = comma + 1;

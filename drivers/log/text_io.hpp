@@ -150,8 +150,7 @@ class CsvRow {
   std::int64_t int_in_range(std::string_view cell, std::int64_t lo, std::int64_t hi,
                             const char* what, std::size_t col = kLast) const;
   /// Finite decimal (allow_nan: NaN accepted too; infinities never).
-  double double_cell(std::string_view cell, bool allow_nan = false,
-                     std::size_t col = kLast) const;
+  double double_cell(std::string_view cell, bool allow_nan = false, std::size_t col = kLast) const;
 
   /// Error about the most recently taken cell.
   [[noreturn]] void fail(std::string message) const;
@@ -186,7 +185,7 @@ struct Preamble {
   Metadata metadata;
   std::vector<std::size_t> metadata_lines;  ///< line of each metadata entry
   std::size_t header_line = 0;
-  std::vector<std::string> columns;     ///< the header line, split
+  std::vector<std::string> columns;        ///< the header line, split
   std::vector<std::string> extra_columns;  ///< header columns after the required ones
 };
 

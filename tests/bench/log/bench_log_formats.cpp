@@ -3,6 +3,7 @@
 //
 //   build/release/tests/bench/log/bench_log_formats
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "drivers/log/imu_csv.hpp"
 #include "drivers/log/raw_log.hpp"
@@ -104,7 +104,10 @@ void BM_RawLog_Hour_Raw_Memory(benchmark::State& state) {
   state.counters["rows"] = static_cast<double>(rows);
   state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
 }
-BENCHMARK(BM_RawLog_Hour_Raw_Memory)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)
+BENCHMARK(BM_RawLog_Hour_Raw_Memory)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 // The same hour through a file (page cache warm after the first pass): open(path) + next().
@@ -127,7 +130,10 @@ void BM_RawLog_Hour_Raw_File(benchmark::State& state) {
                           static_cast<std::int64_t>(text.size()));
   state.counters["rows"] = static_cast<double>(rows);
 }
-BENCHMARK(BM_RawLog_Hour_Raw_File)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)
+BENCHMARK(BM_RawLog_Hour_Raw_File)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 // si units (decimals): ten minutes generated, parsed from memory.
@@ -142,7 +148,9 @@ void BM_RawLog_TenMinutes_Si_Memory(benchmark::State& state) {
                           static_cast<std::int64_t>(text.size()));
   state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
 }
-BENCHMARK(BM_RawLog_TenMinutes_Si_Memory)->Unit(benchmark::kMillisecond)->Repetitions(3)
+BENCHMARK(BM_RawLog_TenMinutes_Si_Memory)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 // The real walking log (si units, single-chip, 1.66 MB) from its file.
@@ -162,7 +170,9 @@ void BM_RawLog_TumWalk4_File(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * bytes);
 }
-BENCHMARK(BM_RawLog_TumWalk4_File)->Unit(benchmark::kMillisecond)->Repetitions(3)
+BENCHMARK(BM_RawLog_TumWalk4_File)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 // imu-csv: a BROAD trial (4.5 MB).
@@ -185,7 +195,9 @@ void BM_ImuCsv_Broad02_File(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * bytes);
 }
-BENCHMARK(BM_ImuCsv_Broad02_File)->Unit(benchmark::kMillisecond)->Repetitions(3)
+BENCHMARK(BM_ImuCsv_Broad02_File)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 }  // namespace

@@ -61,7 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cfg.accel_range_g = log.header.accel_range_g;
   cfg.gyro_range_dps = log.header.gyro_range_dps;
   for (const auto& [k, v] : log.header.metadata.entries) {
-    if (k != "units" && k != "accel_range_g" && k != "gyro_range_dps") cfg.metadata.emplace_back(k, v);
+    if (k != "units" && k != "accel_range_g" && k != "gyro_range_dps")
+      cfg.metadata.emplace_back(k, v);
   }
   std::string written;
   try {

@@ -73,7 +73,8 @@ void read_with_prefix(const std::string& name, const std::string& path, const st
 TEST(BadCorpus, TableCoversEveryFileAndHasTheIssueCases) {
   const auto cases = load_table();
   std::set<std::string> listed;
-  for (const auto& c : cases) EXPECT_TRUE(listed.insert(c.file).second) << "listed twice: " << c.file;
+  for (const auto& c : cases)
+    EXPECT_TRUE(listed.insert(c.file).second) << "listed twice: " << c.file;
   std::set<std::string> present;
   for (const auto& e : std::filesystem::directory_iterator(kBadDir)) {
     const std::string n = e.path().filename().string();

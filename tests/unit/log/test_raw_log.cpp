@@ -1,5 +1,6 @@
 // raw-log v1: exact round trips in both unit modes, golden text, streaming, writer refusals.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <limits>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "common/units.hpp"
 #include "drivers/log/raw_log.hpp"
@@ -49,7 +49,7 @@ std::vector<DeviceSample> random_samples(SampleUnits units, std::size_t n, std::
     }
   };
   std::vector<DeviceSample> out;
-  std::int64_t t = -5;  // negative stamps are legal int64 values
+  std::int64_t t = -5;        // negative stamps are legal int64 values
   std::uint16_t seq = 65530;  // wraps during the test
   for (std::size_t k = 0; k < n; ++k) {
     DeviceSample s;
@@ -114,7 +114,8 @@ TEST_P(RoundTrip, WriteThenReadGivesIdenticalSamplesAndHeader) {
   EXPECT_EQ(*log.header.metadata.find("note"), "round trip: value with spaces");
   EXPECT_EQ(*log.header.metadata.find("device_serial"), "yimu-0042");
   ASSERT_EQ(log.samples.size(), samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) expect_same_sample(samples[i], log.samples[i], i);
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    expect_same_sample(samples[i], log.samples[i], i);
 
   // Writing what was read gives the same bytes.
   std::ostringstream again;
@@ -174,8 +175,8 @@ TEST(RawLog, SiGoldenShortestDecimals) {
   DeviceSample s;
   s.stamp_ns = 5;
   s.device = DeviceId::kThighLeft;
-  s.chip1 = ChipReading{{-1.66, -10.18, 0.04}, {1.184642, 0.1, 1e-7},
-                        std::numeric_limits<double>::quiet_NaN()};
+  s.chip1 = ChipReading{
+      {-1.66, -10.18, 0.04}, {1.184642, 0.1, 1e-7}, std::numeric_limits<double>::quiet_NaN()};
   std::ostringstream os;
   RawLogWriterConfig cfg;
   cfg.units = SampleUnits::kSi;

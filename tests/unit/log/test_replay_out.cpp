@@ -43,7 +43,8 @@ TickOutput sample_tick() {
 TEST(ReplayOut, GoldenRow) {
   TickOutput t = sample_tick();
   EXPECT_EQ(format_replay_row(t),
-            "1234000000,assist,," + std::string("28.64788975654116,-2.5,0,90,0.25,1,3.0000000000000004,") +
+            "1234000000,assist,," +
+                std::string("28.64788975654116,-2.5,0,90,0.25,1,3.0000000000000004,") +
                 "-10,0,0,0,,0,-0");
   t.mode = Mode::kFault;
   t.faults.set(Fault::kImuStale);
