@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <stdlib.h>  // setenv, unsetenv (POSIX)
 
 #include "drivers/log/imu_csv.hpp"
 #include "drivers/log/raw_log.hpp"
@@ -105,6 +106,25 @@ TEST(ReferenceData, MissingFileNamesFileAndSource) {
     EXPECT_NE(what.find("BROAD"), std::string::npos) << what;
     EXPECT_NE(what.find("HESA_DATA_DIR"), std::string::npos) << what;
   }
+}
+
+TEST(ReferenceData, DataDirIsTheEnvironmentSettingElseTheBuildDefault) {
+  const char* saved = std::getenv("HESA_DATA_DIR");
+  const std::string saved_value = saved != nullptr ? saved : "";
+  ::setenv("HESA_DATA_DIR", "/some/where/else", 1);
+  EXPECT_EQ(test::data_dir(), "/some/where/else");
+  try {
+    (void)test::require_data_file("walking/tum_walk4.raw.csv");
+    ADD_FAILURE() << "no exception";
+  } catch (const test::MissingDataFile& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/some/where/else/walking/tum_walk4.raw.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("from $HESA_DATA_DIR"), std::string::npos) << what;
+    EXPECT_NE(what.find("TUM-Aries-Lab/adaptive-oscillators"), std::string::npos) << what;
+  }
+  ::unsetenv("HESA_DATA_DIR");
+  EXPECT_EQ(test::data_dir(), HESA_DEFAULT_DATA_DIR);
+  if (saved != nullptr) ::setenv("HESA_DATA_DIR", saved_value.c_str(), 1);
 }
 
 }  // namespace
