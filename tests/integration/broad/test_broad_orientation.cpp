@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
+#include "drivers/log/imu_csv.hpp"
 #include "tests/integration/broad/broad_trials.hpp"
 
 namespace hesa::test {
@@ -81,6 +84,30 @@ TEST(BroadOrientation, TruthAndEstimateAgreeInTheVerticalAtRest) {
     EXPECT_GT(rest.count(), 1000u) << name;
     EXPECT_LT(rest.rms_deg(), 1.0) << name;
   }
+}
+
+// `hesa orientation` runs the same filter: its output file, scored against the truth, gives the
+// library's score for the trial, and it has the formats.md §2 columns.
+TEST(BroadOrientation, HesaOrientationCommandWritesTheSameEstimate) {
+  const std::string name = kBroadTrials[3];
+  const std::string input = require_data_file("broad/" + name + ".imu.csv");
+  const std::string output = std::string(HESA_BINARY_DIR) + "/test_broad_orientation_25.csv";
+  const std::string command = std::string(HESA_BINARY_DIR) + "/apps/hesa orientation --input " +
+                              input + " --output " + output + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const log::OrientationCsv out = log::read_orientation_csv(output);
+  const BroadTrial trial = load_broad_trial(name);
+  ASSERT_EQ(out.rows.size(), trial.t_s.size());
+  ASSERT_EQ(out.extra_columns.size(), 5u);
+  EXPECT_EQ(out.extra_columns[3], "at_rest");
+  estimation::InclinationScore score;
+  for (std::size_t i = 0; i < out.rows.size(); ++i) {
+    const auto& q = out.rows[i].q_wxyz;
+    score.add(Quat(q[0], q[1], q[2], q[3]), trial.truth[i], trial.movement[i]);
+  }
+  const BroadScore library = score_broad_trial(trial, estimation::OrientationFilterConfig{});
+  EXPECT_NEAR(score.rms_deg(), library.rms_deg, 1e-9);
+  std::remove(output.c_str());
 }
 
 }  // namespace

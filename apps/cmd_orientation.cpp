@@ -1,0 +1,142 @@
+// `hesa orientation --input IMU.csv --output OUT.csv [--config FILE]` (formats.md §2): runs the
+// controller's orientation filter (estimation/orientation_filter.hpp, gyro + accelerometer only)
+// over an imu-csv v1 file and writes one row per input row: t_s,q_w,q_x,q_y,q_z (sensor→world,
+// world z up, heading arbitrary), then the extra columns bias_{x,y,z}_rad_s, at_rest, flags.
+//
+// --config FILE: a YAML file with an optional `orientation:` section (the keys of
+// OrientationFilterConfig, `hesa orientation --print-config` shows them with their defaults).
+// Until the device file (apps/support/hesa_config) carries the `orientation` section, this is a
+// file of its own, not the device file.
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "apps/command.hpp"
+#include "common/schema.hpp"
+#include "config/loader.hpp"
+#include "drivers/log/imu_csv.hpp"
+#include "estimation/orientation_filter.hpp"
+
+namespace hesa::app {
+namespace {
+
+struct OrientationOptions {
+  std::string input;
+  std::string output;
+  std::string config_file;
+  bool print_config = false;
+};
+
+/// The default `orientation:` block (what --print-config prints and the docs quote).
+std::string default_yaml_block() {
+  estimation::OrientationFilterConfig c;
+  schema::Section s("orientation", "orientation filter");
+  describe(s, c);
+  std::string text = "orientation:\n";
+  for (const auto& f : s.fields()) {
+    char value[64];
+    std::snprintf(value, sizeof value, "%.10g", *f.real);
+    text += "  " + f.key + ": " + value + "  # " + f.description + "\n";
+  }
+  return text;
+}
+
+estimation::OrientationFilterConfig load_config(const std::string& path) {
+  estimation::OrientationFilterConfig c;
+  bool present = false;
+  schema::Section root;
+  describe(root.section("orientation", "orientation filter", &present), c);
+  config::load_file(path, root);  // throws ConfigError naming file, line, key
+  return c;
+}
+
+int run(const OrientationOptions& o) {
+  if (o.print_config) {
+    const std::string text = default_yaml_block();
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return kExitOk;
+  }
+  if (o.input.empty() || o.output.empty()) {
+    std::fprintf(stderr, "hesa orientation: --input and --output are required\n");
+    return kExitUsage;
+  }
+  estimation::OrientationFilterConfig config;
+  if (!o.config_file.empty()) {
+    try {
+      config = load_config(o.config_file);
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "hesa orientation: %s\n", e.what());
+      return kExitFailure;
+    }
+  }
+  estimation::OrientationFilter filter(config);  // validates again (throws with the key)
+
+  log::ImuCsvReader reader;
+  reader.open(o.input);  // a malformed file throws FormatError (file, line, column)
+  std::ofstream out(o.output, std::ios::binary);
+  if (!out) {
+    std::fprintf(stderr, "hesa orientation: cannot write %s\n", o.output.c_str());
+    return kExitFailure;
+  }
+  log::OrientationWriter writer(
+      out, {"bias_x_rad_s", "bias_y_rad_s", "bias_z_rad_s", "at_rest", "flags"},
+      {{"source", "hesa orientation"},
+       {"input", o.input},
+       {"config", o.config_file.empty() ? std::string("defaults") : o.config_file}});
+
+  log::ImuCsvSample sample;
+  double last_t_s = 0.0;
+  bool first = true;
+  std::size_t rows = 0;
+  std::size_t flagged = 0;
+  while (reader.next(sample)) {
+    const double dt_s = first ? config.nominal_time_step_s : sample.t_s - last_t_s;
+    first = false;
+    last_t_s = sample.t_s;
+    filter.update(Vec3(sample.gyr_rad_s[0], sample.gyr_rad_s[1], sample.gyr_rad_s[2]),
+                  Vec3(sample.acc_m_s2[0], sample.acc_m_s2[1], sample.acc_m_s2[2]), dt_s);
+    const auto& s = filter.state();
+    const std::array<double, 4> q{s.sensor_to_world.w(), s.sensor_to_world.x(),
+                                  s.sensor_to_world.y(), s.sensor_to_world.z()};
+    const std::array<double, 5> extras{s.gyro_bias_rad_s.x(), s.gyro_bias_rad_s.y(),
+                                       s.gyro_bias_rad_s.z(), s.at_rest ? 1.0 : 0.0,
+                                       static_cast<double>(s.flags)};
+    writer.write(sample.t_s, q, extras);
+    ++rows;
+    if ((s.flags & estimation::kOrientationInvalidFlags) != 0) ++flagged;
+  }
+  writer.flush();
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "hesa orientation: writing %s failed\n", o.output.c_str());
+    return kExitFailure;
+  }
+  std::printf("%s: %zu rows written to %s (%zu samples ignored, %zu rows flagged invalid)\n",
+              o.input.c_str(), rows, o.output.c_str(),
+              static_cast<std::size_t>(filter.state().ignored_samples), flagged);
+  return kExitOk;
+}
+
+void register_orientation(CLI::App& root, Commands& commands) {
+  auto options = std::make_shared<OrientationOptions>();
+  CLI::App* sub =
+      root.add_subcommand("orientation", "orientation filter over an imu-csv file (formats.md §2)");
+  sub->add_option("--input", options->input, "imu-csv v1 file");
+  sub->add_option("--output", options->output,
+                  "output: t_s,q_w,q_x,q_y,q_z,bias_x_rad_s,bias_y_rad_s,bias_z_rad_s,at_rest,"
+                  "flags");
+  sub->add_option("--config", options->config_file,
+                  "YAML file with an `orientation:` section (see --print-config)");
+  sub->add_flag("--print-config", options->print_config,
+                "print the default `orientation:` block and exit");
+  commands.push_back({sub, [options] { return run(*options); }});
+}
+
+}  // namespace
+
+HESA_REGISTER_COMMAND("orientation", register_orientation);
+
+}  // namespace hesa::app
