@@ -1,2 +1,3 @@
-hesa_test(test_orientation_filter SOURCES test_orientation_filter.cpp DEPS hesa::estimation
+hesa_test(test_orientation_filter SOURCES test_orientation_filter.cpp
+          test_orientation_no_allocation.cpp DEPS hesa::estimation
           LABELS unit)
