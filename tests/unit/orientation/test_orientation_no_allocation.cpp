@@ -29,7 +29,10 @@ TEST(OrientationFilter, UpdateAllocatesNothing) {
   OrientationFilter f{OrientationFilterConfig{}};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   counting = true;
-  delete new int(1);  // the counter itself works
+  {  // the counter itself works (a volatile pointer keeps the pair from being elided)
+    int* volatile probe = new int(1);
+    delete probe;
+  }
   ASSERT_EQ(allocations.load(), 1);
   allocations = 0;
   for (int i = 0; i < 20000; ++i) {
