@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -105,6 +106,32 @@ TEST(OrientationFilter, ConstantRateTumblingWithJitteredTimeStepsStaysExact) {
     worst = std::max(worst, inclination_error_rad(f.state().sensor_to_world, truth));
   }
   EXPECT_LT(worst, 1e-8);
+}
+
+// A log that starts moving: the first samples carry linear acceleration, so the initial tilt is
+// off, but the filter converges in a few time constants and never flags the output invalid.
+TEST(OrientationFilter, ALogThatStartsMovingConvergesFromAnImperfectInitialTilt) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  Quat truth(Eigen::AngleAxisd(0.3, Vec3(1, 0, 0)));
+  const double dt = 0.002;
+  double initial_error_deg = 0.0;
+  double late_worst_deg = 0.0;
+  for (int i = 0; i < 15000; ++i) {  // 30 s of a swinging, shaking device
+    const double t = i * dt;
+    const Vec3 rate(1.5 * std::sin(2.0 * t), 0.8 * std::cos(1.3 * t), 0.3);
+    truth = truth * Quat(Eigen::AngleAxisd(rate.norm() * dt, rate.normalized()));
+    const Vec3 linear_world(3.0 * std::sin(7.0 * t), 2.0 * std::cos(5.0 * t), 0.0);  // m/s²
+    const Vec3 accel = truth.conjugate() * (linear_world + kG * kUp);
+    f.update(rate, accel, dt);
+    ASSERT_EQ(f.state().flags & kOrientationInvalidFlags, 0u) << i;
+    const double e = rad_to_deg(inclination_error_rad(f.state().sensor_to_world, truth));
+    if (i == 0) initial_error_deg = e;
+    if (t > 20.0) late_worst_deg = std::max(late_worst_deg, e);
+  }
+  std::printf("starts moving: initial %.2f deg, worst after 20 s %.3f deg\n", initial_error_deg,
+              late_worst_deg);
+  EXPECT_GT(initial_error_deg, 5.0);  // the first sample saw 2 m/s² sideways
+  EXPECT_LT(late_worst_deg, 1.0);
 }
 
 struct NoisyStatic {
