@@ -295,7 +295,12 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
 
   // Commit.
   const double gravity_m_s2 = lowpass_norm;
-  if (std::abs(gravity_m_s2 - kStandardGravity_m_s2) > config_.gravity_plausible_deviation_m_s2) {
+  // While the initial mean is still forming (a log may start walking: a partial stride's mean
+  // specific force is not 1 g) the magnitude is not judged; the output says it is initialising.
+  if (init_elapsed_s < config_.init_time_s) {
+    flags |= bit(OrientationFlag::kInitialising);
+  } else if (std::abs(gravity_m_s2 - kStandardGravity_m_s2) >
+             config_.gravity_plausible_deviation_m_s2) {
     flags |= bit(OrientationFlag::kGravityImplausible);
   }
   flags &= ~bit(OrientationFlag::kNotInitialised);

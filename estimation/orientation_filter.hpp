@@ -78,7 +78,8 @@ enum class OrientationFlag : std::uint32_t {
   kAccelSaturated = 1u << 5,      ///< an accel axis at the saturation limit: accel not used
   kNormError = 1u << 6,           ///< S24: the quaternion norm drifted beyond the limit
   kStateNonFinite = 1u << 7,      ///< the update would have produced a non-finite state: ignored
-  kGravityImplausible = 1u << 8,  ///< S24: low-passed |a| far from 1 g
+  kGravityImplausible = 1u << 8,  ///< S24: low-passed |a| far from 1 g (judged after init)
+  kInitialising = 1u << 9,        ///< within init_time_s of the first sample (not an invalid flag)
 };
 constexpr std::uint32_t operator|(OrientationFlag a, OrientationFlag b) noexcept {
   return static_cast<std::uint32_t>(a) | static_cast<std::uint32_t>(b);

@@ -57,7 +57,7 @@ TEST(OrientationFilter, StaticTiltIsExactFromTheFirstSampleAndStaysExact) {
     const Vec3 accel = resting_accel(truth);
     f.update(Vec3::Zero(), accel, 0.01);
     EXPECT_TRUE(f.state().initialised);
-    EXPECT_EQ(f.state().flags, 0u);
+    EXPECT_EQ(f.state().flags, static_cast<std::uint32_t>(OrientationFlag::kInitialising));
     EXPECT_LT(inclination_error_rad(f.state().sensor_to_world, truth), 1e-9);
     EXPECT_LT((f.state().up_in_sensor - accel / kG).norm(), 1e-9);
     for (int i = 0; i < 2000; ++i) f.update(Vec3::Zero(), accel, 0.01);
@@ -124,6 +124,7 @@ TEST(OrientationFilter, ALogThatStartsMovingConvergesFromAnImperfectInitialTilt)
     const Vec3 accel = truth.conjugate() * (linear_world + kG * kUp);
     f.update(rate, accel, dt);
     ASSERT_EQ(f.state().flags & kOrientationInvalidFlags, 0u) << i;
+    EXPECT_EQ(has(f, OrientationFlag::kInitialising), t < 1.0 - 1e-9) << i;
     const double e = rad_to_deg(inclination_error_rad(f.state().sensor_to_world, truth));
     if (i == 0) initial_error_deg = e;
     if (t > 20.0) late_worst_deg = std::max(late_worst_deg, e);
@@ -132,6 +133,19 @@ TEST(OrientationFilter, ALogThatStartsMovingConvergesFromAnImperfectInitialTilt)
               late_worst_deg);
   EXPECT_GT(initial_error_deg, 5.0);  // the first sample saw 2 m/s² sideways
   EXPECT_LT(late_worst_deg, 1.0);
+}
+
+// S24 gravity plausibility: not judged while the initial mean forms (a log that starts mid-stride
+// averages a partial cycle), judged afterwards.
+TEST(OrientationFilter, S24_GravityPlausibilityIsJudgedAfterTheInitialisation) {
+  OrientationFilter f{OrientationFilterConfig{}};
+  for (int i = 0; i < 500; ++i) f.update(Vec3::Zero(), Vec3(0, 0, 0.6 * kG), 0.001);  // 0.5 s
+  EXPECT_TRUE(has(f, OrientationFlag::kInitialising));
+  EXPECT_FALSE(has(f, OrientationFlag::kGravityImplausible));
+  for (int i = 0; i < 600; ++i) f.update(Vec3::Zero(), Vec3(0, 0, 0.6 * kG), 0.001);
+  EXPECT_FALSE(has(f, OrientationFlag::kInitialising));
+  EXPECT_TRUE(has(f, OrientationFlag::kGravityImplausible));
+  EXPECT_NE(f.state().flags & kOrientationInvalidFlags, 0u);
 }
 
 struct NoisyStatic {
@@ -265,7 +279,7 @@ TEST(OrientationFilter, S24_NonFiniteInputIsIgnoredAndFlaggedNeverNaNOut) {
   }
   EXPECT_EQ(f.state().ignored_samples, before.ignored_samples + 6);
   f.update(Vec3(0.1, 0, 0), Vec3(0, 1, kG), 0.01);  // the next good sample is used again
-  EXPECT_EQ(f.state().flags, 0u);
+  EXPECT_EQ(f.state().flags & ~static_cast<std::uint32_t>(OrientationFlag::kInitialising), 0u);
   EXPECT_EQ(f.state().accepted_samples, before.accepted_samples + 1);
 }
 
