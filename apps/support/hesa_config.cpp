@@ -107,7 +107,8 @@ void describe(schema::Section& s, RecordingConfig& c) {
 
 void describe(schema::Section& root, HesaConfig& c) {
   root.integer("hesa_config_version", c.hesa_config_version, kHesaConfigVersion,
-               kHesaConfigVersion, "version of the device-file format this file is written for");
+               kHesaConfigVersion, "version of the device-file format this file is written for")
+      .check_first = true;
   // One line per section. A module's section: describe(root.section("<name>", "<what>",
   // &c.<name>_present), c.<name>); with the module's own describe(Section&, XConfig&).
   describe(root.section("wearer", "the person wearing the exoskeleton"), c.wearer);
@@ -118,6 +119,14 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("actuators", "the hip drives", &c.actuators_present), c.actuators);
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
+  describe(root.section("orientation", "the orientation filter of each yIMU device (estimation)",
+                        &c.orientation_present),
+           c.orientation);
+  describe(root.section("gait_phase", "gait phase and walking detection per hip (estimation)",
+                        &c.gait_phase_present),
+           c.gait_phase);
+  describe(root.section("assist", "the assist strategy (controller)", &c.assist_present),
+           c.assist);
 }
 
 HesaConfig load_hesa_config(const std::string& path) {
