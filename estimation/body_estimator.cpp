@@ -8,6 +8,9 @@ namespace hesa::estimation {
 void describe(schema::Section& s, BodyEstimatorConfig& c) {
   s.real("standing_calibration_s", c.standing_calibration_s, 0.5, 60.0,
          "every device must rest this long for the standing calibration", 3.0);
+  s.real("walking_fallback_s", c.walking_fallback_s, 0.0, 600.0,
+         "standing calibration unfinished this long while moving: align from walking (0 never)",
+         10.0);
   describe(s.section("hips", "kinematic chain and the internal-rotation constraint"), c.hips);
   for (std::size_t d = 0; d < kDeviceCount; ++d) {
     auto& dev = s.section(std::string(kDeviceNames[d]), "estimation of this device");
@@ -82,6 +85,8 @@ void BodyEstimator::begin_standing_calibration() noexcept {
   }
   state_.phase = CalibrationPhase::kStanding;
   state_.standing_still_s = 0.0;
+  state_.standing_elapsed_s = 0.0;
+  state_.walking_fallback = false;
 }
 
 void BodyEstimator::begin_walking_alignment() noexcept {
@@ -146,7 +151,17 @@ void BodyEstimator::update(std::int64_t stamp_ns) noexcept {
       still = std::min(still, devices_[d].calibration_duration_s());
     }
     state_.standing_still_s = all_resting ? still : 0.0;
-    if (all_resting && still >= config_.standing_calibration_s) finish_standing();
+    state_.standing_elapsed_s += dt;
+    if (all_resting && still >= config_.standing_calibration_s) {
+      finish_standing();
+    } else if (!all_resting && config_.walking_fallback_s > 0.0 &&
+               state_.standing_elapsed_s >= config_.walking_fallback_s) {
+      for (std::size_t d = 0; d < kDeviceCount; ++d) {
+        if (present_[d]) devices_[d].cancel_calibration();
+      }
+      begin_walking_alignment();
+      state_.walking_fallback = true;
+    }
   } else if (state_.phase == CalibrationPhase::kLearningFlexionAxis && all_aligned()) {
     state_.phase = CalibrationPhase::kAligned;
   } else if (state_.phase == CalibrationPhase::kWalkingAlignment && all_aligned()) {

@@ -31,6 +31,9 @@ struct BodyEstimatorConfig {
   std::array<SegmentAlignmentConfig, kDeviceCount> alignment{};  ///< torso: no flexion axis
   HipKinematicsConfig hips;
   double standing_calibration_s = 3.0;  ///< all devices resting this long
+  /// A standing calibration that has not finished after this long while the wearer moves
+  /// (a log that starts walking) falls back to the walking-only alignment (0: never).
+  double walking_fallback_s = 10.0;
   BodyEstimatorConfig() { alignment[index(DeviceId::kTorso)].learn_flexion_axis = false; }
 };
 
@@ -62,6 +65,8 @@ struct BodyEstimatorState {
   std::int64_t last_tick_ns = 0;
   bool has_tick = false;
   double standing_still_s = 0.0;
+  double standing_elapsed_s = 0.0;
+  bool walking_fallback = false;  ///< the standing calibration gave up: walking-only alignment
   std::uint32_t failed_calibrations = 0;
 };
 

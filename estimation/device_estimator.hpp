@@ -100,6 +100,8 @@ class DeviceEstimator {
   void begin_calibration() noexcept;
   /// Ends it; on success the static biases are applied and true returned.
   bool finish_calibration() noexcept;
+  /// Abandons a calibration in progress (biases unchanged). rt-safe.
+  void cancel_calibration() noexcept { state_.calibrating = false; }
   /// Still time collected in the current calibration.
   double calibration_duration_s() const noexcept { return calibrators_[0].current_duration_s(); }
   /// Mean bias-free specific force of the standing calibration, device axes (valid after a

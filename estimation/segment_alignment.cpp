@@ -15,7 +15,8 @@ void describe(schema::Section& s, SegmentAlignmentConfig& c) {
            "nominal segment -> sensor mounting: intrinsic rotations about x, y, z",
            schema::Triple{0.0, 0.0, 0.0});
   s.boolean("learn_flexion_axis", c.learn_flexion_axis,
-            "learn the flexion axis from the first strides (thighs)", true);
+            "learn the flexion axis from the first strides (default: thighs yes, torso no)",
+            c.learn_flexion_axis);
   s.real("learning_motion_s", c.learning_motion_s, 1.0, 120.0,
          "moving time the first strides must provide", 8.0);
   s.real("motion_threshold_rad_s", c.motion_threshold_rad_s, 0.05, 5.0,

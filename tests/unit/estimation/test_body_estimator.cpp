@@ -124,6 +124,34 @@ TEST(BodyEstimator, LogThatStartsWalkingAlignsFromTheWalkingItself) {
   }
 }
 
+TEST(BodyEstimator, StandingCalibrationOnALogThatStartsWalkingFallsBackToWalkingAlignment) {
+  testing::WalkScenario sc;
+  sc.standing_s = 0.0;
+  sc.walking_s = 40.0;
+  sc.gyro_bias_rad_s = 0.0;
+  const testing::WalkRun run = testing::SyntheticWalk(sc).run();
+  BodyEstimator body(BodyEstimatorConfig{}, {}, {true, true, true});
+  body.begin_standing_calibration();
+  double fallback_at = -1.0, aligned_at = -1.0;
+  for (std::size_t k = 0; k < run.truth.size(); ++k) {
+    for (std::size_t d = 0; d < kDeviceCount; ++d) body.update_device(run.samples[k * 3 + d], SampleUnits::kSi);
+    body.update(run.samples[k * 3].stamp_ns);
+    for (std::size_t d = 0; d < kDeviceCount; ++d) {
+      EXPECT_TRUE(body.state().device_flags[d].test(DeviceFlag::kNotCalibrated));  // never rested
+    }
+    if (fallback_at < 0 && body.state().walking_fallback) fallback_at = run.truth[k].t_s;
+    if (aligned_at < 0 && body.state().phase == CalibrationPhase::kAligned) aligned_at = run.truth[k].t_s;
+    if (aligned_at < 0) {
+      EXPECT_FALSE(body.state().hips[1].valid);
+    }
+  }
+  EXPECT_NEAR(fallback_at, 10.0, 0.1);
+  EXPECT_GT(aligned_at, fallback_at);
+  EXPECT_LT(aligned_at, 30.0);
+  EXPECT_FALSE(body.state().bias_calibrated);
+  EXPECT_TRUE(body.state().hips[0].valid && body.state().hips[1].valid);
+}
+
 /// tum_walk4: real walking, si, single chip, ~100 Hz, unaligned sensors, no standing period.
 TEST(BodyEstimator, RealWalkingLogReplaysWithPlausibleHipFlexion) {
   const std::string path = test::require_data_file("walking/tum_walk4.raw.csv");
