@@ -225,3 +225,34 @@ TEST(BodyEstimator, RealWalkingLogReplaysWithPlausibleHipFlexion) {
 
 }  // namespace
 }  // namespace hesa::estimation
+
+namespace hesa::estimation {
+namespace {
+
+TEST(BodyEstimatorConfig, SchemaDefaultsMatchTheStructDefaults) {
+  BodyEstimatorConfig cfg;
+  schema::Section root("estimation", "");
+  describe(root, cfg);
+  ASSERT_NE(root.find_section("hips"), nullptr);
+  for (const char* name : {"torso", "thigh_left", "thigh_right"}) {
+    const schema::Section* dev = root.find_section(name);
+    ASSERT_NE(dev, nullptr) << name;
+    const schema::Section* al = dev->find_section("alignment");
+    ASSERT_NE(al, nullptr);
+    const schema::Field* f = al->find_field("learn_flexion_axis");
+    ASSERT_NE(f, nullptr);
+    ASSERT_TRUE(f->default_bool.has_value());
+    EXPECT_EQ(*f->default_bool, std::string(name) != "torso") << name;
+    const schema::Section* est = dev->find_section("estimation");
+    ASSERT_NE(est, nullptr);
+    for (const char* sub : {"filters", "rest", "static_bias", "orientation"}) {
+      EXPECT_NE(est->find_section(sub), nullptr) << sub;
+    }
+    const schema::Field* rate = est->find_section("filters")->find_field("sample_rate_hz");
+    ASSERT_NE(rate, nullptr);
+    EXPECT_EQ(*rate->default_number, 200.0);
+  }
+}
+
+}  // namespace
+}  // namespace hesa::estimation
