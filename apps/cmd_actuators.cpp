@@ -1,8 +1,8 @@
 // hesa actuators check: brings each drive up with zero torque and reports id, protocol, state,
 // position, temperature, error code and round-trip time; exits 1 with a plain message when a
-// drive is missing or faulty. Drives are given on the command line until the device file's
-// `can` section is wired (drivers/can/actuator_config.hpp); --emulate runs the same sequence
-// against the drive emulators on an in-process bus.
+// drive is missing or faulty. Drives come from the device file (--config: its `actuators` and
+// `safety` sections) or from --drive; --emulate runs the same sequence against the drive
+// emulators on an in-process bus (implied when the file's drives are `simulated`).
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "apps/command.hpp"
+#include "apps/support/hesa_config.hpp"
 #include "drivers/can/actuator_bus.hpp"
 #include "drivers/can/actuator_config.hpp"
 #include "drivers/can/ak_mit_actuator.hpp"
@@ -22,6 +23,7 @@
 #include "drivers/can/cia402_emulator.hpp"
 #include "drivers/can/in_process_bus.hpp"
 #include "drivers/can/socketcan_bus.hpp"
+#include "common/units.hpp"
 
 namespace hesa::app {
 namespace {
@@ -29,10 +31,13 @@ namespace {
 using namespace hesa::can;
 
 struct CheckOptions {
+  std::string config_path;
   std::string interface = "can0";
+  bool interface_given = false;
   std::vector<std::string> drives;
   std::int64_t reply_can_id = 0;
   double torque_max_nm = 0.0;
+  double feedback_timeout_s = 0.05;
   double timeout_s = 2.0;
   bool emulate = false;
   std::vector<std::string> emulate_missing;
@@ -41,7 +46,7 @@ struct CheckOptions {
 
 struct DriveSpec {
   Side side = Side::kLeft;
-  ActuatorConfig config;
+  can::ActuatorConfig config;
 };
 
 /// SIDE:PROTOCOL:ID[:MODEL], e.g. right:ak_mit:1:ak80_9 or left:cia402:3.
@@ -100,16 +105,67 @@ bool listed(const std::vector<std::string>& sides, Side s) {
   return false;
 }
 
-int run_check(const CheckOptions& o) {
-  if (o.drives.empty()) {
+/// The device file's drive entry (apps/support/hesa_config.hpp) in drivers/can terms.
+DriveSpec from_device_file(Side side, const hesa::ActuatorConfig& a) {
+  DriveSpec d;
+  d.side = side;
+  d.config.transmission.gear_ratio = a.gear_ratio;
+  d.config.transmission.inverted = a.direction < 0;
+  // File: hip = direction·(drive − zero)/ratio; here: hip = direction·drive/ratio − offset.
+  d.config.transmission.zero_offset_rad =
+      static_cast<double>(a.direction) * a.zero_offset_deg * kRadPerDeg / a.gear_ratio;
+  if (a.protocol() == hesa::ActuatorProtocol::kCia402) {
+    d.config.protocol = static_cast<std::size_t>(Protocol::kCia402);
+    d.config.cia402.node_id = a.can_node_id;
+  } else {
+    d.config.protocol = static_cast<std::size_t>(Protocol::kAkMit);
+    d.config.ak_mit.motor_id = a.can_node_id;
+    d.config.ak_mit.model = a.model_index;
+  }
+  return d;
+}
+
+int run_check(CheckOptions o) {
+  std::vector<DriveSpec> specs;
+  if (!o.config_path.empty()) {
+    if (!o.drives.empty()) {
+      throw std::invalid_argument("give either --config or --drive, not both");
+    }
+    const HesaConfig file = load_hesa_config(o.config_path);
+    if (!file.actuators_present) {
+      throw std::invalid_argument(o.config_path + ": no `actuators` section: no drive to check");
+    }
+    o.torque_max_nm = file.safety.torque_max_nm;
+    o.feedback_timeout_s = file.safety.stream_timeout_s;
+    if (!o.interface_given) o.interface = file.actuators.can_interface;
+    int simulated = 0;
+    int real = 0;
+    for (std::size_t i = 0; i < kSideCount; ++i) {
+      const hesa::ActuatorConfig& a = file.actuators.hip[i];
+      if (!a.present) continue;
+      (a.protocol() == hesa::ActuatorProtocol::kSimulated ? simulated : real) += 1;
+      specs.push_back(from_device_file(static_cast<Side>(i), a));
+    }
+    if (simulated > 0 && real > 0) {
+      throw std::invalid_argument(o.config_path +
+                                  ": actuators mixes `simulated` and real drives; check them "
+                                  "with one kind at a time");
+    }
+    if (simulated > 0) o.emulate = true;
+    for (auto& s : specs) s.config.ak_mit.reply_can_id = o.reply_can_id;
+  } else if (!(o.torque_max_nm > 0.0)) {
+    std::fprintf(stderr, "hesa actuators check: --torque-max-nm is required with --drive (the "
+                         "S1 limit; it is also written to the CiA 402 drive's 0x6072)\n");
+    return kExitUsage;
+  }
+  if (o.drives.empty() && specs.empty()) {
     std::fprintf(stderr, "hesa actuators check: no --drive given; nothing to check\n");
     return kExitUsage;
   }
-  std::vector<DriveSpec> specs;
-  for (const auto& t : o.drives) {
-    specs.push_back(parse_drive(t, o.reply_can_id));
-    specs.back().config.ak_mit.startup_timeout_s = o.timeout_s;  // the drive's own start-up
-    specs.back().config.cia402.startup_timeout_s = o.timeout_s;  // timeout is the check's
+  for (const auto& t : o.drives) specs.push_back(parse_drive(t, o.reply_can_id));
+  for (auto& s : specs) {
+    s.config.ak_mit.startup_timeout_s = o.timeout_s;  // the drive's own start-up timeout is
+    s.config.cia402.startup_timeout_s = o.timeout_s;  // the check's
   }
   for (std::size_t i = 0; i < specs.size(); ++i) {
     for (std::size_t j = i + 1; j < specs.size(); ++j) {
@@ -119,7 +175,7 @@ int run_check(const CheckOptions& o) {
       }
     }
   }
-  const ActuatorLimits limits{o.torque_max_nm, 0.05};
+  const ActuatorLimits limits{o.torque_max_nm, o.feedback_timeout_s};
   AkModelTable table;
 
   // Transport: the kernel's, or an in-process bus with emulators on a second endpoint.
@@ -266,16 +322,22 @@ void register_actuators(CLI::App& root, Commands& commands) {
   group->require_subcommand(1);
   auto opts = std::make_shared<CheckOptions>();
   CLI::App* check = group->add_subcommand("check", "bring each drive up at zero torque and report");
-  check->add_option("--interface", opts->interface, "SocketCAN interface")->capture_default_str();
+  check->add_option("--config", opts->config_path,
+                    "device file: drives from `actuators`, limits from `safety`");
+  check->add_option_function<std::string>(
+           "--interface",
+           [opts](const std::string& v) {
+             opts->interface = v;
+             opts->interface_given = true;
+           },
+           "SocketCAN interface (default: the file's, else can0)");
   check->add_option("--drive", opts->drives,
-                    "SIDE:PROTOCOL:ID[:MODEL], e.g. right:ak_mit:1:ak80_9 or left:cia402:3")
-      ->required();
+                    "SIDE:PROTOCOL:ID[:MODEL], e.g. right:ak_mit:1:ak80_9 or left:cia402:3");
   check->add_option("--ak-reply-id", opts->reply_can_id, "CAN id AK drives answer on")
       ->capture_default_str()
       ->check(CLI::Range(0, 0x7FF));
   check->add_option("--torque-max-nm", opts->torque_max_nm,
-                    "S1 torque limit (joint N*m): bounds commands, written to 0x6072")
-      ->required()
+                    "S1 torque limit (joint N*m) with --drive: bounds commands, written to 0x6072")
       ->check(CLI::Range(0.1, 60.0));
   check->add_option("--timeout-s", opts->timeout_s, "start-up time allowed per check")
       ->capture_default_str()

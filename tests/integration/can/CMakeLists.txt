@@ -35,3 +35,7 @@ add_test(NAME kernel_can_hesa_actuators_check_missing_drive
 set_tests_properties(kernel_can_hesa_actuators_check_missing_drive PROPERTIES
   LABELS "kernel;integration" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "right drive not ready: AK80-9 motor 1 .*no valid reply to enter-motor-mode.*last sent: 0x001 \\[8\\]")
+add_test(NAME hesa_actuators_check_from_device_file
+  COMMAND $<TARGET_FILE:hesa> actuators check --config ${PROJECT_SOURCE_DIR}/config/hesa.yaml)
+set_tests_properties(hesa_actuators_check_from_device_file PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "left +ak_mit +1 +enabled.*right +ak_mit +2 +enabled")
