@@ -44,7 +44,7 @@ void markdown_section(const Section& s, const std::string& path, std::string& ou
   if (!s.fields().empty()) {
     out += "### `" + (path.empty() ? std::string("(top level)") : path) + "`\n\n";
     if (!s.description().empty()) {
-      out += s.description() + (s.optional() ? " Optional section." : " Required section.") +
+      out += s.description() + (s.optional() ? ". Optional section." : ". Required section.") +
              "\n\n";
     }
     out += "| key | type | unit | allowed | default | description |\n";
@@ -60,7 +60,7 @@ void markdown_section(const Section& s, const std::string& path, std::string& ou
     }
     out += "\n";
   } else if (!path.empty()) {
-    out += "### `" + path + "`\n\n" + s.description() +
+    out += "### `" + path + "`\n\n" + s.description() + "." +
            (s.optional() ? " Optional section." : " Required section.") + "\n\n";
   }
   for (const auto& sub : s.sections()) markdown_section(sub, join(path, sub.key()), out);
@@ -97,12 +97,39 @@ void yaml_section(const Section& s, std::size_t indent, std::string& out) {
   }
   for (const auto& sub : s.sections()) {
     if (sub.present_target() != nullptr && !*sub.present_target()) continue;
-    out += pad + sub.key() + ":\n";
-    yaml_section(sub, indent + 2, out);
+    std::string body;
+    yaml_section(sub, indent + 2, body);
+    out += pad + sub.key() + (body.empty() ? ": {}\n" : ":\n" + body);
+  }
+}
+
+void skeleton_section(const Section& s, std::size_t indent, std::string& out) {
+  const std::string pad(indent, ' ');
+  for (const auto& f : s.fields()) {
+    std::string line = pad + f.key + ":";
+    if (!f.required) line += " " + schema::default_text(f);
+    if (line.size() < 40) line += std::string(40 - line.size(), ' ');
+    line += "  # ";
+    if (f.required) line += "REQUIRED, " + schema::allowed_text(f) + ": ";
+    out += line + f.description + "\n";
+  }
+  for (const auto& sub : s.sections()) {
+    out += pad + sub.key() + ":" + std::string(indent + sub.key().size() + 1 < 40
+                                                   ? 40 - indent - sub.key().size() - 1
+                                                   : 0,
+                                               ' ') +
+           "  # " + sub.description() + (sub.optional() ? " (optional)" : "") + "\n";
+    skeleton_section(sub, indent + 2, out);
   }
 }
 
 }  // namespace
+
+std::string schema_yaml_skeleton(const Section& root) {
+  std::string out;
+  skeleton_section(root, 0, out);
+  return out;
+}
 
 std::string schema_text(const Section& root) {
   struct Row {
