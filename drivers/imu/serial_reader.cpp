@@ -1,5 +1,6 @@
 #include "drivers/imu/serial_reader.hpp"
 
+#include <termios.h>
 #include <time.h>
 
 #include <array>
@@ -65,6 +66,7 @@ void SerialReader::run() noexcept {
         sleep_ms(config_.reconnect_interval_ms);
         continue;
       }
+      if (config_.flush_on_open) ::tcflush(port.fd(), TCIFLUSH);
       h.connects.fetch_add(1, r);
       h.connected.store(true, r);
     }

@@ -104,6 +104,7 @@ void BM_PtySerialPathFramesPerSecond(benchmark::State& state) {
   cfg.baud = 1000000;
   SerialReader reader(cfg, channel);
   reader.start();
+  while (channel.health.connects.load() == 0) std::this_thread::yield();
   std::uint64_t popped = 0;
   std::uint64_t total = 0;
   // Bursts of 512 frames (21.5 KB), each drained before the next: nothing is dropped, so the

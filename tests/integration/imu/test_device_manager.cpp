@@ -34,17 +34,21 @@ TEST(DeviceManager, SerialDevicesDeliverAndAMissingI2cBusIsReported) {
   right.plug(dir + "/right", 1000000);
 
   DeviceManager m;
-  m.add_serial(DeviceId::kThighLeft, {dir + "/left", 1000000, 1, 5, 10});
-  m.add_serial(DeviceId::kThighRight, {dir + "/right", 1000000, 2, 5, 10});
+  m.add_serial(DeviceId::kThighLeft, {dir + "/left", 1000000, 1, 5, 10, true});
+  m.add_serial(DeviceId::kThighRight, {dir + "/right", 1000000, 2, 5, 10, true});
   I2cDeviceConfig i2c;
   i2c.bus = dir + "/no-such-i2c-bus";
   m.add_i2c(DeviceId::kTorso, i2c);
-  EXPECT_THROW(m.add_serial(DeviceId::kTorso, {dir + "/x", 921600, -1, 5, 10}),
+  EXPECT_THROW(m.add_serial(DeviceId::kTorso, {dir + "/x", 921600, -1, 5, 10, true}),
                std::invalid_argument);
   EXPECT_EQ(m.count(), 3u);
   EXPECT_EQ(m.describe(DeviceId::kThighLeft), "serial " + dir + "/left at 1000000 baud");
   EXPECT_EQ(m.describe(DeviceId::kTorso), "i2c " + dir + "/no-such-i2c-bus 0x68+0x69");
   m.start();
+  ASSERT_TRUE(wait_for([&] {
+    return m.health(DeviceId::kThighLeft, 0).connects == 1 &&
+           m.health(DeviceId::kThighRight, 0).connects == 1;
+  }));
 
   std::vector<std::uint8_t> bytes;
   std::mt19937_64 rng(1);
@@ -102,7 +106,7 @@ TEST(DeviceManager, SerialDevicesDeliverAndAMissingI2cBusIsReported) {
 TEST(DeviceManager, RefusesBadConfigurationsWithTheKeyName) {
   DeviceManager m;
   try {
-    m.add_serial(DeviceId::kTorso, {"/dev/ttyUSB0", 123456, -1, 5, 10});
+    m.add_serial(DeviceId::kTorso, {"/dev/ttyUSB0", 123456, -1, 5, 10, true});
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("devices.torso.serial_baud_rate_bps = 123456"),

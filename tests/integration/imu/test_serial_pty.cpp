@@ -205,6 +205,12 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
   for (auto& run_ref : runs) {
     writers.emplace_back([&run = run_ref] {
       std::mt19937_64 rng(99 + run.id);
+      // The reader flushes stale input when it opens the port: start once it has.
+      if (!wait_for([&] { return run.channel.health.connects.load() >= 1; })) {
+        run.writer_ok = false;
+        run.writer_error = "reader never opened the port";
+        return;
+      }
       std::vector<std::uint8_t> bytes;
       std::size_t good_through = 0;
       for (std::uint32_t begin = 0; begin < kSlots; begin += kChunk) {
@@ -219,6 +225,11 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
           }
           run.hangup_ns = run.channel.health.last_hangup_ns.load();
           run.pty.plug(run.link, 921600);
+          if (!wait_for([&] { return run.channel.health.connects.load() >= 2; })) {
+            run.writer_ok = false;
+            run.writer_error = "reader never reopened the port";
+            return;
+          }
         }
         bytes.clear();
         testing::append_slots(run.plan, run.id, begin, end, rng, bytes);
