@@ -2,3 +2,11 @@ hesa_test(test_imu_serial_pty SOURCES test_serial_pty.cpp DEPS hesa::drivers LAB
   TIMEOUT 600)
 hesa_test(test_imu_device_manager SOURCES test_device_manager.cpp DEPS hesa::drivers
   LABELS integration)
+# The i2c path against the kernel's i2c-stub, in a user-mode-linux guest (label: kernel). The
+# binary itself is not registered: it only passes inside the guest.
+add_executable(test_imu_i2c_stub test_i2c_stub.cpp)
+target_link_libraries(test_imu_i2c_stub PRIVATE hesa::warnings GTest::gtest GTest::gtest_main
+  hesa::drivers)
+add_test(NAME imu_i2c_stub_in_uml
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_i2c_stub_in_uml.sh $<TARGET_FILE:test_imu_i2c_stub>)
+set_tests_properties(imu_i2c_stub_in_uml PROPERTIES LABELS "kernel" TIMEOUT 300)
