@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -171,6 +172,22 @@ TEST_F(I2cStub, ReaderThreadDeliversSamplesThroughTheManager) {
   }
   EXPECT_EQ(got.back().chip1.gyro[2], 32767.0);
   EXPECT_EQ(got.back().chip2.accel[2], -4096.0);
+}
+
+TEST_F(I2cStub, BurstReadRateIsReported) {
+  // Not a timed assertion: the rate is printed for BENCHMARKS.md; the test checks the reads.
+  Mpu6050 chip(bus_, 0x68, {});
+  ASSERT_EQ(chip.initialise(), "");
+  constexpr int kReads = 5000;
+  ChipRaw raw;
+  std::uint32_t failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < kReads; ++i) ASSERT_EQ(chip.read(raw, failed), 0);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(failed, 0u);
+  EXPECT_EQ(raw.gyro[2], 32767);
+  std::printf("i2c-stub (UML guest): %d 14-byte SMBus I2C-block bursts in %.3f s = %.0f bursts/s\n",
+              kReads, s, kReads / s);
 }
 
 }  // namespace
