@@ -10,3 +10,7 @@ target_link_libraries(test_imu_i2c_stub PRIVATE hesa::warnings GTest::gtest GTes
 add_test(NAME imu_i2c_stub_in_uml
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_i2c_stub_in_uml.sh $<TARGET_FILE:test_imu_i2c_stub>)
 set_tests_properties(imu_i2c_stub_in_uml PROPERTIES LABELS "kernel" TIMEOUT 300)
+# hesa record / imu status / imu emulate end to end on a pty.
+add_test(NAME imu_record_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_smoke.sh $<TARGET_FILE:hesa> ${PROJECT_SOURCE_DIR})
+set_tests_properties(imu_record_smoke PROPERTIES LABELS "integration" TIMEOUT 120)
