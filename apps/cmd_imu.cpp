@@ -69,18 +69,19 @@ int run_status(const StatusOptions& o) {
     if (now >= next_print) {
       all_ok = true;
       std::printf("%-11s %-9s %8s %9s %7s %7s %6s %9s  %s\n", "device", "state", "rate_hz",
-                  "samples", "lost", "crc_err", "dups", "age_ms", "chip1 accel g | gyro dps | temp C");
+                  "samples", "lost", "crc_err", "dups", "age_ms",
+                  "chip1 accel g | gyro dps | temp C");
       for (DeviceId id : setup.devices) {
         const imu::DeviceHealth h = manager.health(id, now);
         const bool fresh = h.last_sample_age_ns >= 0 && h.last_sample_age_ns <= stale_ns;
         const char* state = !h.connected ? "absent" : fresh ? "ok" : "stale";
         all_ok = all_ok && h.connected && fresh;
-        std::printf("%-11s %-9s %8.1f %9llu %7llu %7llu %6llu %9.1f", std::string(device_name(id)).c_str(),
-                    state, h.rate_hz, static_cast<unsigned long long>(h.samples),
-                    static_cast<unsigned long long>(h.lost),
-                    static_cast<unsigned long long>(h.crc_errors),
-                    static_cast<unsigned long long>(h.duplicates),
-                    h.last_sample_age_ns < 0 ? -1.0 : static_cast<double>(h.last_sample_age_ns) * 1e-6);
+        std::printf(
+            "%-11s %-9s %8.1f %9llu %7llu %7llu %6llu %9.1f", std::string(device_name(id)).c_str(),
+            state, h.rate_hz, static_cast<unsigned long long>(h.samples),
+            static_cast<unsigned long long>(h.lost), static_cast<unsigned long long>(h.crc_errors),
+            static_cast<unsigned long long>(h.duplicates),
+            h.last_sample_age_ns < 0 ? -1.0 : static_cast<double>(h.last_sample_age_ns) * 1e-6);
         if (have[index(id)]) {
           const ChipReading& c = latest[index(id)].chip1;
           std::printf("  %+.3f %+.3f %+.3f | %+8.2f %+8.2f %+8.2f | %.1f", c.accel[0] / accel_lsb,
@@ -124,8 +125,8 @@ imu::YimuFrame emulated_frame(const EmulateOptions& o, std::uint32_t i) {
   f.flags = o.chips == 2 ? imu::kFlagChip2Present : 0;
   f.seq = static_cast<std::uint16_t>(i);
   const double t_s = i / o.rate_hz;
-  f.device_time_us = static_cast<std::uint32_t>(
-      static_cast<std::uint64_t>(std::llround(t_s * 1e6)) & 0xFFFFFFFFu);
+  f.device_time_us =
+      static_cast<std::uint32_t>(static_cast<std::uint64_t>(std::llround(t_s * 1e6)) & 0xFFFFFFFFu);
   const double g = imu::mpu6050::accel_lsb_per_g(o.accel_range_g);
   const double dps = imu::mpu6050::gyro_lsb_per_dps(o.gyro_range_dps);
   auto s16 = [](double v) { return static_cast<std::int16_t>(std::lround(v)); };
@@ -144,9 +145,11 @@ int run_emulate(const EmulateOptions& o) {
     std::fprintf(stderr, "hesa imu emulate: give exactly one of --port LINK or --serial PATH\n");
     return kExitUsage;
   }
-  if (!imu::mpu6050::accel_fs_sel(o.accel_range_g) || !imu::mpu6050::gyro_fs_sel(o.gyro_range_dps)) {
-    std::fprintf(stderr, "hesa imu emulate: --accel-range-g must be 2/4/8/16 and "
-                         "--gyro-range-dps 250/500/1000/2000\n");
+  if (!imu::mpu6050::accel_fs_sel(o.accel_range_g) ||
+      !imu::mpu6050::gyro_fs_sel(o.gyro_range_dps)) {
+    std::fprintf(stderr,
+                 "hesa imu emulate: --accel-range-g must be 2/4/8/16 and "
+                 "--gyro-range-dps 250/500/1000/2000\n");
     return kExitUsage;
   }
   imu::PtyDevice pty;
@@ -159,8 +162,8 @@ int run_emulate(const EmulateOptions& o) {
     if (const int e = serial.open(o.serial, o.baud); e != 0) {
       throw std::runtime_error("cannot open " + o.serial + ": " + std::strerror(e));
     }
-    std::printf("hesa imu emulate: device %d, %d chip(s), %.0f Hz on %s at %u baud\n",
-                o.device_id, o.chips, o.rate_hz, o.serial.c_str(), o.baud);
+    std::printf("hesa imu emulate: device %d, %d chip(s), %.0f Hz on %s at %u baud\n", o.device_id,
+                o.chips, o.rate_hz, o.serial.c_str(), o.baud);
   }
   std::fflush(stdout);
   std::signal(SIGINT, on_imu_signal);
@@ -193,8 +196,9 @@ void register_imu(CLI::App& root, Commands& commands) {
 
   auto so = std::make_shared<StatusOptions>();
   CLI::App* status = group->add_subcommand(
-      "status", "live rates, health and values per configured real device (exit 1 if any is "
-                "absent or stale)");
+      "status",
+      "live rates, health and values per configured real device (exit 1 if any is "
+      "absent or stale)");
   status->add_option("--config", so->config, "the YAML device file")->required();
   status->add_option("--duration-s", so->duration_s, "listen this long before printing")
       ->check(CLI::PositiveNumber);
@@ -209,7 +213,8 @@ void register_imu(CLI::App& root, Commands& commands) {
   emulate->add_option("--device-id", eo->device_id, "device id in the frames")
       ->check(CLI::Range(0, 254));
   emulate->add_option("--chips", eo->chips, "1 or 2")->check(CLI::Range(1, 2));
-  emulate->add_option("--rate-hz", eo->rate_hz, "frames per second")->check(CLI::Range(1.0, 8000.0));
+  emulate->add_option("--rate-hz", eo->rate_hz, "frames per second")
+      ->check(CLI::Range(1.0, 8000.0));
   emulate->add_option("--duration-s", eo->duration_s, "stop after this long (0: at Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   emulate->add_option("--baud", eo->baud, "line rate to set");

@@ -1,6 +1,8 @@
 // `hesa record --config FILE --output RAW.csv [--duration-s S]`: records raw-log v1
 // (formats.md §1) from the configured real yIMUs until the duration ends or Ctrl-C. Rows are
 // merged from the devices in t_ns order with a 250 ms reorder window.
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -10,7 +12,6 @@
 #include <queue>
 #include <stdexcept>
 #include <string>
-#include <time.h>
 #include <vector>
 
 #include "apps/command.hpp"
@@ -104,9 +105,10 @@ int run_record(const RecordOptions& o) {
 
   int rc = kExitOk;
   const std::int64_t now = imu::monotonic_now_ns();
-  std::fprintf(stderr, "hesa record: %llu rows written to %s", static_cast<unsigned long long>(written),
-               o.output.c_str());
-  if (late > 0) std::fprintf(stderr, " (%llu late samples dropped)", static_cast<unsigned long long>(late));
+  std::fprintf(stderr, "hesa record: %llu rows written to %s",
+               static_cast<unsigned long long>(written), o.output.c_str());
+  if (late > 0)
+    std::fprintf(stderr, " (%llu late samples dropped)", static_cast<unsigned long long>(late));
   std::fprintf(stderr, "\n");
   for (DeviceId id : setup.devices) {
     const imu::DeviceHealth h = manager.health(id, now);
@@ -114,7 +116,8 @@ int run_record(const RecordOptions& o) {
                  "  %-11s %s: %llu samples, %llu lost, %llu CRC errors, %llu duplicates, %llu "
                  "disconnects\n",
                  std::string(device_name(id)).c_str(), manager.describe(id).c_str(),
-                 static_cast<unsigned long long>(h.samples), static_cast<unsigned long long>(h.lost),
+                 static_cast<unsigned long long>(h.samples),
+                 static_cast<unsigned long long>(h.lost),
                  static_cast<unsigned long long>(h.crc_errors),
                  static_cast<unsigned long long>(h.duplicates),
                  static_cast<unsigned long long>(h.disconnects));

@@ -35,8 +35,7 @@ inline ImuSetup add_configured_devices(const HesaConfig& c, const std::string& f
     }
     const auto accel = static_cast<int>(d.accel_range_g);
     const auto gyro = static_cast<int>(d.gyro_range_dps);
-    if (!setup.devices.empty() &&
-        (accel != setup.accel_range_g || gyro != setup.gyro_range_dps)) {
+    if (!setup.devices.empty() && (accel != setup.accel_range_g || gyro != setup.gyro_range_dps)) {
       throw std::runtime_error(file + ": " + key + ".accel_range_g/gyro_range_dps (" +
                                std::to_string(accel) + " g, " + std::to_string(gyro) +
                                " dps) differ from devices." +
@@ -66,7 +65,8 @@ inline ImuSetup add_configured_devices(const HesaConfig& c, const std::string& f
     setup.devices.push_back(id);
   }
   if (setup.devices.empty()) {
-    throw std::runtime_error(file + ": no device has source serial or i2c (devices.<name>.source)"
+    throw std::runtime_error(file +
+                             ": no device has source serial or i2c (devices.<name>.source)"
                              "; this command reads real yIMUs only");
   }
   return setup;

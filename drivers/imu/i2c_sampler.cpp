@@ -23,8 +23,7 @@ std::string validate(const I2cDeviceConfig& c) {
            std::to_string(c.chip.sample_rate_divider) + ")";
   }
   if (c.stale_after_failures < 1 || c.stale_after_failures > 1000) {
-    return "stale_after_failures = " + std::to_string(c.stale_after_failures) +
-           ": must be 1..1000";
+    return "stale_after_failures = " + std::to_string(c.stale_after_failures) + ": must be 1..1000";
   }
   if (!(c.reinit_interval_s >= 0.001 && c.reinit_interval_s <= 10.0)) {
     return "reinit_interval_s = " + std::to_string(c.reinit_interval_s) + ": must be 0.001..10";

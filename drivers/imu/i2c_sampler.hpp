@@ -16,9 +16,9 @@ namespace hesa::imu {
 
 struct I2cDeviceConfig {
   std::string bus = "/dev/i2c-1";
-  int chip1_address = 0x68;     ///< the reference chip (AD0 low)
-  int chip2_address = 0x69;     ///< the opposed chip (AD0 high); -1 for a single-chip device
-  Mpu6050Config chip;           ///< both chips are configured alike
+  int chip1_address = 0x68;        ///< the reference chip (AD0 low)
+  int chip2_address = 0x69;        ///< the opposed chip (AD0 high); -1 for a single-chip device
+  Mpu6050Config chip;              ///< both chips are configured alike
   double sample_rate_hz = 1000.0;  ///< host polling rate; at most the chips' output rate
   int stale_after_failures = 3;    ///< consecutive failed samples that mark the device lost
   double reinit_interval_s = 0.1;  ///< between re-initialisation attempts of a lost device

@@ -42,9 +42,7 @@ std::string validate(const Mpu6050Config& c) {
 Mpu6050::Mpu6050(I2cBus& bus, std::uint8_t address, Mpu6050Config config)
     : bus_(bus), address_(address), config_(config) {}
 
-std::string Mpu6050::where() const {
-  return "MPU-6050 at " + hex(address_) + " on " + bus_.name();
-}
+std::string Mpu6050::where() const { return "MPU-6050 at " + hex(address_) + " on " + bus_.name(); }
 
 std::string Mpu6050::write_checked(std::uint8_t reg, std::uint8_t value, const char* reg_name) {
   int e = 0;
@@ -56,7 +54,8 @@ std::string Mpu6050::write_checked(std::uint8_t reg, std::uint8_t value, const c
     if (e != 0) continue;
     if (back == value) return "";
     return where() + ": " + reg_name + " (" + hex(reg) + ") reads back " + hex(back) +
-           " after writing " + hex(value) + "; check the wiring and that nothing else drives "
+           " after writing " + hex(value) +
+           "; check the wiring and that nothing else drives "
            "the chip";
   }
   return where() + ": writing " + reg_name + " (" + hex(reg) + ") failed: " + std::strerror(e) +
@@ -76,15 +75,15 @@ std::string Mpu6050::initialise() {
            "; is a chip at this address (i2cdetect) and the bus number right?";
   }
   if (who != mpu6050::kWhoAmIValue) {
-    return where() + ": WHO_AM_I (0x75) reads " + hex(who) + ", expected 0x68; this is not an "
+    return where() + ": WHO_AM_I (0x75) reads " + hex(who) +
+           ", expected 0x68; this is not an "
            "MPU-6050 (an MPU-6500 reads 0x70, an MPU-9250 0x71): fix the device or the address";
   }
   const auto clk = static_cast<std::uint8_t>(config_.clock_source & 0x07);  // sleep bit clear
   const auto div = static_cast<std::uint8_t>(config_.sample_rate_divider);
   const auto dlpf = static_cast<std::uint8_t>(config_.dlpf_cfg & 0x07);
   const auto gyro = static_cast<std::uint8_t>(*mpu6050::gyro_fs_sel(config_.gyro_range_dps) << 3);
-  const auto accel =
-      static_cast<std::uint8_t>(*mpu6050::accel_fs_sel(config_.accel_range_g) << 3);
+  const auto accel = static_cast<std::uint8_t>(*mpu6050::accel_fs_sel(config_.accel_range_g) << 3);
   for (const auto& [reg, value, name] :
        {std::tuple{mpu6050::kPwrMgmt1, clk, "PWR_MGMT_1"},
         std::tuple{mpu6050::kSmplrtDiv, div, "SMPLRT_DIV"},

@@ -21,21 +21,31 @@ inline constexpr std::uint8_t kPwrSleepBit = 0x40;
 /// AFS_SEL for ±2/4/8/16 g; nullopt for any other range.
 constexpr std::optional<std::uint8_t> accel_fs_sel(int range_g) noexcept {
   switch (range_g) {
-    case 2: return 0;
-    case 4: return 1;
-    case 8: return 2;
-    case 16: return 3;
-    default: return std::nullopt;
+    case 2:
+      return 0;
+    case 4:
+      return 1;
+    case 8:
+      return 2;
+    case 16:
+      return 3;
+    default:
+      return std::nullopt;
   }
 }
 /// FS_SEL for ±250/500/1000/2000 °/s.
 constexpr std::optional<std::uint8_t> gyro_fs_sel(int range_dps) noexcept {
   switch (range_dps) {
-    case 250: return 0;
-    case 500: return 1;
-    case 1000: return 2;
-    case 2000: return 3;
-    default: return std::nullopt;
+    case 250:
+      return 0;
+    case 500:
+      return 1;
+    case 1000:
+      return 2;
+    case 2000:
+      return 3;
+    default:
+      return std::nullopt;
   }
 }
 /// formats.md §1: LSB per g = 32768 / range_g (16384, 8192, 4096, 2048).

@@ -16,11 +16,11 @@
 namespace hesa::imu {
 
 struct SerialReaderConfig {
-  std::string port;                  ///< /dev/ttyUSB0, /dev/ttyAMA0, /dev/rfcomm0, a pty ...
+  std::string port;  ///< /dev/ttyUSB0, /dev/ttyAMA0, /dev/rfcomm0, a pty ...
   std::uint32_t baud = 921600;
-  int expected_device_id = -1;       ///< frames from another id are dropped; -1 accepts any
-  int poll_timeout_ms = 5;           ///< how long one read waits (bounds the stop latency)
-  int reconnect_interval_ms = 10;    ///< between attempts to reopen a vanished port
+  int expected_device_id = -1;     ///< frames from another id are dropped; -1 accepts any
+  int poll_timeout_ms = 5;         ///< how long one read waits (bounds the stop latency)
+  int reconnect_interval_ms = 10;  ///< between attempts to reopen a vanished port
   /// Discard bytes the kernel buffered before the port was opened (stale samples).
   bool flush_on_open = true;
 };

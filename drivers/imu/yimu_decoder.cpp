@@ -35,7 +35,8 @@ bool YimuDecoder::next(YimuFrame& out) noexcept {
     const std::size_t avail = end_ - start_;
     if (p[0] != kSync0) {
       const void* hit = std::memchr(p, kSync0, avail);
-      drop(hit == nullptr ? avail : static_cast<std::size_t>(static_cast<const std::uint8_t*>(hit) - p));
+      drop(hit == nullptr ? avail
+                          : static_cast<std::size_t>(static_cast<const std::uint8_t*>(hit) - p));
       continue;
     }
     if (avail < 2) return false;
@@ -65,10 +66,9 @@ bool YimuDecoder::next(YimuFrame& out) noexcept {
     frame.device_id = p[4];
     frame.flags = p[5];
     frame.seq = static_cast<std::uint16_t>(p[6] | (p[7] << 8));
-    frame.device_time_us = static_cast<std::uint32_t>(p[8]) |
-                           (static_cast<std::uint32_t>(p[9]) << 8) |
-                           (static_cast<std::uint32_t>(p[10]) << 16) |
-                           (static_cast<std::uint32_t>(p[11]) << 24);
+    frame.device_time_us =
+        static_cast<std::uint32_t>(p[8]) | (static_cast<std::uint32_t>(p[9]) << 8) |
+        (static_cast<std::uint32_t>(p[10]) << 16) | (static_cast<std::uint32_t>(p[11]) << 24);
     frame.chip1 = unpack_chip(p + 12);
     if (frame.has_chip2()) frame.chip2 = unpack_chip(p + 12 + kChipBytes);
     start_ += total;

@@ -18,14 +18,14 @@ inline constexpr std::uint8_t kReservedDeviceId = 0xFF;  ///< never sent by a de
 inline constexpr std::uint8_t kFlagChip2Present = 0x01;
 inline constexpr std::uint8_t kFlagChip1ReadError = 0x02;  ///< chip 1's 14 bytes are not valid
 inline constexpr std::uint8_t kFlagChip2ReadError = 0x04;  ///< chip 2's 14 bytes are not valid
-inline constexpr std::uint8_t kFlagsDefined = 0x07;         ///< the other bits must be zero
+inline constexpr std::uint8_t kFlagsDefined = 0x07;        ///< the other bits must be zero
 
-inline constexpr std::size_t kChipBytes = 14;       ///< ACCEL_XOUT_H .. GYRO_ZOUT_L
+inline constexpr std::size_t kChipBytes = 14;  ///< ACCEL_XOUT_H .. GYRO_ZOUT_L
 inline constexpr std::size_t kSyncBytes = 2;
 inline constexpr std::size_t kLengthOffset = 2;
-inline constexpr std::size_t kFixedBodyBytes = 9;   ///< version, id, flags, seq(2), time(4)
+inline constexpr std::size_t kFixedBodyBytes = 9;  ///< version, id, flags, seq(2), time(4)
 inline constexpr std::size_t kCrcBytes = 2;
-inline constexpr std::size_t kHeaderBytes = 6;      ///< sync, length, version, id, flags
+inline constexpr std::size_t kHeaderBytes = 6;  ///< sync, length, version, id, flags
 
 /// The length byte: bytes from the version byte to the last payload byte (CRC excluded).
 constexpr std::size_t body_length(bool has_chip2) noexcept {
@@ -60,8 +60,7 @@ struct YimuFrame {
 
 /// CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor
 /// (check value over "123456789" = 0x29B1). rt-safe.
-std::uint16_t crc16_ccitt(std::span<const std::uint8_t> bytes,
-                          std::uint16_t crc = 0xFFFF) noexcept;
+std::uint16_t crc16_ccitt(std::span<const std::uint8_t> bytes, std::uint16_t crc = 0xFFFF) noexcept;
 
 /// The 14 register bytes of one chip <-> ChipRaw. rt-safe.
 void pack_chip(const ChipRaw& chip, std::uint8_t* out14) noexcept;
@@ -75,8 +74,7 @@ std::size_t encode(const YimuFrame& frame, std::span<std::uint8_t, kMaxFrameByte
 constexpr bool header_valid(std::uint8_t length, std::uint8_t version, std::uint8_t device_id,
                             std::uint8_t flags) noexcept {
   return version == kProtocolVersion && device_id != kReservedDeviceId &&
-         (flags & ~kFlagsDefined) == 0 &&
-         length == body_length((flags & kFlagChip2Present) != 0);
+         (flags & ~kFlagsDefined) == 0 && length == body_length((flags & kFlagChip2Present) != 0);
 }
 
 }  // namespace hesa::imu

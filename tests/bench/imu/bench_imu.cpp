@@ -3,12 +3,12 @@
 // kernel tty takes them.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <random>
 #include <string>
 #include <thread>
-#include <algorithm>
 #include <vector>
 
 #include "drivers/imu/device_health.hpp"
@@ -113,8 +113,8 @@ void BM_PtySerialPathFramesPerSecond(benchmark::State& state) {
   for (auto _ : state) {
     for (std::size_t at = 0; at < frames_per_round; at += kBurst) {
       const std::size_t n = std::min(kBurst, frames_per_round - at);
-      pty.write(std::span<const std::uint8_t>(stream.data() + at * kMaxFrameBytes,
-                                              n * kMaxFrameBytes));
+      pty.write(
+          std::span<const std::uint8_t>(stream.data() + at * kMaxFrameBytes, n * kMaxFrameBytes));
       DeviceSample s;
       const std::uint64_t target = popped + n;
       while (popped < target) {
@@ -141,7 +141,10 @@ BENCHMARK(BM_DecodeDualChipFrame);
 BENCHMARK(BM_DecodeSingleChipFrame);
 BENCHMARK(BM_DecodeDualChipWith10PercentGarbage);
 BENCHMARK(BM_EncodeDualChipFrame);
-BENCHMARK(BM_PtySerialPathFramesPerSecond)->Arg(20000)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PtySerialPathFramesPerSecond)
+    ->Arg(20000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hesa::imu

@@ -16,10 +16,10 @@ enum class Slot : std::uint8_t {
   kGood,
   kGarbageThenGood,  ///< 1..100 random bytes, then the good frame
   kGoodThenDuplicate,
-  kBitFlip,          ///< one bit flipped at offset >= 6 (seq, time, payload or CRC): CRC error
-  kTruncated,        ///< only the first 1..41 bytes
-  kWrongBaud,        ///< part of a segment sent at 115200 while the host listens at 921600
-  kUnplugged,        ///< device runs on while unplugged: nothing arrives
+  kBitFlip,    ///< one bit flipped at offset >= 6 (seq, time, payload or CRC): CRC error
+  kTruncated,  ///< only the first 1..41 bytes
+  kWrongBaud,  ///< part of a segment sent at 115200 while the host listens at 921600
+  kUnplugged,  ///< device runs on while unplugged: nothing arrives
 };
 
 /// The frame of slot `i` of device `device_id` (chip values are a function of i).
@@ -63,23 +63,43 @@ inline StreamPlan make_plan(std::uint32_t n, std::uint32_t unplug_at, std::uint6
   std::uniform_int_distribution<int> pct(0, 9999);
   for (std::uint32_t i = 1; i < n; ++i) {
     const int r = pct(rng);
-    if (r < 100) p.slots[i] = Slot::kBitFlip;                  // 1 %
-    else if (r < 150) p.slots[i] = Slot::kTruncated;           // 0.5 %
-    else if (r < 200) p.slots[i] = Slot::kGarbageThenGood;     // 0.5 %
-    else if (r < 210) p.slots[i] = Slot::kGoodThenDuplicate;   // 0.1 %
+    if (r < 100)
+      p.slots[i] = Slot::kBitFlip;  // 1 %
+    else if (r < 150)
+      p.slots[i] = Slot::kTruncated;  // 0.5 %
+    else if (r < 200)
+      p.slots[i] = Slot::kGarbageThenGood;  // 0.5 %
+    else if (r < 210)
+      p.slots[i] = Slot::kGoodThenDuplicate;  // 0.1 %
   }
   const std::uint32_t baud_at = n / 4 + 300;
   for (std::uint32_t i = baud_at; i < baud_at + 200 && i < n; ++i) p.slots[i] = Slot::kWrongBaud;
   for (std::uint32_t i = unplug_at; i < unplug_at + 50 && i < n; ++i) p.slots[i] = Slot::kUnplugged;
   for (std::uint32_t i = 0; i < n; ++i) {
     switch (p.slots[i]) {
-      case Slot::kGood: p.good.push_back(i); break;
-      case Slot::kGarbageThenGood: p.good.push_back(i); ++p.garbage_bursts; break;
-      case Slot::kGoodThenDuplicate: p.good.push_back(i); ++p.duplicates; break;
-      case Slot::kBitFlip: ++p.bit_flips; break;
-      case Slot::kTruncated: ++p.truncated; break;
-      case Slot::kWrongBaud: ++p.wrong_baud; break;
-      case Slot::kUnplugged: ++p.unplugged; break;
+      case Slot::kGood:
+        p.good.push_back(i);
+        break;
+      case Slot::kGarbageThenGood:
+        p.good.push_back(i);
+        ++p.garbage_bursts;
+        break;
+      case Slot::kGoodThenDuplicate:
+        p.good.push_back(i);
+        ++p.duplicates;
+        break;
+      case Slot::kBitFlip:
+        ++p.bit_flips;
+        break;
+      case Slot::kTruncated:
+        ++p.truncated;
+        break;
+      case Slot::kWrongBaud:
+        ++p.wrong_baud;
+        break;
+      case Slot::kUnplugged:
+        ++p.unplugged;
+        break;
     }
   }
   return p;
@@ -88,8 +108,8 @@ inline StreamPlan make_plan(std::uint32_t n, std::uint32_t unplug_at, std::uint6
 /// The bytes a UART listening at rx_baud receives when 8N1 bytes are sent at tx_baud, back to
 /// back, simulated at the bit level (start-bit edge detection, mid-bit sampling; framing
 /// errors deliver the byte as sampled).
-inline std::vector<std::uint8_t> uart_resample(const std::vector<std::uint8_t>& tx,
-                                               double tx_baud, double rx_baud) {
+inline std::vector<std::uint8_t> uart_resample(const std::vector<std::uint8_t>& tx, double tx_baud,
+                                               double rx_baud) {
   const std::size_t nbits = tx.size() * 10;
   auto level = [&](double t) -> int {
     if (t < 0) return 1;
@@ -128,32 +148,43 @@ inline void append_slots(const StreamPlan& p, std::uint8_t device_id, std::uint3
   std::vector<std::uint8_t> wrong_baud;
   for (std::uint32_t i = begin; i < end; ++i) {
     const std::size_t n = encode(frame_for(device_id, i), buf);
-    auto put = [&](std::size_t count) { out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(count)); };
+    auto put = [&](std::size_t count) {
+      out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(count));
+    };
     switch (p.slots[i]) {
-      case Slot::kGood: put(n); break;
+      case Slot::kGood:
+        put(n);
+        break;
       case Slot::kGarbageThenGood: {
         const auto len = std::uniform_int_distribution<int>(1, 100)(rng);
         for (int k = 0; k < len; ++k) out.push_back(static_cast<std::uint8_t>(rng() & 0xFFu));
         put(n);
         break;
       }
-      case Slot::kGoodThenDuplicate: put(n); put(n); break;
+      case Slot::kGoodThenDuplicate:
+        put(n);
+        put(n);
+        break;
       case Slot::kBitFlip: {
         const auto bit = std::uniform_int_distribution<std::size_t>(6 * 8, n * 8 - 1)(rng);
         buf[bit / 8] = static_cast<std::uint8_t>(buf[bit / 8] ^ (1u << (bit % 8)));
         put(n);
         break;
       }
-      case Slot::kTruncated: put(std::uniform_int_distribution<std::size_t>(1, n - 1)(rng)); break;
+      case Slot::kTruncated:
+        put(std::uniform_int_distribution<std::size_t>(1, n - 1)(rng));
+        break;
       case Slot::kWrongBaud:
-        wrong_baud.insert(wrong_baud.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+        wrong_baud.insert(wrong_baud.end(), buf.begin(),
+                          buf.begin() + static_cast<std::ptrdiff_t>(n));
         if (i + 1 == end || p.slots[i + 1] != Slot::kWrongBaud) {
           const auto junk = uart_resample(wrong_baud, 115200.0, 921600.0);
           out.insert(out.end(), junk.begin(), junk.end());
           wrong_baud.clear();
         }
         break;
-      case Slot::kUnplugged: break;
+      case Slot::kUnplugged:
+        break;
     }
   }
 }

@@ -76,7 +76,8 @@ TEST(DeviceManager, SerialDevicesDeliverAndAMissingI2cBusIsReported) {
     }
     return got_left == 500 && got_right == 300 &&
            m.health(DeviceId::kThighRight, 0).wrong_device == 10;
-  })) << got_left << " " << got_right;
+  })) << got_left
+      << " " << got_right;
   EXPECT_FALSE(m.pop(DeviceId::kTorso, s));
   ASSERT_TRUE(wait_for([&] { return !m.last_error(DeviceId::kTorso).empty(); }));
   EXPECT_NE(m.last_error(DeviceId::kTorso).find("cannot open " + dir + "/no-such-i2c-bus"),

@@ -37,16 +37,18 @@ void fill_chip(LinuxI2cBus& bus, std::uint8_t address, std::uint8_t who_am_i,
   // Power-on values (register map rev 4.2): asleep, everything else 0. The stub keeps its
   // registers between tests, so every test starts from these.
   ASSERT_EQ(bus.write_register(address, mpu6050::kPwrMgmt1, 0x40), 0);
-  for (std::uint8_t reg : {mpu6050::kSmplrtDiv, mpu6050::kConfig, mpu6050::kGyroConfig,
-                           mpu6050::kAccelConfig}) {
+  for (std::uint8_t reg :
+       {mpu6050::kSmplrtDiv, mpu6050::kConfig, mpu6050::kGyroConfig, mpu6050::kAccelConfig}) {
     ASSERT_EQ(bus.write_register(address, reg, 0x00), 0);
   }
   for (std::size_t i = 0; i < 7; ++i) {
     const auto u = static_cast<std::uint16_t>(burst[i]);
     ASSERT_EQ(bus.write_register(address, static_cast<std::uint8_t>(0x3B + 2 * i),
-                                 static_cast<std::uint8_t>(u >> 8)), 0);
+                                 static_cast<std::uint8_t>(u >> 8)),
+              0);
     ASSERT_EQ(bus.write_register(address, static_cast<std::uint8_t>(0x3C + 2 * i),
-                                 static_cast<std::uint8_t>(u & 0xFF)), 0);
+                                 static_cast<std::uint8_t>(u & 0xFF)),
+              0);
   }
 }
 
@@ -134,7 +136,8 @@ TEST_F(I2cStub, WrongWhoAmIIsRefused) {
   EXPECT_NE(msg.find(path_), std::string::npos) << msg;
   std::uint8_t v = 0xFF;
   ASSERT_EQ(bus_.read_register(0x69, mpu6050::kPwrMgmt1, v), 0);
-  EXPECT_EQ(v, 0x40);  // untouched (still asleep): nothing was written to a chip that is not an MPU-6050
+  EXPECT_EQ(
+      v, 0x40);  // untouched (still asleep): nothing was written to a chip that is not an MPU-6050
 }
 
 TEST_F(I2cStub, AbsentAddressIsRefused) {

@@ -179,17 +179,15 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
           }
           const YimuFrame want = testing::frame_for(run.id, slot);
           const DeviceSample expect = to_device_sample(want, run.channel.device, s.stamp_ns);
-          const bool same = s.seq == expect.seq && s.device == expect.device &&
-                            s.has_chip2 && s.chip1.accel == expect.chip1.accel &&
-                            s.chip1.gyro == expect.chip1.gyro &&
-                            s.chip1.temperature == expect.chip1.temperature &&
-                            s.chip2.accel == expect.chip2.accel &&
-                            s.chip2.gyro == expect.chip2.gyro &&
-                            s.chip2.temperature == expect.chip2.temperature;
+          const bool same =
+              s.seq == expect.seq && s.device == expect.device && s.has_chip2 &&
+              s.chip1.accel == expect.chip1.accel && s.chip1.gyro == expect.chip1.gyro &&
+              s.chip1.temperature == expect.chip1.temperature &&
+              s.chip2.accel == expect.chip2.accel && s.chip2.gyro == expect.chip2.gyro &&
+              s.chip2.temperature == expect.chip2.temperature;
           if (!same && run.mismatches++ == 0) {
-            run.first_mismatch = "sample " + std::to_string(k) + " seq " +
-                                 std::to_string(s.seq) + " expected slot " +
-                                 std::to_string(slot);
+            run.first_mismatch = "sample " + std::to_string(k) + " seq " + std::to_string(s.seq) +
+                                 " expected slot " + std::to_string(slot);
           }
           if (s.stamp_ns <= last_stamp[d]) ++run.backward_stamps;
           last_stamp[d] = s.stamp_ns;
@@ -244,9 +242,8 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
         // Flow control at 1 s of device time: never more than a queue's worth in flight.
         if (!wait_for([&] { return run.received.load() >= good_through; })) {
           run.writer_ok = false;
-          run.writer_error = "stalled: received " + std::to_string(run.received.load()) +
-                             " of " + std::to_string(good_through) + " after slot " +
-                             std::to_string(end);
+          run.writer_error = "stalled: received " + std::to_string(run.received.load()) + " of " +
+                             std::to_string(good_through) + " after slot " + std::to_string(end);
           return;
         }
       }
@@ -266,7 +263,7 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
     const DeviceHealth h = run.channel.health.snapshot(monotonic_now_ns());
     const StreamPlan& p = run.plan;
     EXPECT_EQ(run.mismatches, 0u) << run.first_mismatch;  // no corrupted frame delivered
-    EXPECT_LT(run.completed_truncations, 10u);  // expected about 0.3 per device
+    EXPECT_LT(run.completed_truncations, 10u);            // expected about 0.3 per device
     EXPECT_EQ(run.received.load(), p.good.size());
     EXPECT_EQ(h.samples, p.good.size());
     EXPECT_EQ(h.queue_drops, 0u);
@@ -289,7 +286,8 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
         run.id, p.good.size(), kSlots, static_cast<unsigned long long>(h.lost),
         static_cast<unsigned long long>(p.bit_flips), static_cast<unsigned long long>(p.truncated),
         static_cast<unsigned long long>(p.wrong_baud), static_cast<unsigned long long>(p.unplugged),
-        static_cast<unsigned long long>(h.crc_errors), static_cast<unsigned long long>(h.bad_headers),
+        static_cast<unsigned long long>(h.crc_errors),
+        static_cast<unsigned long long>(h.bad_headers),
         static_cast<unsigned long long>(h.skipped_bytes),
         static_cast<unsigned long long>(h.duplicates),
         static_cast<unsigned long long>(run.completed_truncations), detect_ms);

@@ -17,7 +17,7 @@ class FakeI2cBus : public I2cBus {
     std::vector<std::uint8_t> read_only;  ///< writes to these registers are ignored
   };
   std::map<std::uint8_t, Chip> chips;
-  int fail_next = 0;         ///< the next N transfers fail with fail_errno
+  int fail_next = 0;  ///< the next N transfers fail with fail_errno
   int fail_errno = EREMOTEIO;
   bool fail_all = false;
   int transfers = 0;
@@ -45,8 +45,7 @@ class FakeI2cBus : public I2cBus {
     value = chips[address].regs[reg];
     return 0;
   }
-  int read_registers(std::uint8_t address, std::uint8_t reg,
-                     std::span<std::uint8_t> out) override {
+  int read_registers(std::uint8_t address, std::uint8_t reg, std::span<std::uint8_t> out) override {
     if (const int e = check(address); e != 0) return e;
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = chips[address].regs[(reg + i) & 0xFF];
     return 0;

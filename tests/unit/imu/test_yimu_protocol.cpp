@@ -139,8 +139,8 @@ TEST(YimuDecoder, ByteAtATime) {
 
 TEST(YimuDecoder, ResynchronisesAfterGarbageIncludingSyncBytes) {
   YimuDecoder d;
-  std::vector<std::uint8_t> stream = {0x00, 0xA5, 0x13, 0xA5, 0x5A, 0x99, 0xA5, 0x5A, 0x25,
-                                      0x01, 0x00, 0x08, 0xA5};
+  std::vector<std::uint8_t> stream = {0x00, 0xA5, 0x13, 0xA5, 0x5A, 0x99, 0xA5,
+                                      0x5A, 0x25, 0x01, 0x00, 0x08, 0xA5};
   const std::size_t garbage = stream.size();
   stream.insert(stream.end(), kGoldenDual.begin(), kGoldenDual.end());
   const auto out = decode_all(d, stream);
@@ -218,8 +218,8 @@ TEST(YimuDecoder, CountsLostDuplicatesAcrossTheWrap) {
 TEST(YimuDecoder, BackwardJumpIsARestartNotALoss) {
   YimuFrame f = golden_single();
   std::vector<std::uint8_t> stream;
-  for (std::uint16_t s : {std::uint16_t{30000}, std::uint16_t{30001}, std::uint16_t{0},
-                          std::uint16_t{1}}) {
+  for (std::uint16_t s :
+       {std::uint16_t{30000}, std::uint16_t{30001}, std::uint16_t{0}, std::uint16_t{1}}) {
     f.seq = s;
     const auto b = bytes_of(f);
     stream.insert(stream.end(), b.begin(), b.end());
@@ -324,7 +324,7 @@ TEST(DeviceClock, FollowsTheLeastDelayedFrame) {
 
 TEST(DeviceClock, LateFirstFrameNeverMakesStampsGoBackward) {
   DeviceClock clock(0.0);
-  const std::int64_t first = clock.to_host_ns(0, 10'000'000);   // 5 ms late
+  const std::int64_t first = clock.to_host_ns(0, 10'000'000);     // 5 ms late
   const std::int64_t second = clock.to_host_ns(1000, 6'000'000);  // on time
   EXPECT_EQ(first, 10'000'000);
   EXPECT_EQ(second, first + 1);
