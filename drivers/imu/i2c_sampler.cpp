@@ -32,8 +32,7 @@ std::string validate(const I2cDeviceConfig& c) {
 }
 
 I2cSampler::I2cSampler(I2cBus& bus, const I2cDeviceConfig& config, DeviceId device)
-    : bus_(bus),
-      config_(config),
+    : config_(config),
       device_(device),
       chip1_(bus, static_cast<std::uint8_t>(config.chip1_address), config.chip),
       chip2_(bus, static_cast<std::uint8_t>(config.chip2_address < 0 ? 0 : config.chip2_address),

@@ -50,7 +50,6 @@ class I2cSampler {
   int last_errno() const noexcept { return last_errno_; }
 
  private:
-  I2cBus& bus_;
   I2cDeviceConfig config_;
   DeviceId device_;
   Mpu6050 chip1_;

@@ -29,3 +29,5 @@ endfunction()
 
 hesa_fuzzer(fuzz_config SOURCES fuzz_config.cpp DEPS hesa::app_support hesa::config
   CORPUS tests/data/config/bad tests/data/config/good)
+hesa_fuzzer(fuzz_yimu_decoder SOURCES fuzz_yimu_decoder.cpp DEPS hesa::drivers
+  CORPUS tests/data/imu/fuzz_corpus)
