@@ -11,6 +11,10 @@ cleanup() { [[ -n "$emu_pid" ]] && kill "$emu_pid" 2>/dev/null; wait 2>/dev/null
 trap cleanup EXIT
 fail() { echo "record_smoke: $*" >&2; exit 1; }
 
+# The test derives its device file from the default one, which must load.
+"$hesa" config check "$repo/config/hesa.yaml" > "$work/check.out" 2>&1 \
+  || fail "config/hesa.yaml does not pass 'hesa config check' (not an imu problem): $(cat "$work/check.out")"
+
 python3 - "$repo/config/hesa.yaml" "$work" <<'PY'
 import sys
 src, work = sys.argv[1], sys.argv[2]
