@@ -3,12 +3,12 @@
 // kernel tty takes them.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <random>
 #include <string>
 #include <thread>
-#include <algorithm>
 #include <vector>
 
 #include "drivers/imu/device_health.hpp"
@@ -67,7 +67,7 @@ void decode_stream(benchmark::State& state, bool dual, double garbage_share) {
     }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(frames));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * stream.size()));
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(stream.size()));
   state.counters["ns_per_frame"] = benchmark::Counter(
       static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
@@ -104,6 +104,7 @@ void BM_PtySerialPathFramesPerSecond(benchmark::State& state) {
   cfg.baud = 1000000;
   SerialReader reader(cfg, channel);
   reader.start();
+  while (channel.health.connects.load() == 0) std::this_thread::yield();
   std::uint64_t popped = 0;
   std::uint64_t total = 0;
   // Bursts of 512 frames (21.5 KB), each drained before the next: nothing is dropped, so the
@@ -112,8 +113,8 @@ void BM_PtySerialPathFramesPerSecond(benchmark::State& state) {
   for (auto _ : state) {
     for (std::size_t at = 0; at < frames_per_round; at += kBurst) {
       const std::size_t n = std::min(kBurst, frames_per_round - at);
-      pty.write(std::span<const std::uint8_t>(stream.data() + at * kMaxFrameBytes,
-                                              n * kMaxFrameBytes));
+      pty.write(
+          std::span<const std::uint8_t>(stream.data() + at * kMaxFrameBytes, n * kMaxFrameBytes));
       DeviceSample s;
       const std::uint64_t target = popped + n;
       while (popped < target) {
@@ -140,7 +141,10 @@ BENCHMARK(BM_DecodeDualChipFrame);
 BENCHMARK(BM_DecodeSingleChipFrame);
 BENCHMARK(BM_DecodeDualChipWith10PercentGarbage);
 BENCHMARK(BM_EncodeDualChipFrame);
-BENCHMARK(BM_PtySerialPathFramesPerSecond)->Arg(20000)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PtySerialPathFramesPerSecond)
+    ->Arg(20000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hesa::imu
