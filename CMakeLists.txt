@@ -13,7 +13,9 @@ option(HESA_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 # Warnings: an INTERFACE target linked only into the project's own targets, never global flags.
 add_library(hesa_warnings INTERFACE)
 target_compile_options(hesa_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror
+  # GCC 12 reports false -Wrestrict positives inside std::string concatenation (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 add_library(hesa::warnings ALIAS hesa_warnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -31,3 +31,5 @@ hesa_fuzzer(fuzz_config SOURCES fuzz_config.cpp DEPS hesa::app_support hesa::con
   CORPUS tests/data/config/bad tests/data/config/good)
 hesa_fuzzer(fuzz_yimu_decoder SOURCES fuzz_yimu_decoder.cpp DEPS hesa::drivers
   CORPUS tests/data/imu/fuzz_corpus)
+add_subdirectory(log)
+add_subdirectory(can)
