@@ -34,7 +34,7 @@ bench: build
 
 asan-test: deps
 	cmake --preset asan
-	cmake --build build/asan -j $(JOBS)
+	cmake --build build/asan -j $(JOBS) --target unit_tests
 	ctest --preset asan -j $(JOBS)
 
 clean:

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# `make run`: the main job on the built-in simulated HESA. Until the simulator exists (issue 5)
-# this says what there is.
+# `make run`: the main job on the built-in simulated HESA, no hardware and no files outside the
+# repository: the default scenario (about 30 s: stand, calibrate, walk with assistance, stop)
+# closed-loop against the simulated wearer, yIMUs and CAN drives, with config/hesa.yaml.
 set -euo pipefail
 hesa=${1:?usage: run-default.sh PATH_TO_HESA}
+cd "$(dirname "$0")/.."
+out=out/sim-default
 "$hesa" --version
-echo "make run: the closed-loop simulated HESA (hesa sim) is not built yet (issue 5)."
+"$hesa" config check config/hesa.yaml
+"$hesa" sim --config config/hesa.yaml --scenario default_30s --output-dir "$out"

@@ -15,3 +15,7 @@ endif()
 add_test(NAME pure_folders_include_no_platform_headers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pure_includes.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(pure_folders_include_no_platform_headers PROPERTIES LABELS "unit")
+
+# `unit_tests`: every unit-labelled test binary (the sanitizer CI job builds only these).
+get_property(unit_targets GLOBAL PROPERTY HESA_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests DEPENDS ${unit_targets})

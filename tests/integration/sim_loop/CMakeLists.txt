@@ -1,0 +1,2 @@
+hesa_test(test_sim_loop SOURCES test_sim_loop.cpp DEPS hesa::app_support LABELS integration
+  TIMEOUT 900)
