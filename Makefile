@@ -4,13 +4,14 @@ BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
 HESA   := $(BUILD)/apps/hesa
 
-.PHONY: run test deps configure build bench asan-test clean help
+.PHONY: run test deps configure build bench asan-test fuzz clean help
 
 help:
 	@echo "make run    - run the main job on the built-in simulated HESA (no hardware)"
 	@echo "make test   - build and run every test"
 	@echo "make bench  - build and run the benchmarks (see BENCHMARKS.md)"
 	@echo "make asan-test - unit tests under Address + UndefinedBehavior sanitizers"
+	@echo "make fuzz   - every libFuzzer target for 30 s (clang, fuzz preset)"
 
 deps:
 	@bash scripts/install-deps.sh
@@ -36,6 +37,9 @@ asan-test: deps
 	cmake --preset asan
 	cmake --build build/asan -j $(JOBS) --target unit_tests
 	ctest --preset asan -j $(JOBS)
+
+fuzz: deps
+	bash scripts/run-fuzzers.sh 30
 
 clean:
 	rm -rf build
