@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/units.hpp"
 
@@ -72,6 +73,13 @@ void Cycle::step(const TickInput& in, TickOutput& out) noexcept {
       if (ds.flags.test(estimation::DeviceFlag::kSaturated)) ++saturated;
       accel_dis = std::max(accel_dis, ds.accel_disagreement_m_s2);
       gyro_dis = std::max(gyro_dis, ds.gyro_disagreement_rad_s);
+      // S23: a dead chip of a dual-chip device is the extreme disagreement — the redundancy
+      // the design buys is gone — not a reason to carry on quietly on the other chip.
+      if (batch.samples[k].has_chip2 && (ds.flags.test(estimation::DeviceFlag::kChip1Dead) ||
+                                         ds.flags.test(estimation::DeviceFlag::kChip2Dead))) {
+        accel_dis = std::numeric_limits<double>::infinity();
+        gyro_dis = std::numeric_limits<double>::infinity();
+      }
     }
     const auto& ds = body_.device(id).state();
     health.saturated_samples = saturated;

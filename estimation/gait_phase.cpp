@@ -25,6 +25,9 @@ double wrap01(double x) noexcept {
   return x >= 1.0 ? 0.0 : x;
 }
 double wrap_half(double x) noexcept { return x - std::round(x); }
+/// Largest lag of the portrait's stride progress behind the time since the stride began, as a
+/// fraction of the running stride period, before the phase is no longer trusted.
+constexpr double kMaxProgressLag = 0.25;
 }  // namespace
 
 GaitPhaseEstimator::GaitPhaseEstimator(const GaitPhaseConfig& config)
@@ -151,7 +154,10 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
     }
     state_.progress = progress;
   } else {
-    (void)portrait_progress(q, v, t);
+    const double portrait = portrait_progress(q, v, t);
+    state_.progress = (ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0
+                          ? portrait
+                          : std::max(portrait, state_.progress);
     progress = wrap01(oscillator_.fundamental_phase() - state_.oscillator_offset);
   }
 
@@ -163,7 +169,17 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
       method_ == PhaseMethod::kAdaptiveOscillator ? oscillator_.state().estimate_rad : 0.0;
   const bool ready = method_ == PhaseMethod::kPhasePortrait ? state_.table_learned
                                                             : state_.oscillator_anchored;
-  out.valid = es.walking && ready;
+  // The stride must keep progressing: when the leg stops (the wearer stops walking, the
+  // portrait freezes) the time since the stride began runs ahead of the portrait's progress,
+  // and the phase is no longer trusted — long before the walking timeout ends the stride. A
+  // frozen phase would hold a constant assist torque on a standing wearer.
+  bool progressing = true;
+  if (es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0) {
+    const double time_fraction = (t - state_.stride_start_s) / es.stride_period_s;
+    progressing = time_fraction <= config_.events.period_ratio_max &&
+                  time_fraction - state_.progress <= kMaxProgressLag;
+  }
+  out.valid = es.walking && ready && progressing;
   if (out.valid) {
     out.phase = wrap01(config_.max_flexion_phase + progress);
     const double strides = static_cast<double>(es.plausible_strides);

@@ -133,14 +133,10 @@ bool FaultInjector::apply_sample(DeviceSample& s, double t_s) noexcept {
         break;
       case FaultKind::kOverspeed:
         if (on) {
-          // +500 °/s about the thigh's flexion axis (device z, nominal mounting).
-          const double g = units_ == SampleUnits::kRaw ? 500.0 * 32768.0 / 500.0 : deg_to_rad(500.0);
-          s.chip1.gyro[2] += g;
-          if (s.has_chip2) s.chip2.gyro[2] -= g;  // chip 2: z opposed
-          if (units_ == SampleUnits::kRaw) {
-            clamp_raw(s.chip1);
-            clamp_raw(s.chip2);
-          }
+          // The thigh's flexion-axis rate (device z, nominal mounting) pinned at the gyro's
+          // positive full scale: the fastest flexion the sensor can report.
+          s.chip1.gyro[2] = gyro_full_scale_;
+          if (s.has_chip2) s.chip2.gyro[2] = -gyro_full_scale_;  // chip 2: z opposed
         }
         break;
       default:
@@ -175,7 +171,12 @@ HardwareFaults FaultInjector::hardware(double t_s) const noexcept {
       case FaultKind::kBusOff: h.bus_off = true; break;
       case FaultKind::kDriveFault: h.drive_error_code[s] = 2; break;  // over-current
       case FaultKind::kDriveOverTemperature: h.drive_temperature_c[s] = 120.0; break;
-      case FaultKind::kRangeOfMotion: h.external_hip_torque_nm[s] = 300.0; break;
+      case FaultKind::kRangeOfMotion:
+        // A push toward flexion that rises over 0.8 s to 250 Nm: against the wearer's hip
+        // stiffness it drives the thigh well past the flexion soft limit, slowly enough that
+        // the thigh gyro stays within its full scale.
+        h.external_hip_torque_nm[s] = 250.0 * std::fmin(1.0, (t_s - f.start_s) / 0.8);
+        break;
       default: break;
     }
   }

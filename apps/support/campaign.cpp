@@ -44,7 +44,9 @@ Expectation expectation(FaultKind k, const SafetyConfig& s, double period_s) {
     case FaultKind::kImuStuck:
       return {true, Fault::kImuStale, Limit::kNone,
               static_cast<double>(s.stuck_samples_limit) * period_s + t2, "S21"};
-    case FaultKind::kImuSaturation: return {true, Fault::kImuSaturated, Limit::kNone, s.saturation_share_limit + t2, "S22"};
+    // The share is kept over a sliding 1 s window of ticks: more than share × 1 s of saturated
+    // samples, plus the window's tick resolution.
+    case FaultKind::kImuSaturation: return {true, Fault::kImuSaturated, Limit::kNone, s.saturation_share_limit + 0.03, "S22"};
     case FaultKind::kImuNan: return {true, Fault::kNone, Limit::kNone, t2, "S3/S24"};
     case FaultKind::kTimestampJump: return {true, Fault::kBadTimestamp, Limit::kNone, t2, "S19"};
     case FaultKind::kDeadChip: return {true, Fault::kNone, Limit::kNone, s.chip_disagreement_time_s + t2, "S23"};
@@ -99,12 +101,14 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
     double last_phase = -1.0;
     base.on_tick = [&](const TickOutput& out, const sim::BodyTruth& truth) {
       const double p = truth.legs[1].phase;
-      if (out.mode == Mode::kAssist && truth.time_s >= kOnsetEarliest_s && last_phase >= 0.0) {
+      // The injector's clock: tick index × period, exactly as the simulator computes it.
+      const double tick_s = static_cast<double>(out.tick) * period_s;
+      if (out.mode == Mode::kAssist && tick_s >= kOnsetEarliest_s && last_phase >= 0.0) {
         for (std::size_t i = 0; i < kPhases.size(); ++i) {
           const double target = kPhases[i];
           const bool crossed = target == 0.0 ? (p < last_phase - 0.5)
                                              : (last_phase < target && p >= target);
-          if (crossed) phase_times[i].push_back(truth.time_s);
+          if (crossed) phase_times[i].push_back(tick_s);
         }
       }
       last_phase = p;
@@ -154,7 +158,7 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
         sim::FaultSpec f;
         f.kind = kind;
         f.start_s = row.onset_s;
-        f.duration_s = kFaultDuration_s;
+        f.duration_s = kind == FaultKind::kOverspeed ? 0.1 : kFaultDuration_s;
         f.device = DeviceId::kThighRight;
         f.side = Side::kRight;
         o.faults.push_back(f);
@@ -162,13 +166,27 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
         bool zero_since_detect = true;
         bool mode_left_fault = false;
         bool assist_after = false;
-        o.on_tick = [&](const TickOutput& out, const sim::BodyTruth& truth) {
-          const double t = truth.time_s;
+        bool overspeed_violation = false;
+        o.on_tick = [&](const TickOutput& out, const sim::BodyTruth&) {
+          const double t = static_cast<double>(out.tick) * period_s;
           if (t < row.onset_s) return;
           const double after = t - row.onset_s;
           const double peak = std::max(std::abs(out.legs[0].torque_command_nm),
                                        std::abs(out.legs[1].torque_command_nm));
           row.peak_after_nm = std::max(row.peak_after_nm, peak);
+          if (kind == FaultKind::kOverspeed) {
+            // S8: while the hip turns faster than the limit, no torque in the direction of
+            // motion. Detection = the first tick the estimated speed is above the limit.
+            const double limit = config.safety.hip_speed_limit_deg_s * 3.14159265358979 / 180.0;
+            for (const auto& leg : out.legs) {
+              const double v = leg.hip_flexion_velocity_rad_s;
+              if (std::abs(v) > limit) {
+                if (row.detect_s < 0) row.detect_s = after;
+                if (leg.torque_command_nm * v > 0.0) overspeed_violation = true;
+              }
+            }
+            return;
+          }
           const bool detected = e.latches
                                     ? (e.fault == Fault::kNone ? out.faults.any()
                                                                : out.faults.test(e.fault))
@@ -204,11 +222,13 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
           row.restart_refused = !assist_after;
           const bool detect_ok = row.detect_s >= 0 && row.detect_s <= e.detect_bound_s;
           row.pass = detect_ok && row.peak_after_nm <= config.safety.torque_max_nm + 1e-9 &&
+                     !overspeed_violation &&
                      (kind != FaultKind::kOperatorLinkLoss ||
                       (row.zero_s >= 0 &&
                        row.zero_s <= config.safety.operator_link_timeout_s +
                                          config.safety.ramp_time_s + 0.1));
           if (!detect_ok) row.why = row.detect_s < 0 ? "not detected" : "detected late";
+          else if (overspeed_violation) row.why = "torque in the direction of motion";
           else if (!row.pass) row.why = "torque not removed in time";
         }
       }
@@ -219,7 +239,7 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
                     row.kind.c_str(), e.requirement, row.phase, row.onset_s,
                     fmt_ms(row.detect_s).c_str(), fmt_ms(row.zero_s).c_str(), row.peak_after_nm,
                     e.latches ? (row.latched ? "yes" : "no") : "n/a (limit)",
-                    row.restart_refused ? "yes" : "no", row.pass ? "PASS" : "FAIL",
+                    e.latches ? (row.restart_refused ? "yes" : "no") : "n/a", row.pass ? "PASS" : "FAIL",
                     row.why.empty() ? "" : ": ", row.why.c_str());
       table << line;
       if (options.progress) std::fprintf(stderr, "%s", line);

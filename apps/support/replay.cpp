@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/support/operator_script.hpp"
 #include "apps/support/setup.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
@@ -55,7 +56,8 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
   std::int64_t tick_ns = sample.stamp_ns;
   std::array<double, kSideCount> last_command{};
   bool drives_enabled = false;
-  bool seen_standby = false;
+  AssistOperator assist_operator(config.control.rate_hz);
+  Mode last_mode = Mode::kBoot;
 
   std::unique_ptr<log::TickLogReader> ticks;
   log::TickRecord record;
@@ -111,7 +113,7 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     // Operator and drives.
     if (!ticks) in->op.link_alive = true;
     if (options.assist && !ticks) {
-      in->op.assist = seen_standby;
+      in->op.assist = assist_operator.step(last_mode);
       for (std::size_t s = 0; s < kSideCount; ++s) {
         ActuatorFeedback& fb = in->actuators[s];
         fb.present = config.actuators.hip[s].present;
@@ -130,7 +132,7 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     summary.faults_seen.merge(out->faults);
     if (out->faults.any()) ++summary.fault_ticks;
     summary.final_mode = out->mode;
-    seen_standby = seen_standby || out->mode == Mode::kStandby;
+    last_mode = out->mode;
     drives_enabled = out->drives_enabled;
     for (std::size_t s = 0; s < kSideCount; ++s) last_command[s] = out->legs[s].torque_command_nm;
     tick_ns += period_ns;

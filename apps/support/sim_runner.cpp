@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/support/operator_script.hpp"
 #include "apps/support/setup.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
@@ -140,7 +141,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
                              ? options.stop_at_s
                              : scenario.duration_s() + options.extra_duration_s;
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
-  bool seen_standby = false;
+  AssistOperator assist_operator(config.control.rate_hz);
+  Mode last_mode = Mode::kBoot;
   bool drives_on = false;
   bool bus_off_sent = false;
   std::array<double, kSideCount> command{};
@@ -215,7 +217,7 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     actuators.feedback(in->actuators, now_ns);
     in->bus = actuators.state();
     in->op.link_alive = true;
-    in->op.assist = options.assist && seen_standby;
+    in->op.assist = options.assist && assist_operator.step(last_mode);
     in->op.reset = options.reset_at_s >= 0.0 && t_s >= options.reset_at_s &&
                    t_s < options.reset_at_s + dt_s;
     injector.apply_tick(*in, t_s);
@@ -231,7 +233,7 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     actuators.command(command, now_ns);
 
     // Bookkeeping and outputs.
-    seen_standby = seen_standby || out->mode == Mode::kStandby;
+    last_mode = out->mode;
     result.faults_seen.merge(out->faults);
     result.final_mode = out->mode;
     if (out->mode == Mode::kAssist) ++result.assist_ticks;
