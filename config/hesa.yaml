@@ -96,7 +96,7 @@ recording:
 # per-device estimation and alignment keys are listed by `hesa config schema`.
 gait:                                     # gait phase and walking detection per hip (estimation)
   estimator: phase_portrait               # gait phase estimator
-  max_flexion_phase: 0.87                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
+  max_flexion_phase: 0.92                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
   table_learning_rate: 0.5                # weight of the newest stride in the phase linearising map
   events:                                 # stride segmentation and walking logic
     min_stride_amplitude_deg: 15          # peak-to-peak hip flexion a stride must reach to count as walking

@@ -12,7 +12,7 @@ void describe(schema::Section& s, GaitPhaseConfig& c) {
            "gait phase estimator", 0);
   s.real("max_flexion_phase", c.max_flexion_phase, 0.6, 0.99,
          "gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)",
-         0.87);
+         0.92);
   s.real("table_learning_rate", c.table_learning_rate, 0.05, 1.0,
          "weight of the newest stride in the phase linearising map", 0.5);
   describe(s.section("events", "stride segmentation and walking logic"), c.events);

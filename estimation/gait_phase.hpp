@@ -28,7 +28,7 @@ enum class PhaseMethod : std::size_t { kPhasePortrait = 0, kAdaptiveOscillator =
 
 struct GaitPhaseConfig {
   std::size_t method = 0;           ///< PhaseMethod
-  double max_flexion_phase = 0.87;  ///< gait phase (0 = heel strike) of maximum hip flexion
+  double max_flexion_phase = 0.92;  ///< gait phase (0 = heel strike) of maximum hip flexion (docs/gait.md)
   double table_learning_rate = 0.5; ///< weight of the newest stride in the linearising map
   GaitEventsConfig events;
   AdaptiveOscillatorConfig oscillator;

@@ -61,11 +61,11 @@ TEST(HipAccuracy, Walk10MinHipAnglesAfterCalibrationBothSides) {
     EXPECT_LE(f, 2.0);
     EXPECT_LE(a, 3.0);
     EXPECT_LE(r, 3.0);
-    // Two-sided: the 0.5 deg encoder-free floor of a 15 deg mounting error plus warming
-    // devices; a figure below it means the truth leaked into the estimate.
-    EXPECT_GT(f, 0.05);
-    EXPECT_GT(a, 0.05);
-    EXPECT_GT(r, 0.05);
+    // Two-sided (a benchmark): measured 0.97/0.87, 2.88/2.74, 0.91/0.73 deg (L/R, seed 1);
+    // below half of that the test no longer measures what it did.
+    EXPECT_GT(f, 0.4);
+    EXPECT_GT(a, 1.4);
+    EXPECT_GT(r, 0.35);
   }
 }
 
