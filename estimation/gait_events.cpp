@@ -107,13 +107,16 @@ std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
 
   // Maximum flexion: velocity turns from clearly positive to negative in the upper part of
   // the range. Maximum extension: the mirror, in the lower part.
-  if (moving_enough && state_.velocity_was_positive && v <= 0.0 && q > lo + 0.6 * range) {
+  if (moving_enough && state_.velocity_was_positive && v <= 0.0 && q > lo + 0.6 * range &&
+      state_.last_extremum != 1) {
     state_.velocity_was_positive = false;
+    state_.last_extremum = 1;
     events |= static_cast<std::uint8_t>(GaitEvent::kMaxFlexion);
     on_max_flexion(events);
   } else if (moving_enough && state_.velocity_was_negative && v >= 0.0 &&
-             q < lo + 0.4 * range) {
+             q < lo + 0.4 * range && state_.last_extremum != 2) {
     state_.velocity_was_negative = false;
+    state_.last_extremum = 2;
     state_.last_max_extension_time_s = state_.time_s;
     events |= static_cast<std::uint8_t>(GaitEvent::kMaxExtension);
   }

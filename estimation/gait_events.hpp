@@ -51,6 +51,10 @@ struct GaitEventsState {
   double last_max_extension_time_s = -1.0;
   bool velocity_was_positive = false;  ///< exceeded +hysteresis since the last max flexion
   bool velocity_was_negative = false;  ///< exceeded −hysteresis since the last max extension
+  /// 0 none yet, 1 maximum flexion, 2 maximum extension: the extrema alternate, so a second
+  /// velocity reversal in the upper part of the range (a heel-strike vibration of the thigh,
+  /// a double hump of a real hip curve) is not a second maximum flexion.
+  std::uint8_t last_extremum = 0;
   StrideStats current;                 ///< extremes since the last max flexion
   StrideStats last;                    ///< extremes of the last complete stride
   bool last_valid = false;
