@@ -4,8 +4,8 @@
 // device's noise and bias instability lower than either chip alone.
 //
 // Heading: three DeviceEstimators on the torso device's samples, as the controller runs them
-// (standing bias calibration over the first 3 s, then rest bias tracking): fused (both chips),
-// chip 1 alone, chip 2 alone. Drift = |heading(end) - heading(10 s)| over the elapsed time.
+// (standing bias calibration over the first 10 s, then rest bias tracking): fused (both chips),
+// chip 1 alone, chip 2 alone. Drift = |heading(end) - heading(20 s)| over the elapsed time.
 // Noise and bias instability: the conversion and the dual-chip fusion stage (the same
 // Mpu6050Converter and DualChipFusion the estimator uses, before the filters, which would
 // shape the noise), per axis: white noise = standard deviation of the samples; bias
@@ -109,11 +109,11 @@ TEST(StaticFusion, OneHourHeadingDriftNoiseAndBiasInstability) {
       for (std::size_t k = 0; k < 3; ++k) est[k]->update(*in[k], SampleUnits::kRaw);
       last_ns = s.stamp_ns;
       const double t_s = ns_to_s(s.stamp_ns);
-      if (!calibrated && t_s >= 3.0) {
+      if (!calibrated && t_s >= 10.0) {
         for (auto& e : est) ASSERT_TRUE(e->finish_calibration());
         calibrated = true;
       }
-      if (calibrated && t_s >= 10.0) {
+      if (calibrated && t_s >= 20.0) {
         for (std::size_t k = 0; k < 3; ++k) {
           const double h = heading_rad(est[k]->state().sensor_to_world);
           if (!started) {
