@@ -178,5 +178,30 @@ TEST(GaitEvents, S26_StridePeriodOutsideWindowIsRejected) {
   EXPECT_FALSE(ev.state().walking);
 }
 
+TEST(GaitEvents, ExtremaAlternateSoAVelocityWiggleAtMaxFlexionIsNotASecondStride) {
+  // A stride of 1 s with a heel-strike vibration: just after maximum flexion the velocity
+  // swings back above +hysteresis for 30 ms (angle still in the upper part of the range), as
+  // on the real walking log. One maximum flexion per stride, every stride plausible, walking.
+  GaitEventsConfig c;
+  GaitEvents ev(c);
+  double phase = 0.0;
+  int max_flexion = 0, rejected = 0;
+  const double peak = test::SyntheticGait::max_flexion_phase();
+  for (double t = 0.0; t < 8.0; t += kDt) {
+    const double q = deg_to_rad(test::SyntheticGait::flexion_deg(phase));
+    double v = deg_to_rad(test::SyntheticGait::flexion_slope_deg(phase));
+    const double since_peak = phase - peak;
+    if (since_peak > 0.02 && since_peak < 0.05) v = deg_to_rad(40.0);  // the wiggle
+    const auto e = ev.update(q, v, kDt);
+    if (t > 2.0 && (e & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion))) ++max_flexion;
+    if (e & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) ++rejected;
+    phase += kDt;
+    phase -= std::floor(phase);
+  }
+  EXPECT_EQ(max_flexion, 6);  // t in (2, 8): one per stride
+  EXPECT_EQ(rejected, 0);
+  EXPECT_TRUE(ev.state().walking);
+}
+
 }  // namespace
 }  // namespace hesa::estimation
