@@ -115,7 +115,8 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
             }
             if (!tl.walking && L.in_bout) {
               L.in_bout = false;
-              if (L.window_start >= 0) L.converged_windows.emplace_back(L.window_start, truth.time_s);
+              if (L.window_start >= 0)
+                L.converged_windows.emplace_back(L.window_start, truth.time_s);
               L.window_start = -1;
             }
             if (!L.in_bout) continue;
@@ -149,15 +150,17 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
       LegTrack& L = track[m][s];
       if (L.in_bout && L.window_start >= 0) L.converged_windows.emplace_back(L.window_start, 1e9);
       const MethodResult r = evaluate(L);
-      std::printf("%s %s: phase RMSE %.2f %% (mean error %+.2f %%, calibrated max_flexion_phase "
-                  "%.3f), valid %.1f %% of converged ticks, %d/%d bouts converged by the 3rd "
-                  "stride, heel strike MAE %.1f ms (mean %+.1f ms) over %d strikes (%d missed)\n",
-                  method_names[m], s == 0 ? "left" : "right", 100 * r.rmse, 100 * r.mean_err,
-                  defaults.max_flexion_phase - r.mean_err, 100 * r.coverage, r.bouts_converged,
-                  r.bouts, r.hs_mae_ms, r.hs_mean_ms, r.strikes, r.misses);
+      std::printf(
+          "%s %s: phase RMSE %.2f %% (mean error %+.2f %%, calibrated max_flexion_phase "
+          "%.3f), valid %.1f %% of converged ticks, %d/%d bouts converged by the 3rd "
+          "stride, heel strike MAE %.1f ms (mean %+.1f ms) over %d strikes (%d missed)\n",
+          method_names[m], s == 0 ? "left" : "right", 100 * r.rmse, 100 * r.mean_err,
+          defaults.max_flexion_phase - r.mean_err, 100 * r.coverage, r.bouts_converged, r.bouts,
+          r.hs_mae_ms, r.hs_mean_ms, r.strikes, r.misses);
       std::printf("  mean error per 5 %% of the truth phase (%%):");
       for (std::size_t b = 0; b < 20; ++b) {
-        std::printf(" %+.1f", 100.0 * L.bin_err[b] / static_cast<double>(std::max<std::size_t>(1, L.bin_n[b])));
+        std::printf(" %+.1f", 100.0 * L.bin_err[b] /
+                                  static_cast<double>(std::max<std::size_t>(1, L.bin_n[b])));
       }
       std::printf("\n");
       SCOPED_TRACE(std::string(method_names[m]) + (s == 0 ? " left" : " right"));

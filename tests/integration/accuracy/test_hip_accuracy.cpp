@@ -27,26 +27,24 @@ TEST(HipAccuracy, Walk10MinHipAnglesAfterCalibrationBothSides) {
   std::size_t ticks = 0, aligned_ticks = 0;
   double aligned_at_s = -1.0;
   estimation::BodyEstimatorConfig config;
-  run_sim_pipeline({}, config,
-                   [&](const sim::BodyTruth& truth, const estimation::BodyEstimator& body, double) {
-                     ++ticks;
-                     if (body.state().phase != estimation::CalibrationPhase::kAligned) return;
-                     if (aligned_at_s < 0) aligned_at_s = truth.time_s;
-                     ++aligned_ticks;
-                     for (std::size_t s = 0; s < kSideCount; ++s) {
-                       const auto& h = body.state().hips[s];
-                       ASSERT_TRUE(h.valid) << "side " << s << " t " << truth.time_s;
-                       const auto& t = truth.legs[s];
-                       Sums& u = sums[s];
-                       u.flexion += std::pow(h.angles.flexion_rad - t.hip_flexion_rad, 2);
-                       u.adduction += std::pow(h.angles.adduction_rad - t.hip_adduction_rad, 2);
-                       u.rotation += std::pow(
-                           h.angles.internal_rotation_rad - t.hip_internal_rotation_rad, 2);
-                       u.velocity += std::pow(
-                           h.flexion_velocity_rad_s - t.hip_flexion_velocity_rad_s, 2);
-                       ++u.n;
-                     }
-                   });
+  run_sim_pipeline(
+      {}, config, [&](const sim::BodyTruth& truth, const estimation::BodyEstimator& body, double) {
+        ++ticks;
+        if (body.state().phase != estimation::CalibrationPhase::kAligned) return;
+        if (aligned_at_s < 0) aligned_at_s = truth.time_s;
+        ++aligned_ticks;
+        for (std::size_t s = 0; s < kSideCount; ++s) {
+          const auto& h = body.state().hips[s];
+          ASSERT_TRUE(h.valid) << "side " << s << " t " << truth.time_s;
+          const auto& t = truth.legs[s];
+          Sums& u = sums[s];
+          u.flexion += std::pow(h.angles.flexion_rad - t.hip_flexion_rad, 2);
+          u.adduction += std::pow(h.angles.adduction_rad - t.hip_adduction_rad, 2);
+          u.rotation += std::pow(h.angles.internal_rotation_rad - t.hip_internal_rotation_rad, 2);
+          u.velocity += std::pow(h.flexion_velocity_rad_s - t.hip_flexion_velocity_rad_s, 2);
+          ++u.n;
+        }
+      });
   std::printf("walk_10min: %zu ticks, aligned from t = %.2f s (%zu ticks)\n", ticks, aligned_at_s,
               aligned_ticks);
   ASSERT_GT(aligned_at_s, 0.0);
@@ -55,9 +53,10 @@ TEST(HipAccuracy, Walk10MinHipAnglesAfterCalibrationBothSides) {
     const Sums& u = sums[s];
     const double f = u.rms(u.flexion), a = u.rms(u.adduction), r = u.rms(u.rotation);
     const double v = u.rms(u.velocity);
-    std::printf("%s: hip flexion RMSE %.3f deg, adduction %.3f deg, rotation %.3f deg, "
-                "flexion velocity %.2f deg/s\n",
-                s == 0 ? "left" : "right", f, a, r, v);
+    std::printf(
+        "%s: hip flexion RMSE %.3f deg, adduction %.3f deg, rotation %.3f deg, "
+        "flexion velocity %.2f deg/s\n",
+        s == 0 ? "left" : "right", f, a, r, v);
     EXPECT_LE(f, 2.0);
     EXPECT_LE(a, 3.0);
     EXPECT_LE(r, 3.0);

@@ -45,15 +45,16 @@ TEST(StandingNoAssist, SixtySecondsOfWeightShiftsGiveExactlyZeroTorque) {
     }
   };
   const SimResult r = run_sim(config, options);
-  std::printf("standing_60s_weight_shift: %llu ticks, modes boot %zu calibrating %zu standby %zu "
-              "assist %zu fault %zu; walking %zu, phase valid %zu, non-zero desired %zu, "
-              "non-zero command %zu (leg-ticks); truth |adduction| up to %.2f deg; peak |torque| "
-              "%.3g Nm; first refusal: %s\n",
-              static_cast<unsigned long long>(r.ticks), modes[0], modes[1], modes[2], modes[3],
-              modes[4], walking, phase_valid, nonzero_desired, nonzero_command,
-              max_adduction_change * 57.29577951308232, r.peak_abs_torque_nm,
-              r.first_refusal.empty() ? "none" : r.first_refusal.c_str());
-  EXPECT_GE(ticks, 29000u);  // 60 s at 500 Hz
+  std::printf(
+      "standing_60s_weight_shift: %llu ticks, modes boot %zu calibrating %zu standby %zu "
+      "assist %zu fault %zu; walking %zu, phase valid %zu, non-zero desired %zu, "
+      "non-zero command %zu (leg-ticks); truth |adduction| up to %.2f deg; peak |torque| "
+      "%.3g Nm; first refusal: %s\n",
+      static_cast<unsigned long long>(r.ticks), modes[0], modes[1], modes[2], modes[3], modes[4],
+      walking, phase_valid, nonzero_desired, nonzero_command,
+      max_adduction_change * 57.29577951308232, r.peak_abs_torque_nm,
+      r.first_refusal.empty() ? "none" : r.first_refusal.c_str());
+  EXPECT_GE(ticks, 29000u);       // 60 s at 500 Hz
   EXPECT_GT(angle_ticks, ticks);  // both legs have angles for most of the run
   EXPECT_EQ(walking, 0u);
   EXPECT_EQ(phase_valid, 0u);

@@ -162,12 +162,12 @@ TEST(StaticFusion, OneHourHeadingDriftNoiseAndBiasInstability) {
     std::array<Stats, 3> st{};
     for (std::size_t k = 0; k < 3; ++k) st[k] = stats_of(signal[k][ch], dt_s);
     const double unit = ch < 3 ? 1e3 : 1e3;  // mrad/s, mm/s^2
-    std::printf("%-7s noise std fused %.3f / chip1 %.3f / chip2 %.3f %s; bias instability "
-                "fused %.4f / chip1 %.4f / chip2 %.4f (tau %.0f / %.0f / %.0f s)\n",
-                ch_names[ch], st[0].std * unit, st[1].std * unit, st[2].std * unit,
-                ch < 3 ? "mrad/s" : "mm/s^2", st[0].bias_instability * unit,
-                st[1].bias_instability * unit, st[2].bias_instability * unit, st[0].tau_min_s,
-                st[1].tau_min_s, st[2].tau_min_s);
+    std::printf(
+        "%-7s noise std fused %.3f / chip1 %.3f / chip2 %.3f %s; bias instability "
+        "fused %.4f / chip1 %.4f / chip2 %.4f (tau %.0f / %.0f / %.0f s)\n",
+        ch_names[ch], st[0].std * unit, st[1].std * unit, st[2].std * unit,
+        ch < 3 ? "mrad/s" : "mm/s^2", st[0].bias_instability * unit, st[1].bias_instability * unit,
+        st[2].bias_instability * unit, st[0].tau_min_s, st[1].tau_min_s, st[2].tau_min_s);
     const double min_std = std::min(st[1].std, st[2].std);
     const double min_bi = std::min(st[1].bias_instability, st[2].bias_instability);
     EXPECT_LT(st[0].std, min_std) << ch_names[ch];

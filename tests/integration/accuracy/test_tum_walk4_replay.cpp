@@ -16,8 +16,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "apps/support/hesa_config.hpp"
@@ -122,7 +122,9 @@ TEST(TumWalk4Replay, NoFaultPlausibleFlexionOneStridePerRealStrideMonotonePhase)
                    out.legs[0].angles_valid, out.legs[1].angles_valid,
                    out.legs[0].hip_flexion_rad * kDegPerRad,
                    out.legs[1].hip_flexion_rad * kDegPerRad, out.legs[0].walking,
-                   out.legs[1].walking, out.legs[0].gait_phase, out.legs[1].gait_phase, out.legs[0].hip_flexion_velocity_rad_s * kDegPerRad, out.legs[1].hip_flexion_velocity_rad_s * kDegPerRad);
+                   out.legs[1].walking, out.legs[0].gait_phase, out.legs[1].gait_phase,
+                   out.legs[0].hip_flexion_velocity_rad_s * kDegPerRad,
+                   out.legs[1].hip_flexion_velocity_rad_s * kDegPerRad);
     }
     for (std::size_t s = 0; s < kSideCount; ++s) {
       const LegState& l = out.legs[s];
@@ -153,14 +155,15 @@ TEST(TumWalk4Replay, NoFaultPlausibleFlexionOneStridePerRealStrideMonotonePhase)
     }
   };
   const ReplaySummary summary = run_replay(config, input, "", options);
-  std::printf("tum_walk4: %llu ticks, %llu samples, %llu dropped, fault ticks %zu, final mode %s; "
-              "ticks calibrating %zu standby %zu\n",
-              static_cast<unsigned long long>(summary.ticks),
-              static_cast<unsigned long long>(summary.samples),
-              static_cast<unsigned long long>(summary.dropped_samples), fault_ticks,
-              std::string(mode_name(summary.final_mode)).c_str(),
-              mode_ticks[static_cast<std::size_t>(Mode::kCalibrating)],
-              mode_ticks[static_cast<std::size_t>(Mode::kStandby)]);
+  std::printf(
+      "tum_walk4: %llu ticks, %llu samples, %llu dropped, fault ticks %zu, final mode %s; "
+      "ticks calibrating %zu standby %zu\n",
+      static_cast<unsigned long long>(summary.ticks),
+      static_cast<unsigned long long>(summary.samples),
+      static_cast<unsigned long long>(summary.dropped_samples), fault_ticks,
+      std::string(mode_name(summary.final_mode)).c_str(),
+      mode_ticks[static_cast<std::size_t>(Mode::kCalibrating)],
+      mode_ticks[static_cast<std::size_t>(Mode::kStandby)]);
   EXPECT_EQ(summary.fault_ticks, 0u);
   EXPECT_EQ(fault_ticks, 0u);
   EXPECT_TRUE(summary.faults_seen.none());
@@ -178,9 +181,8 @@ TEST(TumWalk4Replay, NoFaultPlausibleFlexionOneStridePerRealStrideMonotonePhase)
     for (std::size_t k = 0; k + 1 < peaks.size(); ++k) {
       if (L.first_valid_s < 0 || peaks[k] < L.first_valid_s) continue;
       ++real;
-      const auto n = std::count_if(L.wraps_s.begin(), L.wraps_s.end(), [&](double w) {
-        return w >= peaks[k] && w < peaks[k + 1];
-      });
+      const auto n = std::count_if(L.wraps_s.begin(), L.wraps_s.end(),
+                                   [&](double w) { return w >= peaks[k] && w < peaks[k + 1]; });
       if (n == 1) ++one;
       if (n == 0) ++zero;
       if (n > 1) ++more;
@@ -192,13 +194,14 @@ TEST(TumWalk4Replay, NoFaultPlausibleFlexionOneStridePerRealStrideMonotonePhase)
       p2p_max = std::max(p2p_max, p);
       if (p >= 25.0 && p <= 70.0) ++p2p_ok;
     }
-    std::printf("%s: %zu real strides (gyro peaks, %zu in the log), phase valid from %.2f s, "
-                "%zu detected strides; real strides with exactly one detected %zu, none %zu, "
-                "more %zu; phase decreasing within a stride on %zu ticks; flexion p2p per "
-                "detected stride %.1f..%.1f deg, %zu/%zu in [25, 70]\n",
-                s == 0 ? "left" : "right", real, peaks.size() > 0 ? peaks.size() - 1 : 0,
-                L.first_valid_s, L.wraps_s.size(), one, zero, more, L.decreasing, p2p_min,
-                p2p_max, p2p_ok, L.p2p_deg.size());
+    std::printf(
+        "%s: %zu real strides (gyro peaks, %zu in the log), phase valid from %.2f s, "
+        "%zu detected strides; real strides with exactly one detected %zu, none %zu, "
+        "more %zu; phase decreasing within a stride on %zu ticks; flexion p2p per "
+        "detected stride %.1f..%.1f deg, %zu/%zu in [25, 70]\n",
+        s == 0 ? "left" : "right", real, peaks.size() > 0 ? peaks.size() - 1 : 0, L.first_valid_s,
+        L.wraps_s.size(), one, zero, more, L.decreasing, p2p_min, p2p_max, p2p_ok,
+        L.p2p_deg.size());
     // The walking alignment needs the first ~17 s of the 65 s log (measured: hip angles from
     // 17.5 s, phase from 20.2 / 20.8 s), so ~37 of the 55 real strides are scored.
     EXPECT_GT(L.angle_ticks, 4000u);
