@@ -1,0 +1,143 @@
+#include "estimation/allan_deviation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace hesa::estimation {
+
+AllanCurve allan_deviation(const std::vector<double>& y, double dt_s, const AllanConfig& config) {
+  const std::size_t n = y.size();
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("allan_deviation: sample interval must be > 0, got " +
+                                std::to_string(dt_s));
+  }
+  const std::size_t min_clusters = std::max<std::size_t>(config.min_clusters, 2);
+  if (n < 3 * min_clusters || config.points_per_decade == 0) {
+    throw std::invalid_argument("allan_deviation: " + std::to_string(n) +
+                                " samples are too few (need at least " +
+                                std::to_string(3 * min_clusters) + ")");
+  }
+  // Running sum (in long double: one hour at 1 kHz sums 3.6e6 values).
+  std::vector<double> x(n + 1);
+  long double acc = 0.0L;
+  x[0] = 0.0;
+  // Remove the mean first so the running sum stays small (σ² is invariant to an offset).
+  long double mean = 0.0L;
+  for (double v : y) mean += v;
+  mean /= static_cast<long double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    acc += static_cast<long double>(y[i]) - mean;
+    x[i + 1] = static_cast<double>(acc);
+  }
+  AllanCurve curve;
+  const std::size_t m_max = n / min_clusters;
+  std::size_t last_m = 0;
+  const double step = 1.0 / static_cast<double>(config.points_per_decade);
+  for (double e = 0.0;; e += step) {
+    const auto m = static_cast<std::size_t>(std::llround(std::pow(10.0, e)));
+    if (m > m_max) break;
+    if (m == last_m) continue;
+    last_m = m;
+    const std::size_t terms = n - 2 * m + 1;
+    double sum = 0.0;
+    const double* p = x.data();
+    for (std::size_t k = 0; k < terms; ++k) {
+      const double d = p[k + 2 * m] - 2.0 * p[k + m] + p[k];
+      sum += d * d;
+    }
+    const double md = static_cast<double>(m);
+    const double var = sum / (2.0 * md * md * static_cast<double>(terms));
+    curve.tau_s.push_back(md * dt_s);
+    curve.deviation.push_back(std::sqrt(var));
+    curve.cluster_count.push_back(static_cast<double>(n) / md);
+  }
+  return curve;
+}
+
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y,
+                     std::size_t first, std::size_t last) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  double count = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    if (!(x[i] > 0.0) || !(y[i] > 0.0)) continue;
+    const double lx = std::log10(x[i]);
+    const double ly = std::log10(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+    count += 1;
+  }
+  const double den = count * sxx - sx * sx;
+  if (count < 2 || den <= 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return (count * sxy - sx * sy) / den;
+}
+
+namespace {
+
+/// Least-squares coefficient c of log y = log c + p·log x with the slope p fixed.
+double fixed_slope_coefficient(const std::vector<double>& x, const std::vector<double>& y,
+                               std::size_t first, std::size_t last, double p) {
+  double s = 0.0;
+  double count = 0.0;
+  for (std::size_t i = first; i < last; ++i) {
+    s += std::log(y[i]) - p * std::log(x[i]);
+    count += 1;
+  }
+  return count > 0 ? std::exp(s / count) : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+AllanSummary summarise_allan(const AllanCurve& curve) {
+  const std::size_t n = curve.tau_s.size();
+  if (n < 3 || curve.deviation.size() != n) {
+    throw std::invalid_argument("summarise_allan: the curve needs at least 3 points, has " +
+                                std::to_string(n));
+  }
+  const auto& t = curve.tau_s;
+  const auto& s = curve.deviation;
+  AllanSummary out;
+  out.point_a = s[0];
+  out.point_a_tau_s = t[0];
+  const std::size_t i_min =
+      static_cast<std::size_t>(std::min_element(s.begin(), s.end()) - s.begin());
+  out.point_b = s[i_min];
+  out.point_b_tau_s = t[i_min];
+  out.bias_instability = s[i_min] / std::sqrt(2.0 * std::log(2.0) / std::numbers::pi);
+
+  // Before the dip: τ ≤ min(10·τ0, τ_min/3), at least three points.
+  const double a_end_tau = std::min(10.0 * t[0], t[i_min] / 3.0);
+  std::size_t a_last = 0;
+  while (a_last < n && t[a_last] <= a_end_tau * (1.0 + 1e-9)) ++a_last;
+  a_last = std::max<std::size_t>(a_last, std::min<std::size_t>(3, n));
+  out.slope_a = log_log_slope(t, s, 0, a_last);
+  out.random_walk = fixed_slope_coefficient(t, s, 0, a_last, -0.5);  // σ(1 s) of the −½ line
+
+  // After the dip: τ ≥ 3·τ_min, or all points after the minimum.
+  std::size_t b_first = i_min;
+  while (b_first < n && t[b_first] < 3.0 * t[i_min]) ++b_first;
+  if (n - b_first < 3) b_first = i_min + 1;
+  // The last points rest on few clusters: fit only where N/m ≥ 20 when that leaves three.
+  std::size_t b_last = n;
+  while (b_last > b_first + 3 && curve.cluster_count.size() == n &&
+         curve.cluster_count[b_last - 1] < 20.0) {
+    --b_last;
+  }
+  if (n > b_first && n - b_first >= 3) {
+    out.slope_b = log_log_slope(t, s, b_first, b_last);
+    // σ = K √(τ/3)  ⇒  K = c·√3 with c the coefficient of the τ^½ line.
+    out.rate_random_walk = fixed_slope_coefficient(t, s, b_first, b_last, 0.5) * std::sqrt(3.0);
+    // σ = R τ/√2  ⇒  R = c·√2.
+    out.rate_ramp = fixed_slope_coefficient(t, s, b_first, b_last, 1.0) * std::sqrt(2.0);
+  } else {
+    out.slope_b = out.rate_random_walk = out.rate_ramp = std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
+}  // namespace hesa::estimation

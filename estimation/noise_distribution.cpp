@@ -1,0 +1,75 @@
+#include "estimation/noise_distribution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace hesa::estimation {
+
+NoiseDistribution noise_distribution(const std::vector<double>& y,
+                                     const HistogramConfig& config) {
+  const std::size_t n = y.size();
+  if (n < 8 || config.bins < 3 || !(config.half_width_sigmas > 0.0)) {
+    throw std::invalid_argument("noise_distribution: need at least 8 samples and 3 bins, got " +
+                                std::to_string(n) + " samples");
+  }
+  long double sum = 0.0L;
+  for (double v : y) sum += v;
+  const double mean = static_cast<double>(sum / static_cast<long double>(n));
+  double m2 = 0.0, m3 = 0.0, m4 = 0.0;
+  for (double v : y) {
+    const double d = v - mean;
+    const double d2 = d * d;
+    m2 += d2;
+    m3 += d2 * d;
+    m4 += d2 * d2;
+  }
+  const double nd = static_cast<double>(n);
+  if (!(m2 > 0.0)) throw std::invalid_argument("noise_distribution: the samples are constant");
+  NoiseDistribution out;
+  out.mean = mean;
+  out.variance = m2 / (nd - 1.0);
+  const double pop_var = m2 / nd;
+  out.skewness = (m3 / nd) / std::pow(pop_var, 1.5);
+  out.excess_kurtosis = (m4 / nd) / (pop_var * pop_var) - 3.0;
+  out.jarque_bera =
+      nd / 6.0 * (out.skewness * out.skewness + out.excess_kurtosis * out.excess_kurtosis / 4.0);
+
+  const double sigma = std::sqrt(out.variance);
+  const double lo = mean - config.half_width_sigmas * sigma;
+  const double width = 2.0 * config.half_width_sigmas * sigma / static_cast<double>(config.bins);
+  std::vector<double> counts(config.bins, 0.0);
+  std::size_t below = 0;
+  for (double v : y) {
+    const double b = std::floor((v - lo) / width);
+    if (b < 0.0) {
+      ++below;
+      ++out.outside;
+    } else if (b >= static_cast<double>(config.bins)) {
+      ++out.outside;
+    } else {
+      counts[static_cast<std::size_t>(b)] += 1.0;
+    }
+  }
+  out.bin_centre.resize(config.bins);
+  out.density.resize(config.bins);
+  out.gaussian.resize(config.bins);
+  double cumulative = static_cast<double>(below);
+  const auto phi = [&](double x) { return 0.5 * std::erfc(-(x - mean) / (sigma * std::sqrt(2.0))); };
+  out.ks_distance = std::abs(cumulative / nd - phi(lo));
+  for (std::size_t b = 0; b < config.bins; ++b) {
+    const double c = lo + (static_cast<double>(b) + 0.5) * width;
+    out.bin_centre[b] = c;
+    out.density[b] = counts[b] / (nd * width);
+    out.gaussian[b] = std::exp(-0.5 * (c - mean) * (c - mean) / out.variance) /
+                      (sigma * std::sqrt(2.0 * std::numbers::pi));
+    cumulative += counts[b];
+    const double edge = lo + static_cast<double>(b + 1) * width;
+    out.ks_distance = std::max(out.ks_distance, std::abs(cumulative / nd - phi(edge)));
+  }
+  return out;
+}
+
+}  // namespace hesa::estimation

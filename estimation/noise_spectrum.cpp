@@ -1,0 +1,131 @@
+#include "estimation/noise_spectrum.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "estimation/allan_deviation.hpp"
+
+namespace hesa::estimation {
+
+void fft_in_place(std::vector<std::complex<double>>& a) {
+  const std::size_t n = a.size();
+  if (n == 0 || (n & (n - 1)) != 0) {
+    throw std::invalid_argument("fft_in_place: size " + std::to_string(n) +
+                                " is not a power of two");
+  }
+  for (std::size_t i = 1, j = 0; i < n; ++i) {  // bit reversal
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1) {
+    const double angle = -2.0 * std::numbers::pi / static_cast<double>(len);
+    const std::complex<double> w_len(std::cos(angle), std::sin(angle));
+    for (std::size_t i = 0; i < n; i += len) {
+      std::complex<double> w(1.0, 0.0);
+      for (std::size_t k = 0; k < len / 2; ++k) {
+        const std::complex<double> u = a[i + k];
+        const std::complex<double> v = a[i + k + len / 2] * w;
+        a[i + k] = u + v;
+        a[i + k + len / 2] = u - v;
+        w *= w_len;
+      }
+    }
+  }
+}
+
+PowerSpectrum welch_psd(const std::vector<double>& y, double rate_hz, const WelchConfig& config) {
+  if (!(rate_hz > 0.0) || !(config.segment_s > 0.0)) {
+    throw std::invalid_argument("welch_psd: rate_hz and segment_s must be > 0");
+  }
+  std::size_t nfft = 8;
+  while (static_cast<double>(nfft) < config.segment_s * rate_hz) nfft <<= 1;
+  if (y.size() < nfft) {
+    throw std::invalid_argument("welch_psd: " + std::to_string(y.size()) +
+                                " samples are shorter than one segment of " +
+                                std::to_string(nfft));
+  }
+  std::vector<double> window(nfft);
+  double window_power = 0.0;
+  for (std::size_t i = 0; i < nfft; ++i) {
+    window[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) /
+                                     static_cast<double>(nfft));
+    window_power += window[i] * window[i];
+  }
+  PowerSpectrum out;
+  out.segment_samples = nfft;
+  const std::size_t bins = nfft / 2 + 1;
+  out.density.assign(bins, 0.0);
+  // Two real segments per complex FFT (z = a + i·b; A_k = (Z_k + conj Z_{N−k})/2, …).
+  std::vector<std::complex<double>> z(nfft);
+  const std::size_t hop = nfft / 2;
+  std::vector<std::size_t> starts;
+  for (std::size_t s = 0; s + nfft <= y.size(); s += hop) starts.push_back(s);
+  auto segment_mean = [&](std::size_t s) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < nfft; ++i) m += y[s + i];
+    return m / static_cast<double>(nfft);
+  };
+  for (std::size_t p = 0; p < starts.size(); p += 2) {
+    const bool pair = p + 1 < starts.size();
+    const std::size_t sa = starts[p];
+    const double ma = segment_mean(sa);
+    const std::size_t sb = pair ? starts[p + 1] : 0;
+    const double mb = pair ? segment_mean(sb) : 0.0;
+    for (std::size_t i = 0; i < nfft; ++i) {
+      const double a = (y[sa + i] - ma) * window[i];
+      const double b = pair ? (y[sb + i] - mb) * window[i] : 0.0;
+      z[i] = {a, b};
+    }
+    fft_in_place(z);
+    for (std::size_t k = 0; k < bins; ++k) {
+      const std::complex<double> zk = z[k];
+      const std::complex<double> zc = std::conj(z[(nfft - k) % nfft]);
+      const std::complex<double> fa = 0.5 * (zk + zc);
+      const std::complex<double> fb = std::complex<double>(0.0, -0.5) * (zk - zc);
+      out.density[k] += std::norm(fa) + (pair ? std::norm(fb) : 0.0);
+    }
+  }
+  out.segments = starts.size();
+  const double scale = 1.0 / (rate_hz * window_power * static_cast<double>(out.segments));
+  out.frequency_hz.resize(bins);
+  for (std::size_t k = 0; k < bins; ++k) {
+    const bool edge = k == 0 || k == bins - 1;
+    out.density[k] *= scale * (edge ? 1.0 : 2.0);
+    out.frequency_hz[k] = static_cast<double>(k) * rate_hz / static_cast<double>(nfft);
+  }
+  return out;
+}
+
+SpectrumSummary summarise_spectrum(const PowerSpectrum& psd, double rate_hz,
+                                   const WelchConfig& config) {
+  SpectrumSummary out;
+  out.fit_min_hz = config.slope_fit_min_hz;
+  out.fit_max_hz = config.slope_fit_max_fraction * rate_hz / 2.0;
+  std::size_t first = psd.frequency_hz.size(), last = 0;
+  for (std::size_t k = 1; k < psd.frequency_hz.size(); ++k) {
+    const double f = psd.frequency_hz[k];
+    if (f >= out.fit_min_hz && f <= out.fit_max_hz) {
+      first = std::min(first, k);
+      last = k + 1;
+    }
+  }
+  if (first >= last || last - first < 3) {
+    throw std::invalid_argument("summarise_spectrum: fewer than 3 PSD bins between " +
+                                std::to_string(out.fit_min_hz) + " and " +
+                                std::to_string(out.fit_max_hz) + " Hz");
+  }
+  out.slope = log_log_slope(psd.frequency_hz, psd.density, first, last);
+  double sum = 0.0;
+  for (std::size_t k = first; k < last; ++k) sum += psd.density[k];
+  out.mean_density = sum / static_cast<double>(last - first);
+  out.noise_density = std::sqrt(out.mean_density);
+  return out;
+}
+
+}  // namespace hesa::estimation
