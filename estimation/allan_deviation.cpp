@@ -42,12 +42,20 @@ AllanCurve allan_deviation(const std::vector<double>& y, double dt_s, const Alla
     if (m > m_max) break;
     if (m == last_m) continue;
     last_m = m;
-    const std::size_t terms = n - 2 * m + 1;
+    // Every start k for small m; for m > overlap_stride_divisor a stride of m / divisor: the
+    // clusters still overlap by (1 − 1/divisor), and the estimate keeps the confidence of the
+    // fully overlapping one to within a few per cent at a fraction of the work.
+    const std::size_t last_start = n - 2 * m;  // k = 0 … last_start
+    const std::size_t stride =
+        config.overlap_stride_divisor == 0 ? 1
+                                           : std::max<std::size_t>(1, m / config.overlap_stride_divisor);
     double sum = 0.0;
+    std::size_t terms = 0;
     const double* p = x.data();
-    for (std::size_t k = 0; k < terms; ++k) {
+    for (std::size_t k = 0; k <= last_start; k += stride) {
       const double d = p[k + 2 * m] - 2.0 * p[k + m] + p[k];
       sum += d * d;
+      ++terms;
     }
     const double md = static_cast<double>(m);
     const double var = sum / (2.0 * md * md * static_cast<double>(terms));

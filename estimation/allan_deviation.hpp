@@ -14,6 +14,8 @@ struct AllanConfig {
   std::size_t points_per_decade = 8;  ///< log-spaced cluster sizes m (distinct integers)
   /// Largest cluster: m ≤ N / this (fewer clusters make the deviation too uncertain).
   std::size_t min_clusters = 9;
+  /// Cluster starts step by max(1, m / this) (0: every sample, the fully overlapping estimator).
+  std::size_t overlap_stride_divisor = 16;
 };
 
 struct AllanCurve {
@@ -23,7 +25,8 @@ struct AllanCurve {
 };
 
 /// Overlapping Allan deviation of y sampled at interval dt_s: with x the running sum,
-///   σ²(τ = m·dt) = Σ_k (x_{k+2m} − 2x_{k+m} + x_k)² / (2 m² (N − 2m + 1)).
+///   σ²(τ = m·dt) = Σ_k (x_{k+2m} − 2x_{k+m} + x_k)² / (2 m² K), over the K starts k
+/// (every k for m ≤ overlap_stride_divisor, else every m / divisor-th).
 /// Throws std::invalid_argument with fewer than 3·min_clusters samples or dt_s ≤ 0.
 AllanCurve allan_deviation(const std::vector<double>& y, double dt_s, const AllanConfig& config);
 

@@ -210,3 +210,25 @@ TEST(BadInput, ShortOrInvalidSeriesAreRefused) {
 
 }  // namespace
 }  // namespace hesa::estimation
+
+namespace hesa::estimation {
+namespace {
+
+TEST(Allan, StridedOverlapAgreesWithFullOverlap) {
+  std::mt19937_64 rng(30);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> y(200'000);
+  double b = 0.0;
+  for (auto& v : y) v = 0.1 * g(rng) + (b = 0.999 * b + 0.003 * g(rng));
+  AllanConfig full;
+  full.overlap_stride_divisor = 0;
+  const AllanCurve a = allan_deviation(y, 0.01, full);
+  const AllanCurve s = allan_deviation(y, 0.01, {});
+  ASSERT_EQ(a.tau_s.size(), s.tau_s.size());
+  for (std::size_t i = 0; i < a.tau_s.size(); ++i) {
+    EXPECT_NEAR(s.deviation[i] / a.deviation[i], 1.0, 0.03) << "tau " << a.tau_s[i];
+  }
+}
+
+}  // namespace
+}  // namespace hesa::estimation
