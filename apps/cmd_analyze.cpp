@@ -164,7 +164,7 @@ void write_report(const fs::path& dir, const AnalyzeOptions& o, const LoadedDevi
   md << "## Allan deviation (thesis 2.5.2, Tables 2.5/2.6)\n\n"
      << "Overlapping Allan deviation, " << cfg.allan.points_per_decade
      << " τ per decade. Point A: σ at one sample; slope A: before the dip; point B: the "
-        "minimum (bias stability) at τ_B; slope B: after the dip.\n\n"
+        "dip (first local minimum, bias stability) at τ_B; slope B: after the dip.\n\n"
      << "| NAME | point A | slope A | point B | τ_B (s) | slope B |\n|---|---:|---:|---:|---:|---:|\n";
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     for (auto s : sources_of(r)) {

@@ -112,8 +112,23 @@ AllanSummary summarise_allan(const AllanCurve& curve) {
   AllanSummary out;
   out.point_a = s[0];
   out.point_a_tau_s = t[0];
-  const std::size_t i_min =
+  // The dip: the first point the curve rises from over its next two points (a Markov bias
+  // makes the curve fall again far beyond its correlation time, so the global minimum can sit
+  // at the tail); the global minimum when it never rises.
+  std::size_t i_min =
       static_cast<std::size_t>(std::min_element(s.begin(), s.end()) - s.begin());
+  for (std::size_t i = 0; i + 2 < n; ++i) {
+    // A rise beyond the estimate's own scatter (≈ σ/√(2(N/m − 1)), two of those).
+    const auto rises = [&](std::size_t j) {
+      const double clusters = curve.cluster_count.size() == n ? curve.cluster_count[j] : 1e300;
+      return s[j] > s[i] * (1.0 + 2.0 / std::sqrt(std::max(2.0 * (clusters - 1.0), 1.0)));
+    };
+    if (rises(i + 1) && rises(i + 2)) {  // the dip: the lowest point up to that rise
+      i_min = static_cast<std::size_t>(
+          std::min_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i + 1)) - s.begin());
+      break;
+    }
+  }
   out.point_b = s[i_min];
   out.point_b_tau_s = t[i_min];
   out.bias_instability = s[i_min] / std::sqrt(2.0 * std::log(2.0) / std::numbers::pi);

@@ -35,7 +35,9 @@ struct AllanSummary {
   double point_a = 0.0;       ///< σ at the shortest τ (one sample), the input's unit
   double point_a_tau_s = 0.0;
   double slope_a = 0.0;       ///< log-log slope before the dip (white noise: −½)
-  double point_b = 0.0;       ///< the minimum of the curve (thesis: bias stability)
+  /// The dip (thesis: bias stability): the lowest point before the first point the curve rises from over the next two
+  /// points by more than twice the estimate's scatter σ/√(2(N/m − 1)), else the global minimum.
+  double point_b = 0.0;
   double point_b_tau_s = 0.0;
   double slope_b = 0.0;       ///< log-log slope after the dip (rate random walk: +½); NaN if
                               ///< the curve has fewer than 3 points after the minimum
