@@ -378,6 +378,11 @@ int run_analyze(const AnalyzeOptions& o) {
                  o.device.c_str());
     return kExitFailure;
   }
+  if (!o.no_plots && !gnuplot_available()) {  // before the work, not after it
+    throw std::runtime_error(
+        "gnuplot not found on PATH: the PNG plots need it (Debian: apt-get install "
+        "gnuplot-nox), or pass --no-plots for the report without plots");
+  }
   const fs::path dir(o.output);
   fs::create_directories(dir);
   const LoadedDevice dev = load_device(o.input, *id, device);
