@@ -10,7 +10,7 @@ namespace hesa::estimation {
 
 struct RestDetectorConfig {
   double gyro_threshold_rad_s = 0.10;   ///< |ω| above this is motion (bias not yet removed)
-  double accel_deviation_m_s2 = 0.50;   ///< |a − running mean| above this is motion
+  double accel_deviation_m_s2 = 1.0;    ///< |a − running mean| above this is motion (MPU noise at 500 Hz: 3σ ≈ 0.6)
   double gravity_tolerance_m_s2 = 1.0;  ///< |‖a‖ − g| above this is motion
   double window_s = 1.0;                ///< every sample of this window must be still
   double gravity_m_s2 = 9.80665;

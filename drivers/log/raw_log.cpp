@@ -15,25 +15,6 @@ namespace {
 constexpr std::int64_t kInt16Min = -32768;
 constexpr std::int64_t kInt16Max = 32767;
 
-int parse_range(const detail::LineSource& src, const std::string& key, const std::string& value,
-                const std::array<int, 4>& allowed, const char* unit) {
-  std::string allowed_text;
-  for (int a : allowed) {
-    if (!allowed_text.empty()) allowed_text += ", ";
-    allowed_text += std::to_string(a);
-  }
-  int v = 0;
-  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-  const bool ok = ec == std::errc() && ptr == value.data() + value.size() &&
-                  std::find(allowed.begin(), allowed.end(), v) != allowed.end();
-  if (!ok) {
-    throw FormatError(src.source(), 0, 0, "",
-                      "metadata '" + key + ": " + value + "' is not a valid range; expected one of " +
-                          allowed_text + " (" + unit + ")");
-  }
-  return v;
-}
-
 std::string allowed_list(const std::array<int, 4>& allowed) {
   std::string s;
   for (int a : allowed) {
@@ -43,11 +24,21 @@ std::string allowed_list(const std::array<int, 4>& allowed) {
   return s;
 }
 
+std::optional<int> parse_range(const std::string& value, const std::array<int, 4>& allowed) {
+  int v = 0;
+  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || ptr != value.data() + value.size() ||
+      std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    return std::nullopt;
+  }
+  return v;
+}
+
 void check_range_config(const std::optional<int>& v, const std::array<int, 4>& allowed,
                         const char* key) {
   if (v && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
-    throw std::invalid_argument(std::string("raw-log writer: ") + key + " = " +
-                                std::to_string(*v) + " is not one of " + allowed_list(allowed));
+    throw std::invalid_argument(std::string("raw-log writer: ") + key + " = " + std::to_string(*v) +
+                                " is not one of " + allowed_list(allowed));
   }
 }
 
@@ -78,10 +69,16 @@ const RawLogHeader& RawLogReader::read_header() {
   last_t_ns_ = 0;
   detail::Preamble pre =
       detail::read_preamble(*source_, kRawLogMagic, kRawLogColumns, "raw-log v1");
-  const std::size_t header_line = source_->line_number();
-  auto fail_meta = [&](const std::string& msg) -> void {
-    throw FormatError(source_->source(), header_line, 0, "", msg);
+  auto line_of = [&](std::string_view key) {
+    for (std::size_t i = 0; i < pre.metadata.entries.size(); ++i) {
+      if (pre.metadata.entries[i].first == key) return pre.metadata_lines[i];
+    }
+    return pre.header_line;  // a missing key is reported at the header line
   };
+  auto fail_meta_at = [&](std::size_t line, const std::string& msg) -> void {
+    throw FormatError(source_->source(), line, 0, "", msg);
+  };
+  auto fail_meta = [&](const std::string& msg) -> void { fail_meta_at(pre.header_line, msg); };
   const std::string* units = pre.metadata.find("units");
   if (units == nullptr) {
     fail_meta("missing metadata '# units: raw' or '# units: si' before the header line");
@@ -90,17 +87,25 @@ const RawLogHeader& RawLogReader::read_header() {
   } else if (*units == "si") {
     header_.units = SampleUnits::kSi;
   } else {
-    fail_meta("unknown units '" + *units + "'; expected 'raw' or 'si'");
+    fail_meta_at(line_of("units"), "unknown units '" + *units + "'; expected 'raw' or 'si'");
   }
-  try {
-    if (const std::string* a = pre.metadata.find("accel_range_g")) {
-      header_.accel_range_g = parse_range(*source_, "accel_range_g", *a, kAccelRangesG, "g");
+  if (const std::string* a = pre.metadata.find("accel_range_g")) {
+    auto v = parse_range(*a, kAccelRangesG);
+    if (!v) {
+      fail_meta_at(line_of("accel_range_g"), "metadata 'accel_range_g: " + *a +
+                                                 "' is not a valid range; expected one of " +
+                                                 allowed_list(kAccelRangesG) + " (g)");
     }
-    if (const std::string* g = pre.metadata.find("gyro_range_dps")) {
-      header_.gyro_range_dps = parse_range(*source_, "gyro_range_dps", *g, kGyroRangesDps, "°/s");
+    header_.accel_range_g = v;
+  }
+  if (const std::string* g = pre.metadata.find("gyro_range_dps")) {
+    auto v = parse_range(*g, kGyroRangesDps);
+    if (!v) {
+      fail_meta_at(line_of("gyro_range_dps"), "metadata 'gyro_range_dps: " + *g +
+                                                  "' is not a valid range; expected one of " +
+                                                  allowed_list(kGyroRangesDps) + " (°/s)");
     }
-  } catch (const FormatError& e) {
-    fail_meta(e.message());
+    header_.gyro_range_dps = v;
   }
   if (header_.units == SampleUnits::kRaw && (!header_.accel_range_g || !header_.gyro_range_dps)) {
     fail_meta(std::string("units raw needs the chips' ranges: missing metadata ") +
@@ -124,7 +129,8 @@ bool RawLogReader::next(DeviceSample& s) {
   }
   detail::CsvRow row(line, *source_, columns_);
 
-  const std::int64_t t_ns = row.int64_cell(row.take());
+  const std::int64_t t_ns = row.take_int(std::numeric_limits<std::int64_t>::min(),
+                                         std::numeric_limits<std::int64_t>::max(), "int64");
   if (have_row_ && t_ns < last_t_ns_) {
     row.fail("backwards time: t_ns " + std::to_string(t_ns) + " is before the previous row's " +
              std::to_string(last_t_ns_) + "; rows must come in non-decreasing t_ns");
@@ -135,49 +141,59 @@ bool RawLogReader::next(DeviceSample& s) {
     row.fail("unknown device " + detail::quote_cell(name) +
              "; expected torso, thigh_left or thigh_right");
   }
-  const auto seq = row.int_in_range(row.take(), 0, 65535, "uint16 seq");
+  const auto seq = row.take_int(0, 65535, "uint16 seq");
 
   const bool raw = header_.units == SampleUnits::kRaw;
-  auto value = [&](std::string_view cell, std::size_t col) -> double {
-    if (raw) {
-      return static_cast<double>(
-          row.int_in_range(cell, kInt16Min, kInt16Max, "int16 register", col));
-    }
-    return row.double_cell(cell, false, col);
+  // Cells are parsed while scanning (no split pass): this loop is the parser's hot path.
+  auto value = [&]() -> double {
+    return raw ? static_cast<double>(row.take_int(kInt16Min, kInt16Max, "int16 register"))
+               : row.take_double();
   };
-  auto chip = [&](ChipReading& c, const std::array<std::string_view, 7>& cells,
-                  std::size_t first_col) {
-    c.accel = {value(cells[0], first_col), value(cells[1], first_col + 1),
-               value(cells[2], first_col + 2)};
-    c.gyro = {value(cells[3], first_col + 3), value(cells[4], first_col + 4),
-              value(cells[5], first_col + 5)};
+  auto temperature = [&]() -> double {
     // si logs from other IMU systems may carry no temperature: an empty temp cell is NaN.
-    c.temperature = (!raw && cells[6].empty()) ? std::numeric_limits<double>::quiet_NaN()
-                                               : value(cells[6], first_col + 6);
+    if (!raw && row.next_is_empty()) {
+      (void)row.take();
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    return value();
   };
-  std::array<std::string_view, 7> cells;
-  for (auto& c : cells) c = row.take();
-  chip(s.chip1, cells, 3);
+  s.chip1.accel[0] = value();
+  s.chip1.accel[1] = value();
+  s.chip1.accel[2] = value();
+  s.chip1.gyro[0] = value();
+  s.chip1.gyro[1] = value();
+  s.chip1.gyro[2] = value();
+  s.chip1.temperature = temperature();
 
-  // Chip 2: all seven cells empty (single-chip device) or all filled.
-  std::size_t empty_count = 0;
-  for (auto& c : cells) {
-    c = row.take();
-    if (c.empty()) ++empty_count;
-  }
-  if (!raw && empty_count == 1 && cells[6].empty()) empty_count = 0;  // chip 2 without temp2
-  if (empty_count == cells.size()) {
+  // Chip 2: all seven cells empty (single-chip device) or all filled (temp2 may be empty in si).
+  if (row.next_is_empty()) {
+    for (std::size_t i = 0; i < 7; ++i) {
+      if (!row.take().empty()) {
+        row.fail(
+            "filled cell while a2x is empty; chip-2 columns (a2x..temp2) must be all "
+            "empty (single-chip device) or all filled");
+      }
+    }
     s.has_chip2 = false;
     s.chip2 = ChipReading{};
-  } else if (empty_count == 0) {
-    s.has_chip2 = true;
-    chip(s.chip2, cells, 10);
   } else {
-    std::size_t first_empty = 0;
-    while (!cells[first_empty].empty()) ++first_empty;
-    row.fail_at(10 + first_empty,
-                "empty cell while other chip-2 cells are filled; chip-2 columns (a2x..temp2) "
-                "must be all empty (single-chip device) or all filled");
+    auto value2 = [&]() -> double {
+      if (row.next_is_empty()) {
+        (void)row.take();
+        row.fail(
+            "empty cell while a2x is filled; chip-2 columns (a2x..temp2) must be all "
+            "empty (single-chip device) or all filled");
+      }
+      return value();
+    };
+    s.has_chip2 = true;
+    s.chip2.accel[0] = value2();
+    s.chip2.accel[1] = value2();
+    s.chip2.accel[2] = value2();
+    s.chip2.gyro[0] = value2();
+    s.chip2.gyro[1] = value2();
+    s.chip2.gyro[2] = value2();
+    s.chip2.temperature = temperature();
   }
   for (std::size_t i = 0; i < header_.extra_columns.size(); ++i) (void)row.take();
   row.finish();
@@ -216,8 +232,7 @@ RawLogWriter::RawLogWriter(std::ostream& os, const RawLogWriterConfig& config)
   check_range_config(config.accel_range_g, kAccelRangesG, "accel_range_g");
   check_range_config(config.gyro_range_dps, kGyroRangesDps, "gyro_range_dps");
   if (units_ == SampleUnits::kRaw && (!config.accel_range_g || !config.gyro_range_dps)) {
-    throw std::invalid_argument(
-        "raw-log writer: units raw needs accel_range_g and gyro_range_dps");
+    throw std::invalid_argument("raw-log writer: units raw needs accel_range_g and gyro_range_dps");
   }
   out_.text(kRawLogMagic);
   out_.end_line();
@@ -274,10 +289,10 @@ void RawLogWriter::check_chip(const ChipReading& c, int chip_no) const {
     if (cell_ok(v[i])) continue;
     if (i == 6 && units_ == SampleUnits::kSi && std::isnan(v[i])) continue;  // no temperature
     const std::size_t col = static_cast<std::size_t>(3 + 7 * (chip_no - 1)) + i;
-    throw std::invalid_argument(
-        "raw-log writer: " + std::string(kRawLogColumns[col]) + " = " +
-        detail::format_double(v[i]) +
-        (units_ == SampleUnits::kRaw ? " is not an int16 register value (units raw)"
+    throw std::invalid_argument("raw-log writer: " + std::string(kRawLogColumns[col]) + " = " +
+                                detail::format_double(v[i]) +
+                                (units_ == SampleUnits::kRaw
+                                     ? " is not an int16 register value (units raw)"
                                      : " is not finite (units si)"));
   }
 }
