@@ -27,8 +27,8 @@ namespace hesa::app {
 namespace {
 
 namespace fs = std::filesystem;
-using estimation::kChannelCount;
-using estimation::kChannelNames;
+using estimation::kAnalysisChannelCount;
+using estimation::kAnalysisChannelNames;
 using estimation::kSourceNames;
 
 struct AnalyzeOptions {
@@ -110,8 +110,8 @@ void side_by_side(std::ostream& md, const Result& r, const std::string& title,
   md << " |\n|---";
   for (std::size_t i = 0; i < sources_of(r).size(); ++i) md << "|---:";
   md << "|\n";
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
-    md << "| " << kChannelNames[c];
+  for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
+    md << "| " << kAnalysisChannelNames[c];
     for (auto s : sources_of(r)) md << " | " << cell((*r.source[s])[c], c);
     md << " |\n";
   }
@@ -128,7 +128,7 @@ std::string fused_wins(const Result& r, const std::function<double(const Channel
     const double f = metric((*r.source[2])[c]);
     const bool win = f < metric((*r.source[0])[c]) && f < metric((*r.source[1])[c]);
     wins += win ? 1 : 0;
-    if (!win) which += std::string(which.empty() ? " (not on " : ", ") + kChannelNames[c];
+    if (!win) which += std::string(which.empty() ? " (not on " : ", ") + kAnalysisChannelNames[c];
   }
   if (!which.empty()) which += ")";
   return std::to_string(wins) + " of " + std::to_string(channels.size()) + which;
@@ -166,10 +166,10 @@ void write_report(const fs::path& dir, const AnalyzeOptions& o, const LoadedDevi
      << " τ per decade. Point A: σ at one sample; slope A: before the dip; point B: the "
         "dip (first local minimum, bias stability) at τ_B; slope B: after the dip.\n\n"
      << "| NAME | point A | slope A | point B | τ_B (s) | slope B |\n|---|---:|---:|---:|---:|---:|\n";
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
+  for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
     for (auto s : sources_of(r)) {
       const auto& a = (*r.source[s])[c].allan_summary;
-      md << "| " << kSourceNames[s] << " " << kChannelNames[c] << " | " << num(a.point_a) << " | "
+      md << "| " << kSourceNames[s] << " " << kAnalysisChannelNames[c] << " | " << num(a.point_a) << " | "
          << num(a.slope_a) << " | " << num(a.point_b) << " | " << num(a.point_b_tau_s) << " | "
          << num(a.slope_b) << " |\n";
     }
@@ -179,11 +179,11 @@ void write_report(const fs::path& dir, const AnalyzeOptions& o, const LoadedDevi
         "walk, °/√s, and °/√h = 60×); B: bias instability = point B / 0.664 (gyro also °/h); "
         "K: rate random walk (unit/√s); R: rate ramp (unit/s).\n\n"
      << "| NAME | N | N (/√h) | B | B (/h) | K | R |\n|---|---:|---:|---:|---:|---:|---:|\n";
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
+  for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
     for (auto s : sources_of(r)) {
       const auto& a = (*r.source[s])[c].allan_summary;
       const bool gyro = estimation::is_gyro_channel(c);
-      md << "| " << kSourceNames[s] << " " << kChannelNames[c] << " | " << num(a.random_walk)
+      md << "| " << kSourceNames[s] << " " << kAnalysisChannelNames[c] << " | " << num(a.random_walk)
          << " | " << num(a.random_walk * 60.0) << " | " << num(a.bias_instability) << " | "
          << (gyro ? num(a.bias_instability * 3600.0) : std::string("–")) << " | "
          << num(a.rate_random_walk) << " | " << num(a.rate_ramp) << " |\n";
@@ -233,11 +233,11 @@ void write_report(const fs::path& dir, const AnalyzeOptions& o, const LoadedDevi
   } else {
     md << "From `" << o.thermal << "`: value = slope·T + intercept (intercept at 0 °C), "
        << "with R².\n\n| NAME | slope (/°C) | intercept | R² |\n|---|---:|---:|---:|\n";
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
+    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
       for (auto s : sources_of(r)) {
         if (!thermal->source[s]) continue;
         const auto& f = (*thermal->source[s])[c];
-        md << "| " << kSourceNames[s] << " " << kChannelNames[c] << " | " << num(f.slope_per_c)
+        md << "| " << kSourceNames[s] << " " << kAnalysisChannelNames[c] << " | " << num(f.slope_per_c)
            << " | " << num(f.intercept) << " | " << num(f.r_squared, 3) << " |\n";
       }
     }
@@ -255,10 +255,10 @@ void write_report(const fs::path& dir, const AnalyzeOptions& o, const LoadedDevi
 
 void write_plot_data(const fs::path& dir, const Result& r) {
   for (auto s : sources_of(r)) {
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
+    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
       const auto& ch = (*r.source[s])[c];
       const std::string stem = std::string(s == 0 ? "chip1" : s == 1 ? "chip2" : "fused") + "_" +
-                               kChannelNames[c];
+                               kAnalysisChannelNames[c];
       std::ofstream a(dir / ("allan_" + stem + ".dat"));
       for (std::size_t i = 0; i < ch.allan.tau_s.size(); ++i)
         a << ch.allan.tau_s[i] << ' ' << ch.allan.deviation[i] << '\n';
@@ -319,10 +319,10 @@ void make_plots(const fs::path& dir, const Result& r) {
     for (std::size_t a = 0; a < (x_only ? 1u : 3u); ++a) {
       for (auto s : sources) {
         const std::string stem = std::string(s == 0 ? "chip1" : s == 1 ? "chip2" : "fused") +
-                                 "_" + kChannelNames[(gyro ? 3 : 0) + a];
+                                 "_" + kAnalysisChannelNames[(gyro ? 3 : 0) + a];
         gp << (first ? "" : ", \\\n  ") << "'" << kind << "_" << stem << ".dat' " << cols
            << " lc rgb '" << colour[s] << "' dt " << (a + 1) << " title '" << kSourceNames[s]
-           << " " << kChannelNames[(gyro ? 3 : 0) + a] << "'";
+           << " " << kAnalysisChannelNames[(gyro ? 3 : 0) + a] << "'";
         first = false;
       }
     }

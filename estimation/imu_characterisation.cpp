@@ -107,8 +107,8 @@ DeviceCharacterisation characterise_device(const DeviceSeries& series,
   out.has_chip2 = series.has_chip2;
   for (std::size_t s = 0; s < 3; ++s) {
     if (s > 0 && !series.has_chip2) continue;
-    std::array<ChannelCharacterisation, kChannelCount> channels;
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
+    std::array<ChannelCharacterisation, kAnalysisChannelCount> channels;
+    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
       channels[c] = characterise_channel(series.source[s].values[c], series.rate_hz, config);
     }
     out.source[s] = std::move(channels);
@@ -121,8 +121,8 @@ TemperatureCharacterisation characterise_temperature(const DeviceSeries& thermal
   TemperatureCharacterisation out;
   for (std::size_t s = 0; s < 3; ++s) {
     if (s > 0 && !thermal.has_chip2) continue;
-    std::array<TemperatureFit, kChannelCount> fits;
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
+    std::array<TemperatureFit, kAnalysisChannelCount> fits;
+    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
       fits[c] = fit_temperature(thermal.source[s].values[c], thermal.source[s].temperature_c,
                                 min_span_c);
     }

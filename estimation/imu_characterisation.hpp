@@ -25,9 +25,9 @@
 
 namespace hesa::estimation {
 
-inline constexpr std::size_t kChannelCount = 6;
+inline constexpr std::size_t kAnalysisChannelCount = 6;
 /// accX accY accZ gyroX gyroY gyroZ, as the thesis's tables name them.
-inline constexpr std::array<const char*, kChannelCount> kChannelNames = {
+inline constexpr std::array<const char*, kAnalysisChannelCount> kAnalysisChannelNames = {
     "accX", "accY", "accZ", "gyroX", "gyroY", "gyroZ"};
 inline constexpr bool is_gyro_channel(std::size_t c) noexcept { return c >= 3; }
 /// The unit of channel c's values.
@@ -40,7 +40,7 @@ inline constexpr std::array<const char*, 3> kSourceNames = {"chip 1", "chip 2", 
 
 /// One source's six channels (accel m/s², gyro °/s) and its temperature, one value per sample.
 struct ChannelSeries {
-  std::array<std::vector<double>, kChannelCount> values;
+  std::array<std::vector<double>, kAnalysisChannelCount> values;
   std::vector<double> temperature_c;
 };
 
@@ -87,7 +87,7 @@ ChannelCharacterisation characterise_channel(const std::vector<double>& y, doubl
 struct DeviceCharacterisation {
   double rate_hz = 0.0;
   bool has_chip2 = false;
-  std::array<std::optional<std::array<ChannelCharacterisation, kChannelCount>>, 3> source;
+  std::array<std::optional<std::array<ChannelCharacterisation, kAnalysisChannelCount>>, 3> source;
 };
 
 DeviceCharacterisation characterise_device(const DeviceSeries& series,
@@ -97,7 +97,7 @@ DeviceCharacterisation characterise_device(const DeviceSeries& series,
 /// mean of the two chips' temperatures). Throws std::invalid_argument when the temperature
 /// spans less than min_span_c.
 struct TemperatureCharacterisation {
-  std::array<std::optional<std::array<TemperatureFit, kChannelCount>>, 3> source;
+  std::array<std::optional<std::array<TemperatureFit, kAnalysisChannelCount>>, 3> source;
 };
 TemperatureCharacterisation characterise_temperature(const DeviceSeries& thermal,
                                                      double min_span_c = 2.0);

@@ -56,19 +56,19 @@ TEST(GeneratedStatic, SeriesHasBothChipsAtTheGeneratorRate) {
 
 TEST(GeneratedStatic, FusedNoiseVarianceBelowEachChip) {
   const auto& r = generated().result;
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
+  for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
     const double fused = (*r.source[2])[c].distribution.variance;
-    EXPECT_LT(fused, (*r.source[0])[c].distribution.variance) << kChannelNames[c];
-    EXPECT_LT(fused, (*r.source[1])[c].distribution.variance) << kChannelNames[c];
+    EXPECT_LT(fused, (*r.source[0])[c].distribution.variance) << kAnalysisChannelNames[c];
+    EXPECT_LT(fused, (*r.source[1])[c].distribution.variance) << kAnalysisChannelNames[c];
   }
 }
 
 TEST(GeneratedStatic, FusedBiasStabilityBelowEachChip) {
   const auto& r = generated().result;
-  for (std::size_t c = 0; c < kChannelCount; ++c) {
+  for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
     const double fused = (*r.source[2])[c].allan_summary.point_b;
-    EXPECT_LT(fused, (*r.source[0])[c].allan_summary.point_b) << kChannelNames[c];
-    EXPECT_LT(fused, (*r.source[1])[c].allan_summary.point_b) << kChannelNames[c];
+    EXPECT_LT(fused, (*r.source[0])[c].allan_summary.point_b) << kAnalysisChannelNames[c];
+    EXPECT_LT(fused, (*r.source[1])[c].allan_summary.point_b) << kAnalysisChannelNames[c];
   }
 }
 
@@ -76,21 +76,21 @@ TEST(GeneratedStatic, FusedDriftBelowEachChipOnTheOpposedAxes) {
   const auto& r = generated().result;
   for (std::size_t c : {1u, 2u, 4u, 5u}) {  // y and z: chip 2 opposes chip 1
     const auto& f = (*r.source[2])[c].drift;
-    ASSERT_TRUE(f.found) << kChannelNames[c];
+    ASSERT_TRUE(f.found) << kAnalysisChannelNames[c];
     EXPECT_LT(f.stationary_variance, (*r.source[0])[c].drift.stationary_variance)
-        << kChannelNames[c];
+        << kAnalysisChannelNames[c];
     EXPECT_LT(f.stationary_variance, (*r.source[1])[c].drift.stationary_variance)
-        << kChannelNames[c];
+        << kAnalysisChannelNames[c];
   }
 }
 
 TEST(GeneratedStatic, WhiteNoiseAsTheThesisFinds) {
   const auto& r = generated().result;
   for (std::size_t s = 0; s < 3; ++s) {
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
+    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
       const auto& ch = (*r.source[s])[c];
-      EXPECT_NEAR(ch.allan_summary.slope_a, -0.5, 0.05) << kSourceNames[s] << kChannelNames[c];
-      EXPECT_NEAR(ch.psd_summary.slope, 0.0, 0.1) << kSourceNames[s] << kChannelNames[c];
+      EXPECT_NEAR(ch.allan_summary.slope_a, -0.5, 0.05) << kSourceNames[s] << kAnalysisChannelNames[c];
+      EXPECT_NEAR(ch.psd_summary.slope, 0.0, 0.1) << kSourceNames[s] << kAnalysisChannelNames[c];
     }
   }
   // Chip 1's gyro x variance is the generator's Table 2.9 value (0.0500 (°/s)²) plus its drift.
