@@ -163,7 +163,7 @@ TEST_F(S34_every_safety_key, MissingIsRefusedByName) {
         << msg;
     ++count;
   }
-  EXPECT_EQ(count, 29u);  // SAFETY.md's numbers as listed in safety/safety_config.hpp
+  EXPECT_EQ(count, 31u);  // SAFETY.md's numbers as listed in safety/safety_config.hpp
 }
 
 TEST_F(S34_every_safety_key, OutOfRangeNonFiniteAndWrongTypeAreRefusedWithLine) {

@@ -20,7 +20,7 @@ TEST(HesaYaml, LoadsWithSafetyMdDefaults) {
   schema::Section root;
   describe(root, c);
   const config::LoadReport r = config::load_file(kDefaultFile, root);
-  EXPECT_EQ(r.safety_keys, 29u);
+  EXPECT_EQ(r.safety_keys, 31u);
   EXPECT_EQ(r.keys, 129u);
   EXPECT_EQ(c.hesa_config_version, 1);
   const SafetyConfig& s = c.safety;

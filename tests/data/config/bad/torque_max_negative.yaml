@@ -60,22 +60,24 @@ safety:
   quaternion_norm_error_limit: 0.01       # S24: quaternion norm error of 1 % is a fault
   stride_period_ratio_min: 0.7            # S26: stride period window, lower bound x running estimate
   stride_period_ratio_max: 1.3            # S26: upper bound
+  phase_confidence_min: 0.6               # S26: assist only while walking with at least this confidence
   trunk_rate_limit_deg_s: 47.0            # S27: trunk angular rate that stops assistance (to be tuned)
   trunk_tilt_limit_deg: 25.0              # S27: trunk tilt that stops assistance (to be tuned)
+  rejected_frames_limit_per_s: 10         # S29: more rejected CAN frames than this in 1 s latch a fault
 
 actuators:
   can_interface: vcan0          # SocketCAN interface (a virtual bus by default)
   left_hip:
     protocol: simulated         # simulated | ak_mit | cia402
     can_node_id: 1              # CAN node id of the drive
-    gear_ratio: 9.0             # AK80-9: 9:1
+    gear_ratio: 1.0             # external gearing after the drive (an AK reports output-shaft torque)
     direction: 1                # +1: positive drive torque flexes the hip
     zero_offset_deg: 0.0        # drive angle at the calibrated hip zero
     model: ak80_9               # ak80_9 | ak60_6 | ak70_10 | ak10_9
   right_hip:
     protocol: simulated
     can_node_id: 2
-    gear_ratio: 9.0
+    gear_ratio: 1.0
     direction: -1               # mirror-mounted: positive drive torque extends the right hip
     zero_offset_deg: 0.0
     model: ak80_9
@@ -90,29 +92,11 @@ recording:
   directory: recordings         # where recordings go
 
 # The modules' sections below are optional; these are their defaults (from each module's
-# describe(), `hesa config schema --yaml`). Delete a section to take the defaults silently.
-orientation:                              # the orientation filter of each yIMU device (estimation)
-  accel_time_constant_s: 2.5              # tilt correction: time constant of the low-pass on the specific force (inertial frame)
-  accel_trust_time_constant_s: 1          # accel trust: time constant of the low-passed deviation of |a| from 1 g (0: none)
-  accel_trust_attack_time_constant_s: 0.05  # accel trust: time constant while the deviation rises (an envelope: fast attack)
-  accel_trust_full_m_s2: 15               # accel trust: low-passed deviation from 1 g below this means full trust
-  accel_trust_zero_m_s2: 40               # accel trust: low-passed deviation at or above this means none (linear in between)
-  init_time_s: 1                          # initialisation from gravity: the specific force is averaged over this long
-  rest_filter_time_constant_s: 0.5        # rest detector: time constant of its low-passes
-  rest_gyro_threshold_rad_s: 0.035        # rest detector: RMS gyro deviation from its low-pass below this
-  rest_accel_threshold_m_s2: 0.5          # rest detector: RMS accel deviation from its low-pass below this
-  rest_gyro_bias_max_rad_s: 0.044         # rest detector: low-passed gyro (the bias, if at rest) below this
-  rest_min_time_s: 1.5                    # rest detector: conditions held this long mean rest
-  bias_time_constant_s: 2                 # at rest the gyro bias estimate follows the gyro with this time constant
-  nominal_time_step_s: 0.001              # time step the coefficients are first computed for (others recompute them)
-  max_time_step_s: 0.1                    # a sample whose time step is outside (0, this] is ignored and flagged
-  norm_error_limit: 0.01                  # S24: quaternion norm error that flags the orientation invalid
-  gravity_plausible_deviation_m_s2: 2.5   # S24: low-passed specific force further than this from 1 g flags it invalid
-  gyro_saturation_rad_s: 0                # a gyro axis at or above this is flagged saturated (0: not checked)
-  accel_saturation_m_s2: 0                # an accel axis at or above this is saturated and not used for tilt (0: not checked)
-gait_phase:                               # gait phase and walking detection per hip (estimation)
+# describe(), `hesa config schema --yaml`). A section left out takes its defaults; the
+# per-device estimation and alignment keys are listed by `hesa config schema`.
+gait:                                     # gait phase and walking detection per hip (estimation)
   estimator: phase_portrait               # gait phase estimator
-  max_flexion_phase: 0.87                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
+  max_flexion_phase: 0.92                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
   table_learning_rate: 0.5                # weight of the newest stride in the phase linearising map
   events:                                 # stride segmentation and walking logic
     min_stride_amplitude_deg: 15          # peak-to-peak hip flexion a stride must reach to count as walking
@@ -132,7 +116,7 @@ gait_phase:                               # gait phase and walking detection per
     min_frequency_hz: 0.3                 # lowest stride frequency
     max_frequency_hz: 2                   # highest stride frequency
 assist:                                   # the assist strategy (controller)
-  strategy: zero                          # assist strategy (zero = transparent)
+  strategy: hesa_phase                    # assist strategy (zero = transparent); the simulated default assists
   torque_unit: nm_per_kg                  # unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass
   ramp_in_s: 1                            # S5: ramp from zero on every entry to assist and every parameter change
   ramp_out_s: 0.3                         # ramp to zero when assistance is withdrawn

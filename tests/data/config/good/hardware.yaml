@@ -48,8 +48,10 @@ safety:
   quaternion_norm_error_limit: 0.01       # S24: quaternion norm error of 1 % is a fault
   stride_period_ratio_min: 0.7            # S26: stride period window, lower bound x running estimate
   stride_period_ratio_max: 1.3            # S26: upper bound
+  phase_confidence_min: 0.6
   trunk_rate_limit_deg_s: 47.0            # S27: trunk angular rate that stops assistance (to be tuned)
   trunk_tilt_limit_deg: 25.0              # S27: trunk tilt that stops assistance (to be tuned)
+  rejected_frames_limit_per_s: 10
 
 actuators:
   can_interface: can0
