@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "apps/support/setup.hpp"
+#include "apps/support/sim_plant.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
 #include "drivers/can/actuator_bus.hpp"
@@ -34,16 +35,6 @@ std::ofstream open_out(const std::string& path) {
   return f;
 }
 
-/// One simulated hip drive: the host-side AK MIT actuator, the emulator across the in-process
-/// bus, and the drive's physics.
-struct SimDrive {
-  can::InProcessEndpoint* endpoint = nullptr;
-  std::unique_ptr<can::AkMitEmulator> emulator;
-  std::unique_ptr<can::AkMitActuator> actuator;
-  std::unique_ptr<sim::DriveDynamics> dynamics;
-  double applied_nm = 0.0;
-};
-
 }  // namespace
 
 SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
@@ -60,47 +51,10 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   }
   const double dt_s = cycle_config.period_s;
 
-  // The wearer and the yIMUs (sample rate = control rate).
-  sim::GeneratorConfig gen_config;
-  gen_config.rate_hz = static_cast<double>(config.control.rate_hz);
-  gen_config.wearer.hip_plant.enabled = true;
+  // The wearer, the yIMUs and the drives (apps/support/sim_plant.hpp).
   const ImuDeviceConfig& torso = config.devices[DeviceId::kTorso];
-  gen_config.sensors.accel_range_g = static_cast<double>(torso.accel_range_g);
-  gen_config.sensors.gyro_range_dps = static_cast<double>(torso.gyro_range_dps);
-  gen_config.sensors.dual_chip = torso.chips == 2;
-  auto generator = std::make_unique<sim::Generator>(gen_config, scenario, options.seed);
-
-  // The drives on an in-process CAN bus.
-  can::InProcessBus bus;
-  can::InProcessEndpoint& host = bus.add_endpoint();
-  can::ActuatorBus actuators(host);
-  std::array<SimDrive, kSideCount> drives;
-  const can::AkModelTable models;
-  for (std::size_t s = 0; s < kSideCount; ++s) {
-    const ActuatorConfig& ac = config.actuators.hip[s];
-    if (!config.actuators_present || !ac.present) continue;
-    const auto& ranges = models.models[ac.model_index];
-    can::AkMitDriveConfig drive;
-    drive.motor_id = ac.can_node_id;
-    drive.model = ac.model_index;
-    can::TransmissionConfig transmission;
-    transmission.gear_ratio = 1.0;  // an AK reports output-shaft torque: the hip joint
-    transmission.inverted = ac.direction < 0;
-    can::ActuatorLimits limits;
-    limits.torque_max_nm = config.safety.torque_max_nm;
-    limits.feedback_timeout_s = config.safety.stream_timeout_s;
-    SimDrive& d = drives[s];
-    d.endpoint = &bus.add_endpoint();
-    can::AkMitEmulatorConfig ec;
-    ec.motor_id = static_cast<std::uint8_t>(ac.can_node_id);
-    ec.ranges = ranges.ranges();
-    d.emulator = std::make_unique<can::AkMitEmulator>(*d.endpoint, ec);
-    d.actuator = std::make_unique<can::AkMitActuator>(host, drive, ranges, transmission, limits);
-    sim::DriveDynamicsConfig dc;
-    dc.torque_limit_nm = ranges.torque_limit_nm;
-    d.dynamics = std::make_unique<sim::DriveDynamics>(dc);
-    actuators.attach(static_cast<Side>(s), d.actuator.get());
-  }
+  auto plant = std::make_unique<SimPlant>(config, scenario, options.seed);
+  can::ActuatorBus& actuators = plant->actuators();
 
   sim::FaultInjector injector(options.faults, static_cast<double>(torso.accel_range_g),
                               static_cast<double>(torso.gyro_range_dps), SampleUnits::kRaw);
@@ -147,45 +101,14 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   double next_progress = 0.02;
 
   for (std::uint64_t k = 0; k < total_ticks; ++k) {
-    const std::int64_t now_ns = generator->stamp_ns();
+    const std::int64_t now_ns = plant->stamp_ns();
     const double t_s = static_cast<double>(k) * dt_s;
     const sim::HardwareFaults hw = injector.hardware(t_s);
-    bus.set_time_ns(now_ns);
     if (hw.bus_off && !bus_off_sent) {
-      can::CanFrame err;
-      err.error = true;
-      err.id = can::kErrBusOff;
-      bus.inject_error(err);
+      plant->inject_bus_off();
       bus_off_sent = true;
     }
-
-    // Drives: physics from last tick's command, then they answer.
-    std::array<double, kSideCount> exo_torque{};
-    for (std::size_t s = 0; s < kSideCount; ++s) {
-      SimDrive& d = drives[s];
-      if (!d.emulator) continue;
-      d.emulator->set_silent(hw.drive_silent[s]);
-      d.emulator->set_error_code(hw.drive_error_code[s]);
-      d.applied_nm = d.dynamics->step(d.emulator->applied_torque_nm(), dt_s);
-      if (std::isfinite(hw.drive_temperature_c[s])) {
-        d.dynamics->set_temperature_c(hw.drive_temperature_c[s]);
-      }
-      d.emulator->set_temperature_c(d.dynamics->state().temperature_c);
-      d.emulator->set_torque_reading_nm(d.applied_nm);
-      const double sign = config.actuators.hip[s].direction < 0 ? -1.0 : 1.0;
-      exo_torque[s] = sign * d.applied_nm;
-      const auto& leg = generator->truth().legs[s];
-      d.emulator->set_motion(sign * leg.hip_flexion_rad, sign * leg.hip_flexion_velocity_rad_s);
-      d.emulator->step(now_ns);
-    }
-    actuators.poll(now_ns);
-
-    // The wearer moves one tick under the exoskeleton's and any external torque.
-    std::array<double, kSideCount> wearer_torque{};
-    for (std::size_t s = 0; s < kSideCount; ++s) {
-      wearer_torque[s] = exo_torque[s] + hw.external_hip_torque_nm[s];
-    }
-    const sim::TickSamples& samples = generator->step(wearer_torque);
+    const sim::TickSamples& samples = plant->step(hw, dt_s);
 
     *in = TickInput{};
     in->stamp_ns = now_ns;
@@ -252,7 +175,7 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     }
     if (out_writer) out_writer->write(*out);
     if (event_writer) event_writer->write(*out);
-    if (options.on_tick) options.on_tick(*out, generator->truth());
+    if (options.on_tick) options.on_tick(*out, plant->generator().truth());
     ++result.ticks;
     if (options.progress && static_cast<double>(k + 1) / static_cast<double>(total_ticks) >= next_progress) {
       options.progress(static_cast<double>(k + 1) / static_cast<double>(total_ticks));

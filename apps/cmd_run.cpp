@@ -1,0 +1,104 @@
+// hesa run: the controller in real time on the device (apps/support/runner.hpp).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/command.hpp"
+#include "apps/support/hesa_config.hpp"
+#include "apps/support/runner.hpp"
+
+namespace hesa::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<bool> g_estop{false};
+std::atomic<bool> g_reset{false};
+extern "C" void on_stop(int) { g_stop.store(true); }
+extern "C" void on_estop(int) { g_estop.store(!g_estop.load()); }
+extern "C" void on_reset(int) {
+  g_estop.store(false);
+  g_reset.store(!g_reset.load());
+}
+
+struct RunArgs {
+  std::string config = "config/hesa.yaml";
+  double duration_s = 0.0;
+  std::int64_t domain = -1;
+  std::string record;
+  std::string scenario = "default_30s";
+  std::uint64_t seed = 1;
+  std::int64_t publish_every = 1;
+  int cpu = -1;
+  bool no_realtime = false;
+  bool quiet = false;
+};
+
+int run_run(const RunArgs& a) {
+  const HesaConfig config = load_hesa_config(a.config);
+  RunOptions o;
+  o.config_path = a.config;
+  o.duration_s = a.duration_s;
+  o.domain_id = a.domain;
+  o.record_dir = a.record;
+  o.scenario = a.scenario;
+  o.seed = a.seed;
+  o.publish_every = a.publish_every;
+  o.cpu = a.cpu;
+  o.realtime = !a.no_realtime;
+  o.quiet = a.quiet;
+  o.stop = &g_stop;
+  o.emergency_stop = &g_estop;
+  o.reset = &g_reset;
+  std::signal(SIGINT, on_stop);
+  std::signal(SIGTERM, on_stop);
+  std::signal(SIGUSR1, on_estop);
+  std::signal(SIGUSR2, on_reset);
+  const RunReport r = run_realtime(config, o);
+  std::fprintf(stdout,
+               "hesa run: ticks %llu, missed periods %llu, overruns %llu\n"
+               "hesa run: wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
+               "hesa run: step time median %.1f us, p99 %.1f us, max %.1f us\n"
+               "hesa run: telemetry published %llu state samples (%llu refused), %llu events, "
+               "dropped %llu snapshots (queue full)\n"
+               "hesa run: final mode %s, drives disabled\n",
+               static_cast<unsigned long long>(r.ticks),
+               static_cast<unsigned long long>(r.missed_periods),
+               static_cast<unsigned long long>(r.overruns), r.wake_median_us, r.wake_p99_us,
+               r.wake_p999_us, r.wake_max_us, r.step_median_us, r.step_p99_us, r.step_max_us,
+               static_cast<unsigned long long>(r.published),
+               static_cast<unsigned long long>(r.publish_failed),
+               static_cast<unsigned long long>(r.events),
+               static_cast<unsigned long long>(r.telemetry_dropped),
+               std::string(mode_name(r.final_mode)).c_str());
+  if (!r.recording_dir.empty()) {
+    std::fprintf(stdout, "hesa run: recorded %llu ticks to %s (raw.csv, ticks.csv, replay_out.csv, events.csv)\n",
+                 static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
+  }
+  if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
+  return r.telemetry_dropped > 0 && !r.recording_dir.empty() ? kExitFailure : kExitOk;
+}
+
+void register_run(CLI::App& root, Commands& commands) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* sub = root.add_subcommand("run", "run the controller in real time (devices, drives, telemetry)");
+  sub->add_option("--config", a->config, "device file")->capture_default_str();
+  sub->add_option("--duration", a->duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+  sub->add_option("--domain", a->domain, "DDS domain id (default: telemetry.domain_id)")
+      ->check(CLI::Range(0, 232));
+  sub->add_option("--record", a->record, "write the run recording to this directory");
+  sub->add_option("--scenario", a->scenario, "simulated wearer's scenario (simulated devices)")
+      ->capture_default_str();
+  sub->add_option("--seed", a->seed, "simulated wearer's random seed");
+  sub->add_option("--publish-every", a->publish_every, "publish every n-th tick's state")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--cpu", a->cpu, "pin the control thread to this CPU");
+  sub->add_flag("--no-realtime", a->no_realtime, "do not ask for SCHED_FIFO and mlockall");
+  sub->add_flag("--quiet", a->quiet, "no start-up messages");
+  commands.push_back({sub, [a]() { return run_run(*a); }});
+}
+
+}  // namespace
+HESA_REGISTER_COMMAND("run", register_run);
+}  // namespace hesa::app

@@ -1,0 +1,117 @@
+// `hesa run`, the composition root on the device (issue 8): devices (simulated wearer or real
+// yIMUs through imu::DeviceManager), drives (in-process emulators or SocketCAN), the Cycle, and
+// two threads. The control thread wakes at absolute multiples of the period
+// (runtime::PeriodicClock), runs ControlLoop::tick() and hands a snapshot of the tick to the
+// telemetry thread through an SPSC queue (a full queue drops and counts: the control thread
+// never blocks, S17). The telemetry thread publishes over DDS and writes the run recording.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "apps/support/hesa_config.hpp"
+#include "common/spsc_queue.hpp"
+#include "common/tick.hpp"
+#include "drivers/dds/telemetry.hpp"
+
+namespace hesa {
+
+struct RunOptions {
+  std::string config_path;        ///< for messages only
+  double duration_s = 0.0;        ///< 0: until stop is set (SIGINT/SIGTERM)
+  std::int64_t domain_id = -1;    ///< -1: telemetry.domain_id of the file
+  std::string record_dir;         ///< "" : recording.directory when recording.enabled, else none
+  std::string scenario = "default_30s";  ///< the simulated wearer's scenario (simulated devices)
+  std::uint64_t seed = 1;
+  std::int64_t publish_every = 1;  ///< publish every n-th tick's state (events: all)
+  bool realtime = true;            ///< ask for SCHED_FIFO + mlockall
+  int cpu = -1;                    ///< pin the control thread; -1: no affinity
+  bool quiet = false;
+  /// Set asynchronously (signal handler): release assistance, wind down, stop.
+  const std::atomic<bool>* stop = nullptr;
+  const std::atomic<bool>* emergency_stop = nullptr;  ///< level (SIGUSR1 toggles it)
+  const std::atomic<bool>* reset = nullptr;           ///< edge, consumed (SIGUSR2)
+};
+
+/// What one control tick hands to the telemetry thread.
+struct RunSnapshot {
+  TickInput in;
+  TickOutput out;
+  dds::LoopStatsValues loop;
+};
+using SnapshotQueue = SpscQueue<RunSnapshot, 1024>;
+
+/// The control thread's state: devices, drives, the Cycle, and the loop body. Built before the
+/// control thread starts (allocates); tick() is rt-safe.
+class ControlLoop {
+ public:
+  /// Throws std::runtime_error naming the key, the device or interface and what to do when
+  /// hardware is missing or the file combines sources this runner does not support.
+  ControlLoop(const HesaConfig& config, const RunOptions& options);
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  /// Starts the real devices' reader threads (none with simulated devices).
+  void start_devices();
+  /// rt-safe, allocation-free: one control tick at monotonic time now_ns. `periods` ≥ 1 is the
+  /// number of periods since the previous tick (1 + missed: the simulated wearer catches up);
+  /// `previous_overran` goes into TickInput::previous_tick_overran (S11); `release` withdraws
+  /// the operator's assist request (shutdown). Pushes the snapshot (drops and counts if full).
+  void tick(std::int64_t now_ns, std::int64_t periods, bool previous_overran, bool release,
+            const dds::LoopStatsValues& loop) noexcept;
+  /// rt-safe: zero torque command and drives disabled (end of shutdown).
+  void disable_drives(std::int64_t now_ns) noexcept;
+
+  const TickOutput& last_output() const noexcept;
+  std::uint64_t ticks() const noexcept { return ticks_; }
+  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  SnapshotQueue& queue() noexcept { return *queue_; }
+  bool simulated_devices() const noexcept { return simulated_devices_; }
+  /// "simulated wearer (scenario default_30s)", "serial /dev/ttyUSB0 …".
+  const std::string& description() const noexcept { return description_; }
+  double period_s() const noexcept;
+  int accel_range_g() const noexcept { return accel_range_g_; }
+  int gyro_range_dps() const noexcept { return gyro_range_dps_; }
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+  std::unique_ptr<SnapshotQueue> queue_;
+  std::unique_ptr<RunSnapshot> scratch_;
+  std::uint64_t ticks_ = 0;
+  std::atomic<std::uint64_t> dropped_{0};
+  bool simulated_devices_ = true;
+  bool seen_standby_ = false;
+  bool drives_on_ = false;
+  bool last_reset_ = false;
+  int accel_range_g_ = 4;
+  int gyro_range_dps_ = 500;
+  std::string description_;
+  const std::atomic<bool>* emergency_stop_ = nullptr;
+  const std::atomic<bool>* reset_ = nullptr;
+};
+
+struct RunReport {
+  std::uint64_t ticks = 0;
+  std::uint64_t missed_periods = 0;
+  std::uint64_t overruns = 0;          ///< ticks whose previous tick ended after its deadline
+  double wake_median_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
+  double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
+  std::uint64_t telemetry_dropped = 0;  ///< snapshots the full queue refused
+  std::uint64_t published = 0, publish_failed = 0, events = 0;
+  std::uint64_t recorded_ticks = 0;
+  Mode final_mode = Mode::kBoot;
+  bool drives_enabled_at_exit = false;
+  std::string realtime_notes;
+  std::string recording_dir;
+  std::string notes;
+};
+
+/// Runs until options.duration_s or options.stop, then winds down (assist released, torque
+/// ramps to zero, drives disabled). Prints what real-time scheduling was granted at start.
+RunReport run_realtime(const HesaConfig& config, const RunOptions& options);
+
+}  // namespace hesa
