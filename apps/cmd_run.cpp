@@ -57,7 +57,7 @@ int run_run(const RunArgs& a) {
   std::signal(SIGUSR2, on_reset);
   const RunReport r = run_realtime(config, o);
   std::fprintf(stdout,
-               "hesa run: ticks %llu, missed periods %llu, overruns %llu\n"
+               "hesa run: ticks %llu, missed periods %llu, overruns %llu, last tick %llu\n"
                "hesa run: wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
                "hesa run: step time median %.1f us, p99 %.1f us, max %.1f us\n"
                "hesa run: telemetry published %llu state samples (%llu refused), %llu events, "
@@ -65,7 +65,8 @@ int run_run(const RunArgs& a) {
                "hesa run: final mode %s, drives disabled\n",
                static_cast<unsigned long long>(r.ticks),
                static_cast<unsigned long long>(r.missed_periods),
-               static_cast<unsigned long long>(r.overruns), r.wake_median_us, r.wake_p99_us,
+               static_cast<unsigned long long>(r.overruns),
+               static_cast<unsigned long long>(r.last_tick), r.wake_median_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.step_median_us, r.step_p99_us, r.step_max_us,
                static_cast<unsigned long long>(r.published),
                static_cast<unsigned long long>(r.publish_failed),

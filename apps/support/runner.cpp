@@ -508,6 +508,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     report.step_p99_us = step->percentile_us(0.99);
     report.step_max_us = step->max_us();
     report.final_mode = loop.last_output().mode;
+    report.last_tick = loop.last_output().tick;
     report.drives_enabled_at_exit = false;
     control_done.store(true, std::memory_order_release);
   });

@@ -96,6 +96,7 @@ class ControlLoop {
 
 struct RunReport {
   std::uint64_t ticks = 0;
+  std::uint64_t last_tick = 0;  ///< TickOutput::tick of the last tick
   std::uint64_t missed_periods = 0;
   std::uint64_t overruns = 0;          ///< ticks whose previous tick ended after its deadline
   double wake_median_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;

@@ -1,0 +1,24 @@
+#!/bin/bash
+# S33: hesa run --record DIR (simulated hardware, 20 s: calibration, walking, assist), then
+# hesa replay of DIR/raw.csv with DIR/ticks.csv: the torque columns match the run's own
+# replay-out rows exactly (text compare of the shortest round-trip decimals), and are not all 0.
+set -euo pipefail
+: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
+cd "$HESA_SOURCE_DIR"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$HESA" run --config config/hesa.yaml --duration 20 --domain 152 --record "$tmp/rec" >"$tmp/run.out" 2>&1
+cat "$tmp/run.out"
+ls -l "$tmp/rec"
+"$HESA" replay --config config/hesa.yaml --input "$tmp/rec/raw.csv" --ticks "$tmp/rec/ticks.csv" \
+  --output "$tmp/replay.csv" --quiet
+cols() { grep -v '^#' "$1" | cut -d, -f1,2,10,17; }
+cols "$tmp/rec/replay_out.csv" >"$tmp/a"
+cols "$tmp/replay.csv" >"$tmp/b"
+echo "recorded rows $(wc -l <"$tmp/a"), replayed rows $(wc -l <"$tmp/b")"
+[ "$(wc -l <"$tmp/a")" -gt 9000 ] || { echo "FAIL: recording too short"; exit 1; }
+nonzero=$(awk -F, 'NR > 1 && ($3 + 0 != 0 || $4 + 0 != 0)' "$tmp/a" | wc -l)
+echo "rows with non-zero torque: $nonzero"
+[ "$nonzero" -gt 500 ] || { echo "FAIL: the run never assisted: nothing to compare"; exit 1; }
+diff "$tmp/a" "$tmp/b" >/dev/null || { echo "FAIL: replay differs"; diff "$tmp/a" "$tmp/b" | head; exit 1; }
+echo PASS
