@@ -60,6 +60,7 @@ int run_run(const RunArgs& a) {
                "hesa run: ticks %llu, missed periods %llu, overruns %llu, last tick %llu\n"
                "hesa run: wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
                "hesa run: step time median %.1f us, p99 %.1f us, max %.1f us\n"
+               "hesa run: sample-to-CAN-frame median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
                "hesa run: telemetry published %llu state samples (%llu refused), %llu events, "
                "dropped %llu snapshots (queue full)\n"
                "hesa run: final mode %s, drives disabled\n",
@@ -68,6 +69,7 @@ int run_run(const RunArgs& a) {
                static_cast<unsigned long long>(r.overruns),
                static_cast<unsigned long long>(r.last_tick), r.wake_median_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.step_median_us, r.step_p99_us, r.step_max_us,
+               r.frame_median_us, r.frame_p99_us, r.frame_p999_us, r.frame_max_us,
                static_cast<unsigned long long>(r.published),
                static_cast<unsigned long long>(r.publish_failed),
                static_cast<unsigned long long>(r.events),

@@ -19,6 +19,8 @@ packages=(
   # a real kernel CAN stack and i2c-stub for the driver tests (guest kernel with vcan; kmod:
   # modprobe inside the guest, scripts/guest/run-in-uml.sh)
   user-mode-linux kmod
+  # hesa run's tests: system calls of the control thread (strace), network namespace (iproute2)
+  strace iproute2
 )
 
 missing=()

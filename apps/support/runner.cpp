@@ -272,6 +272,7 @@ void ControlLoop::tick(std::int64_t now_ns, std::int64_t periods, bool previous_
     for (std::size_t s = 0; s < kSideCount; ++s) command[s] = out.legs[s].torque_command_nm;
     p.actuators->command(command, stamp_ns);
   }
+  last_frame_ns_ = runtime::monotonic_ns();
   seen_standby_ = seen_standby_ || out.mode == Mode::kStandby;
   ++ticks_;
   snap.loop = loop;
@@ -407,6 +408,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
 
   std::thread telemetry([&] {
     block_signals();
+    pthread_setname_np(pthread_self(), "hesa-telemetry");
     RunSnapshot s;
     std::int64_t last_flush = runtime::monotonic_ns();
     const std::int64_t every = std::max<std::int64_t>(1, options.publish_every);
@@ -443,6 +445,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
 
   std::thread control([&] {
     block_signals();
+    pthread_setname_np(pthread_self(), "hesa-control");
     runtime::RealtimeConfig rt;
     rt.fifo = options.realtime;
     rt.lock_memory = options.realtime;
@@ -458,6 +461,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     runtime::PeriodicClock clock(period_ns);
     auto wake = std::make_unique<runtime::LatencyHistogram>();
     auto step = std::make_unique<runtime::LatencyHistogram>();
+    auto frame = std::make_unique<runtime::LatencyHistogram>();
     const std::int64_t start_ns = runtime::monotonic_ns() + period_ns;
     clock.start(start_ns);
     const std::int64_t end_ns = options.duration_s > 0
@@ -484,6 +488,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
       loop.tick(woke, 1 + missed, overran, releasing, stats);
       const std::int64_t done = runtime::monotonic_ns();
       step->add(done - woke);
+      frame->add(loop.last_frame_ns() - woke);
       stats.overruns = report.overruns;
       stats.step_time_max_us = step->max_us();
       stats.wake_latency_max_us = wake->max_us();
@@ -507,6 +512,10 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     report.step_median_us = step->percentile_us(0.5);
     report.step_p99_us = step->percentile_us(0.99);
     report.step_max_us = step->max_us();
+    report.frame_median_us = frame->percentile_us(0.5);
+    report.frame_p99_us = frame->percentile_us(0.99);
+    report.frame_p999_us = frame->percentile_us(0.999);
+    report.frame_max_us = frame->max_us();
     report.final_mode = loop.last_output().mode;
     report.last_tick = loop.last_output().tick;
     report.drives_enabled_at_exit = false;

@@ -66,6 +66,8 @@ class ControlLoop {
   void disable_drives(std::int64_t now_ns) noexcept;
 
   const TickOutput& last_output() const noexcept;
+  /// CLOCK_MONOTONIC right after the tick's command frames were handed to the bus.
+  std::int64_t last_frame_ns() const noexcept { return last_frame_ns_; }
   std::uint64_t ticks() const noexcept { return ticks_; }
   std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   SnapshotQueue& queue() noexcept { return *queue_; }
@@ -87,6 +89,7 @@ class ControlLoop {
   bool seen_standby_ = false;
   bool drives_on_ = false;
   bool last_reset_ = false;
+  std::int64_t last_frame_ns_ = 0;
   int accel_range_g_ = 4;
   int gyro_range_dps_ = 500;
   std::string description_;
@@ -101,6 +104,8 @@ struct RunReport {
   std::uint64_t overruns = 0;          ///< ticks whose previous tick ended after its deadline
   double wake_median_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
   double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
+  /// Wake-up (the tick's samples are taken) to the command frames handed to the CAN bus.
+  double frame_median_us = 0, frame_p99_us = 0, frame_p999_us = 0, frame_max_us = 0;
   std::uint64_t telemetry_dropped = 0;  ///< snapshots the full queue refused
   std::uint64_t published = 0, publish_failed = 0, events = 0;
   std::uint64_t recorded_ticks = 0;
