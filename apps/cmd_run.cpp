@@ -80,7 +80,14 @@ int run_run(const RunArgs& a) {
                  static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
   }
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
-  return r.telemetry_dropped > 0 && !r.recording_dir.empty() ? kExitFailure : kExitOk;
+  if (r.telemetry_dropped > 0 && !r.recording_dir.empty()) {
+    std::fprintf(stderr,
+                 "hesa run: the recording in %s misses %llu ticks (telemetry queue full): it "
+                 "cannot be replayed exactly; record to a faster disk or with fewer outputs\n",
+                 r.recording_dir.c_str(), static_cast<unsigned long long>(r.telemetry_dropped));
+    return kExitFailure;
+  }
+  return kExitOk;
 }
 
 void register_run(CLI::App& root, Commands& commands) {

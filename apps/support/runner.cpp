@@ -326,8 +326,20 @@ struct Recording {
   void write(const RunSnapshot& s) {
     if (raw) {
       try {
-        for (const DeviceBatch& b : s.in.devices) {
-          for (std::size_t i = 0; i < b.count; ++i) raw->write(b.samples[i]);
+        // raw-log v1 is in time order: merge the tick's device batches by stamp.
+        std::array<std::size_t, kDeviceCount> next{};
+        for (;;) {
+          std::size_t best = kDeviceCount;
+          for (std::size_t d = 0; d < kDeviceCount; ++d) {
+            const DeviceBatch& b = s.in.devices[d];
+            if (next[d] >= b.count) continue;
+            if (best == kDeviceCount ||
+                b.samples[next[d]].stamp_ns < s.in.devices[best].samples[next[best]].stamp_ns) {
+              best = d;
+            }
+          }
+          if (best == kDeviceCount) break;
+          raw->write(s.in.devices[best].samples[next[best]++]);
         }
       } catch (const std::invalid_argument& e) {
         notes += std::string("raw log and tick log end at tick ") + std::to_string(s.out.tick) +
