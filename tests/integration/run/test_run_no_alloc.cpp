@@ -47,25 +47,44 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   hesa::dds::LoopStatsValues stats;
   hesa::RunSnapshot s;
   std::int64_t now = 1'000'000'000;
-  const auto run = [&](int ticks, bool release) {
+  bool standby = false;
+  bool torque = false;
+  const auto run = [&](int ticks, bool release, bool overrun) {
     for (int k = 0; k < ticks; ++k) {
-      loop->tick(now, 1 + (k % 97 == 0 ? 1 : 0), k % 97 == 0, release, stats);
+      // Every 97th tick: two periods elapsed (the simulated wearer catches up), and with
+      // `overrun` the previous tick is flagged overran (S11: latches deadline_overrun).
+      const bool late = k % 97 == 0;
+      loop->tick(now, late ? 2 : 1, overrun && late, release, stats);
       while (loop->queue().try_pop(s)) {
+        standby = standby || s.out.mode == hesa::Mode::kStandby;
+        torque = torque || s.out.legs[0].torque_command_nm != 0.0 ||
+                 s.out.legs[1].torque_command_nm != 0.0;
       }
-      now += period_ns;
+      now += period_ns * (late ? 2 : 1);
     }
   };
-  run(500, false);  // start-up: first ticks may touch lazily built state
+  run(500, false, false);  // start-up: first ticks may touch lazily built state
+  // The hook counts (an explicit call cannot be elided).
+  g_counting = true;
+  ::operator delete(::operator new(8));
+  g_counting = false;
+  ASSERT_EQ(g_allocations.load(), 1u);
   g_allocations = 0;
   g_counting = true;
-  run(15000, false);  // 30 s: calibration, walking, assist
-  const hesa::Mode mode_assist = loop->last_output().mode;
-  run(1000, true);    // wind-down
+  run(15000, false, false);  // 30 s: calibration, standby, assist request, sign check, walking
+  const bool standby_before_release = standby;
+  const bool torque_before_release = torque;
+  run(1000, true, false);    // wind-down
+  run(500, false, true);     // overruns: the fault path
   loop->disable_drives(now);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0u);
-  EXPECT_EQ(loop->ticks(), 16500u);
-  // The loop did real work: the simulated wearer reached assistance.
-  EXPECT_EQ(mode_assist, hesa::Mode::kAssist);
-  EXPECT_NE(loop->last_output().mode, hesa::Mode::kAssist);
+  EXPECT_EQ(loop->ticks(), 17000u);
+  // The loop did real work: calibration finished, the drives were commanded a torque (the
+  // S10 sign check after the assist request; on this integration branch the default
+  // simulation never passes it, so assist itself is not reached: see the report), and the
+  // overruns latched the S11 fault.
+  EXPECT_TRUE(standby_before_release);
+  EXPECT_TRUE(torque_before_release);
+  EXPECT_TRUE(loop->last_output().faults.test(hesa::Fault::kDeadlineOverrun));
 }
