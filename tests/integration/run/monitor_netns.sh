@@ -13,8 +13,8 @@ cd "$HESA_SOURCE_DIR"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "interfaces in the namespace: $(ls /sys/class/net | tr '\n' ' ')"
-nonlo_tx() { awk -F'[: ]+' 'NR>2 { n=$2; if (n!="lo") { p+=$11; b+=$10 } } END { print p+0, b+0 }' /proc/net/dev; }
-lo_tx() { awk -F'[: ]+' 'NR>2 && $2=="lo" { print $11, $10 }' /proc/net/dev; }
+nonlo_tx() { awk -F'[: ]+' 'NR>2 { n=$2; if (n!="lo") { p+=$12; b+=$11 } } END { print p+0, b+0 }' /proc/net/dev; }
+lo_tx() { awk -F'[: ]+' 'NR>2 && $2=="lo" { print $12, $11 }' /proc/net/dev; }
 before=$(nonlo_tx)
 lo_before=$(lo_tx)
 "$HESA" monitor --domain 151 --csv "$tmp/mon.csv" --duration 60 --wait 10 --quiet 2>"$tmp/mon.err" &
