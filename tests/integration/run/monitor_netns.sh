@@ -17,7 +17,7 @@ nonlo_tx() { awk -F'[: ]+' 'NR>2 { n=$2; if (n!="lo") { p+=$12; b+=$11 } } END {
 lo_tx() { awk -F'[: ]+' 'NR>2 && $2=="lo" { print $12, $11 }' /proc/net/dev; }
 before=$(nonlo_tx)
 lo_before=$(lo_tx)
-"$HESA" monitor --domain 151 --csv "$tmp/mon.csv" --duration 60 --wait 10 --quiet 2>"$tmp/mon.err" &
+"$HESA" monitor --domain 151 --csv "$tmp/mon.csv" --duration 60 --wait 10 --quiet >/dev/null 2>"$tmp/mon.err" &
 mon=$!
 "$HESA" run --config config/hesa.yaml --duration 10 --domain 151 >"$tmp/run.out" 2>"$tmp/run.err"
 wait "$mon"

@@ -17,19 +17,19 @@ check() {  # $1: output file
   echo "ticks $ticks + missed $missed = $total (expected 4000 .. 4655: 8 s at 500 Hz + wind-down <= 1.3 s)"
   [ "$total" -ge 4000 ] && [ "$total" -le 4655 ] || { echo "FAIL: control loop did not complete its ticks"; exit 1; }
 }
-"$HESA" monitor --domain 153 --csv "$tmp/live.csv" --duration 60 --wait 5 --quiet 2>/dev/null &
+"$HESA" monitor --domain 153 --csv "$tmp/live.csv" --duration 60 --wait 5 --quiet >/dev/null 2>&1 &
 mon=$!
 "$HESA" run --config config/hesa.yaml --duration 8 --domain 153 >"$tmp/live.out" 2>&1
 wait $mon || true
 mon=""
 echo "== live subscriber"; cat "$tmp/live.out"; check "$tmp/live.out"
 
-"$HESA" monitor --domain 153 --csv "$tmp/stall.csv" --duration 120 --wait 60 --quiet 2>/dev/null &
+"$HESA" monitor --domain 153 --csv "$tmp/stall.csv" --duration 120 --wait 60 --quiet >/dev/null 2>&1 &
 mon=$!
 "$HESA" run --config config/hesa.yaml --duration 8 --domain 153 >"$tmp/stall.out" 2>&1 &
 run=$!
 for _ in $(seq 1 300); do  # bounded poll (30 s): the monitor has received something
-  [ "$(wc -l <"$tmp/stall.csv" 2>/dev/null || echo 0)" -gt 10 ] && break
+  [ -f "$tmp/stall.csv" ] && [ "$(wc -l <"$tmp/stall.csv")" -gt 10 ] && break
   sleep 0.1
 done
 [ "$(wc -l <"$tmp/stall.csv")" -gt 10 ] || { echo "FAIL: the monitor never received"; exit 1; }
