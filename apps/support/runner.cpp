@@ -15,8 +15,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/imu_devices.hpp"
 #include "apps/support/setup.hpp"
 #include "apps/support/sim_plant.hpp"
+#include "common/units.hpp"
 #include "controller/cycle.hpp"
 #include "controller/runtime/realtime.hpp"
 #include "drivers/can/actuator_bus.hpp"
@@ -118,26 +120,12 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
                                std::string(device_name(id)) + " yIMU (or fix the path), or set " +
                                key + ".source: simulated");
     }
-    if (static_cast<int>(d.accel_range_g) != accel_range_g_ ||
-        static_cast<int>(d.gyro_range_dps) != gyro_range_dps_) {
-      throw std::runtime_error(file + ": " + key +
-                               ".accel_range_g/gyro_range_dps differ from devices.torso; the "
-                               "run recording has one range pair: configure all devices alike");
-    }
-    if (serial) {
-      imu::SerialReaderConfig s;
-      s.port = d.serial_port;
-      s.baud = static_cast<std::uint32_t>(d.serial_baud_rate_bps);
-      p.devices->add_serial(id, s);
-    } else {
-      imu::I2cDeviceConfig s;
-      s.bus = d.i2c_bus;
-      s.chip1_address = static_cast<int>(d.i2c_chip1_address);
-      s.chip2_address = d.chips == 2 ? static_cast<int>(d.i2c_chip2_address) : -1;
-      s.chip.accel_range_g = accel_range_g_;
-      s.chip.gyro_range_dps = gyro_range_dps_;
-      p.devices->add_i2c(id, s);
-    }
+  }
+  // Adds them (apps/imu_devices.hpp, as `hesa record`): one range pair for all devices.
+  const app::ImuSetup setup = app::add_configured_devices(config, file, *p.devices);
+  accel_range_g_ = setup.accel_range_g;
+  gyro_range_dps_ = setup.gyro_range_dps;
+  for (DeviceId id : setup.devices) {
     description_ += (description_.empty() ? "" : ", ") + p.devices->describe(id);
   }
   if (sim_drives > 0) {
@@ -172,7 +160,7 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
       can::TransmissionConfig t;
       t.gear_ratio = a.gear_ratio;
       t.inverted = a.direction < 0;
-      t.zero_offset_rad = static_cast<double>(a.direction) * a.zero_offset_deg * (M_PI / 180.0) /
+      t.zero_offset_rad = static_cast<double>(a.direction) * a.zero_offset_deg * kRadPerDeg /
                           a.gear_ratio;
       can::ActuatorLimits limits;
       limits.torque_max_nm = config.safety.torque_max_nm;
