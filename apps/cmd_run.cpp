@@ -56,28 +56,28 @@ int run_run(const RunArgs& a) {
   std::signal(SIGUSR1, on_estop);
   std::signal(SIGUSR2, on_reset);
   const RunReport r = run_realtime(config, o);
-  std::fprintf(stdout,
-               "hesa run: ticks %llu, missed periods %llu, overruns %llu, last tick %llu\n"
-               "hesa run: wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
-               "hesa run: step time median %.1f us, p99 %.1f us, max %.1f us\n"
-               "hesa run: sample-to-CAN-frame median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
-               "hesa run: telemetry published %llu state samples (%llu refused), %llu events, "
-               "dropped %llu snapshots (queue full)\n"
-               "hesa run: final mode %s, drives disabled\n",
-               static_cast<unsigned long long>(r.ticks),
-               static_cast<unsigned long long>(r.missed_periods),
-               static_cast<unsigned long long>(r.overruns),
-               static_cast<unsigned long long>(r.last_tick), r.wake_median_us, r.wake_p99_us,
-               r.wake_p999_us, r.wake_max_us, r.step_median_us, r.step_p99_us, r.step_max_us,
-               r.frame_median_us, r.frame_p99_us, r.frame_p999_us, r.frame_max_us,
-               static_cast<unsigned long long>(r.published),
-               static_cast<unsigned long long>(r.publish_failed),
-               static_cast<unsigned long long>(r.events),
-               static_cast<unsigned long long>(r.telemetry_dropped),
-               std::string(mode_name(r.final_mode)).c_str());
+  std::fprintf(
+      stdout,
+      "hesa run: ticks %llu, missed periods %llu, overruns %llu, last tick %llu\n"
+      "hesa run: wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
+      "hesa run: step time median %.1f us, p99 %.1f us, max %.1f us\n"
+      "hesa run: sample-to-CAN-frame median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n"
+      "hesa run: telemetry published %llu state samples (%llu refused), %llu events, "
+      "dropped %llu snapshots (queue full)\n"
+      "hesa run: final mode %s, drives disabled\n",
+      static_cast<unsigned long long>(r.ticks), static_cast<unsigned long long>(r.missed_periods),
+      static_cast<unsigned long long>(r.overruns), static_cast<unsigned long long>(r.last_tick),
+      r.wake_median_us, r.wake_p99_us, r.wake_p999_us, r.wake_max_us, r.step_median_us,
+      r.step_p99_us, r.step_max_us, r.frame_median_us, r.frame_p99_us, r.frame_p999_us,
+      r.frame_max_us, static_cast<unsigned long long>(r.published),
+      static_cast<unsigned long long>(r.publish_failed), static_cast<unsigned long long>(r.events),
+      static_cast<unsigned long long>(r.telemetry_dropped),
+      std::string(mode_name(r.final_mode)).c_str());
   if (!r.recording_dir.empty()) {
-    std::fprintf(stdout, "hesa run: recorded %llu ticks to %s (raw.csv, ticks.csv, replay_out.csv, events.csv)\n",
-                 static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
+    std::fprintf(
+        stdout,
+        "hesa run: recorded %llu ticks to %s (raw.csv, ticks.csv, replay_out.csv, events.csv)\n",
+        static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
   }
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
   if (r.telemetry_dropped > 0 && !r.recording_dir.empty()) {
@@ -92,9 +92,11 @@ int run_run(const RunArgs& a) {
 
 void register_run(CLI::App& root, Commands& commands) {
   auto a = std::make_shared<RunArgs>();
-  CLI::App* sub = root.add_subcommand("run", "run the controller in real time (devices, drives, telemetry)");
+  CLI::App* sub =
+      root.add_subcommand("run", "run the controller in real time (devices, drives, telemetry)");
   sub->add_option("--config", a->config, "device file")->capture_default_str();
-  sub->add_option("--duration", a->duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+  sub->add_option("--duration", a->duration_s,
+                  "stop after this many seconds (0: until SIGINT/SIGTERM)");
   sub->add_option("--domain", a->domain, "DDS domain id (default: telemetry.domain_id)")
       ->check(CLI::Range(0, 232));
   sub->add_option("--record", a->record, "write the run recording to this directory");

@@ -32,10 +32,6 @@
 
 namespace hesa {
 
-namespace {
-constexpr std::int64_t kMaxCatchUpPeriods = 4;  // simulated wearer steps per tick after overruns
-}  // namespace
-
 struct ControlLoop::Parts {
   std::unique_ptr<controller::Cycle> cycle;
   // Simulated hardware.
@@ -59,7 +55,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
   const std::string& file = options.config_path;
   Parts& p = *parts_;
   std::string notes;
-  const controller::CycleConfig cc = make_cycle_config(config, SampleUnits::kRaw, std::nullopt, &notes);
+  const controller::CycleConfig cc =
+      make_cycle_config(config, SampleUnits::kRaw, std::nullopt, &notes);
   p.cycle = std::make_unique<controller::Cycle>(cc);
   if (const std::string problem = p.cycle->config_problem(); !problem.empty()) {
     throw std::runtime_error(file + ": the controller refuses this config: " + problem);
@@ -75,7 +72,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
     (d.source() == ImuSource::kSimulated ? simulated : real) += 1;
   }
   if (simulated > 0 && real > 0) {
-    throw std::runtime_error(file + ": devices: mixes `source: simulated` and real devices; "
+    throw std::runtime_error(file +
+                             ": devices: mixes `source: simulated` and real devices; "
                              "hesa run takes either the simulated wearer or real yIMUs");
   }
   int sim_drives = 0, real_drives = 0;
@@ -92,12 +90,13 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
   if (simulated_devices_) {
     if (real_drives > 0) {
       throw std::runtime_error(
-          file + ": actuators: real drives with simulated devices: the simulated wearer is "
-                 "moved by the emulated drives; set every actuators.<side>.protocol: simulated, "
-                 "or configure real devices");
+          file +
+          ": actuators: real drives with simulated devices: the simulated wearer is "
+          "moved by the emulated drives; set every actuators.<side>.protocol: simulated, "
+          "or configure real devices");
     }
-    p.plant = std::make_unique<SimPlant>(config, sim::resolve_scenario(options.scenario),
-                                         options.seed);
+    p.plant =
+        std::make_unique<SimPlant>(config, sim::resolve_scenario(options.scenario), options.seed);
     p.actuators = &p.plant->actuators();
     description_ = "simulated wearer (scenario " + options.scenario + ", seed " +
                    std::to_string(options.seed) + ") and " + std::to_string(sim_drives) +
@@ -129,7 +128,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
     description_ += (description_.empty() ? "" : ", ") + p.devices->describe(id);
   }
   if (sim_drives > 0) {
-    throw std::runtime_error(file + ": actuators: `protocol: simulated` drives with real devices "
+    throw std::runtime_error(file +
+                             ": actuators: `protocol: simulated` drives with real devices "
                              "cannot move the wearer; set actuators.<side>.protocol: ak_mit, or "
                              "remove the actuators section to run without drives");
   }
@@ -150,7 +150,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
       const ActuatorConfig& a = config.actuators.hip[s];
       if (!a.present) continue;
       if (a.protocol() != ActuatorProtocol::kAkMit) {
-        throw std::runtime_error(file + ": actuators." + std::string(side_name(static_cast<Side>(s))) +
+        throw std::runtime_error(file + ": actuators." +
+                                 std::string(side_name(static_cast<Side>(s))) +
                                  "_hip.protocol: cia402 is not wired into hesa run yet; use "
                                  "`hesa actuators check` for CiA 402 drives");
       }
@@ -160,8 +161,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
       can::TransmissionConfig t;
       t.gear_ratio = a.gear_ratio;
       t.inverted = a.direction < 0;
-      t.zero_offset_rad = static_cast<double>(a.direction) * a.zero_offset_deg * kRadPerDeg /
-                          a.gear_ratio;
+      t.zero_offset_rad =
+          static_cast<double>(a.direction) * a.zero_offset_deg * kRadPerDeg / a.gear_ratio;
       can::ActuatorLimits limits;
       limits.torque_max_nm = config.safety.torque_max_nm;
       limits.feedback_timeout_s = config.safety.stream_timeout_s;
@@ -187,8 +188,8 @@ double ControlLoop::period_s() const noexcept { return parts_->dt_s; }
 const TickOutput& ControlLoop::last_output() const noexcept { return scratch_->out; }
 
 // rt-safe
-void ControlLoop::tick(std::int64_t now_ns, std::int64_t periods, bool previous_overran,
-                       bool release, const dds::LoopStatsValues& loop) noexcept {
+void ControlLoop::tick(std::int64_t now_ns, bool previous_overran, bool release,
+                       const dds::LoopStatsValues& loop) noexcept {
   Parts& p = *parts_;
   RunSnapshot& snap = *scratch_;
   TickInput& in = snap.in;
@@ -198,20 +199,19 @@ void ControlLoop::tick(std::int64_t now_ns, std::int64_t periods, bool previous_
   }
   std::int64_t stamp_ns = now_ns;
   if (p.plant) {
-    const std::int64_t steps = std::clamp<std::int64_t>(periods, 1, kMaxCatchUpPeriods);
-    const sim::HardwareFaults hw{};
-    for (std::int64_t k = 0; k < steps; ++k) {
-      stamp_ns = p.plant->stamp_ns();
-      const sim::TickSamples& samples = p.plant->step(hw, p.dt_s);
-      for (std::size_t i = 0; i < samples.count; ++i) {
-        const DeviceSample& sample = samples.samples[i];
-        if (!p.present[index(sample.device)]) continue;
-        DeviceBatch& b = in.devices[index(sample.device)];
-        if (b.count < kMaxSamplesPerTick) {
-          b.samples[b.count++] = sample;
-        } else {
-          ++b.dropped;
-        }
+    // One wearer step per tick, also after missed periods: a tick's batch then holds one
+    // sample per device, which raw-log v1 (time order) and the tick log's per-device batches
+    // agree on, so the recording replays exactly. Missed periods slow the simulated clock.
+    stamp_ns = p.plant->stamp_ns();
+    const sim::TickSamples& samples = p.plant->step(sim::HardwareFaults{}, p.dt_s);
+    for (std::size_t i = 0; i < samples.count; ++i) {
+      const DeviceSample& sample = samples.samples[i];
+      if (!p.present[index(sample.device)]) continue;
+      DeviceBatch& b = in.devices[index(sample.device)];
+      if (b.count < kMaxSamplesPerTick) {
+        b.samples[b.count++] = sample;
+      } else {
+        ++b.dropped;
       }
     }
   } else {
@@ -383,14 +383,15 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
   if (!dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create the recording directory " + dir + ": " + ec.message());
+    if (ec)
+      throw std::runtime_error("cannot create the recording directory " + dir + ": " +
+                               ec.message());
     rec.raw_file = open_out(dir + "/raw.csv");
     log::RawLogWriterConfig rc;
     rc.units = SampleUnits::kRaw;
     rc.accel_range_g = loop.accel_range_g();
     rc.gyro_range_dps = loop.gyro_range_dps();
-    rc.metadata = {{"source", "hesa run: " + loop.description()},
-                   {"config", options.config_path}};
+    rc.metadata = {{"source", "hesa run: " + loop.description()}, {"config", options.config_path}};
     rec.raw = std::make_unique<log::RawLogWriter>(rec.raw_file, rc);
     rec.tick_file = open_out(dir + "/ticks.csv");
     rec.ticks = std::make_unique<log::TickLogWriter>(rec.tick_file);
@@ -451,9 +452,12 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     rt.lock_memory = options.realtime;
     rt.cpu = options.cpu;
     const runtime::RealtimeReport granted = runtime::apply_realtime(rt);
-    report.realtime_notes = std::string("SCHED_FIFO ") + (granted.fifo ? "granted" : "not granted") +
-                            ", mlockall " + (granted.memory_locked ? "granted" : "not granted") +
-                            ", affinity " + (options.cpu < 0 ? "not requested" : granted.affinity ? "granted" : "refused") +
+    report.realtime_notes = std::string("SCHED_FIFO ") +
+                            (granted.fifo ? "granted" : "not granted") + ", mlockall " +
+                            (granted.memory_locked ? "granted" : "not granted") + ", affinity " +
+                            (options.cpu < 0    ? "not requested"
+                             : granted.affinity ? "granted"
+                                                : "refused") +
                             (granted.notes.empty() ? "" : " (" + granted.notes + ")");
     started = true;
     loop.start_devices();
@@ -479,13 +483,13 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
       wake->add(late);
       report.missed_periods += static_cast<std::uint64_t>(missed);
       if (overran) ++report.overruns;
-      const bool stop_now = (options.stop && options.stop->load(std::memory_order_relaxed)) ||
-                            woke >= end_ns;
+      const bool stop_now =
+          (options.stop && options.stop->load(std::memory_order_relaxed)) || woke >= end_ns;
       if (stop_now && !releasing) {
         releasing = true;
         release_deadline_ns = woke + static_cast<std::int64_t>(wind_down_s * 1e9);
       }
-      loop.tick(woke, 1 + missed, overran, releasing, stats);
+      loop.tick(woke, overran, releasing, stats);
       const std::int64_t done = runtime::monotonic_ns();
       step->add(done - woke);
       frame->add(loop.last_frame_ns() - woke);
@@ -495,8 +499,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
       if ((loop.ticks() & 511u) == 0) stats.wake_latency_median_us = wake->percentile_us(0.5);
       if (releasing) {
         const TickOutput& out = loop.last_output();
-        const bool wound_down = out.mode != Mode::kAssist &&
-                                out.legs[0].torque_command_nm == 0.0 &&
+        const bool wound_down = out.mode != Mode::kAssist && out.legs[0].torque_command_nm == 0.0 &&
                                 out.legs[1].torque_command_nm == 0.0;
         if (wound_down || woke >= release_deadline_ns) {
           loop.disable_drives(woke);
@@ -522,8 +525,10 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     control_done.store(true, std::memory_order_release);
   });
   // Say at start what real-time scheduling was granted (bounded wait for the control thread).
-  for (int i = 0; i < 2000 && !started; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  if (!options.quiet) std::fprintf(stderr, "hesa run: control thread: %s\n", report.realtime_notes.c_str());
+  for (int i = 0; i < 2000 && !started; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (!options.quiet)
+    std::fprintf(stderr, "hesa run: control thread: %s\n", report.realtime_notes.c_str());
   control.join();
   telemetry.join();
   report.telemetry_dropped = loop.dropped();

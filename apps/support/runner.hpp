@@ -19,10 +19,10 @@
 namespace hesa {
 
 struct RunOptions {
-  std::string config_path;        ///< for messages only
-  double duration_s = 0.0;        ///< 0: until stop is set (SIGINT/SIGTERM)
-  std::int64_t domain_id = -1;    ///< -1: telemetry.domain_id of the file
-  std::string record_dir;         ///< "" : recording.directory when recording.enabled, else none
+  std::string config_path;      ///< for messages only
+  double duration_s = 0.0;      ///< 0: until stop is set (SIGINT/SIGTERM)
+  std::int64_t domain_id = -1;  ///< -1: telemetry.domain_id of the file
+  std::string record_dir;       ///< "" : recording.directory when recording.enabled, else none
   std::string scenario = "default_30s";  ///< the simulated wearer's scenario (simulated devices)
   std::uint64_t seed = 1;
   std::int64_t publish_every = 1;  ///< publish every n-th tick's state (events: all)
@@ -56,11 +56,11 @@ class ControlLoop {
 
   /// Starts the real devices' reader threads (none with simulated devices).
   void start_devices();
-  /// rt-safe, allocation-free: one control tick at monotonic time now_ns. `periods` ≥ 1 is the
-  /// number of periods since the previous tick (1 + missed: the simulated wearer catches up);
-  /// `previous_overran` goes into TickInput::previous_tick_overran (S11); `release` withdraws
-  /// the operator's assist request (shutdown). Pushes the snapshot (drops and counts if full).
-  void tick(std::int64_t now_ns, std::int64_t periods, bool previous_overran, bool release,
+  /// rt-safe, allocation-free: one control tick at monotonic time now_ns (real devices; the
+  /// simulated wearer keeps its own clock, one step per tick). `previous_overran` goes into
+  /// TickInput::previous_tick_overran (S11); `release` withdraws the operator's assist request
+  /// (shutdown). Pushes the snapshot (drops and counts when the queue is full).
+  void tick(std::int64_t now_ns, bool previous_overran, bool release,
             const dds::LoopStatsValues& loop) noexcept;
   /// rt-safe: zero torque command and drives disabled (end of shutdown).
   void disable_drives(std::int64_t now_ns) noexcept;
@@ -101,7 +101,7 @@ struct RunReport {
   std::uint64_t ticks = 0;
   std::uint64_t last_tick = 0;  ///< TickOutput::tick of the last tick
   std::uint64_t missed_periods = 0;
-  std::uint64_t overruns = 0;          ///< ticks whose previous tick ended after its deadline
+  std::uint64_t overruns = 0;  ///< ticks whose previous tick ended after its deadline
   double wake_median_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
   double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
   /// Wake-up (the tick's samples are taken) to the command frames handed to the CAN bus.

@@ -90,9 +90,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
 
   auto in = std::make_unique<TickInput>();
   auto out = std::make_unique<TickOutput>();
-  const double total_s = options.stop_at_s > 0.0
-                             ? options.stop_at_s
-                             : scenario.duration_s() + options.extra_duration_s;
+  const double total_s = options.stop_at_s > 0.0 ? options.stop_at_s
+                                                 : scenario.duration_s() + options.extra_duration_s;
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
   bool seen_standby = false;
   bool drives_on = false;
@@ -124,8 +123,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
         } catch (const std::invalid_argument& e) {
           // A timestamp-jump fault puts a device's samples out of time order: raw-log v1
           // cannot hold that, so the raw log (and its tick log) end here.
-          result.notes += "raw log and tick log end at t = " + std::to_string(t_s) +
-                          " s: " + e.what() + "\n";
+          result.notes +=
+              "raw log and tick log end at t = " + std::to_string(t_s) + " s: " + e.what() + "\n";
           raw_writer->flush();
           raw_writer.reset();
           if (tick_writer) {
@@ -139,8 +138,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     in->bus = actuators.state();
     in->op.link_alive = true;
     in->op.assist = options.assist && seen_standby;
-    in->op.reset = options.reset_at_s >= 0.0 && t_s >= options.reset_at_s &&
-                   t_s < options.reset_at_s + dt_s;
+    in->op.reset =
+        options.reset_at_s >= 0.0 && t_s >= options.reset_at_s && t_s < options.reset_at_s + dt_s;
     injector.apply_tick(*in, t_s);
     if (tick_writer) tick_writer->write(log::make_tick_record(*in));
 
@@ -177,7 +176,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     if (event_writer) event_writer->write(*out);
     if (options.on_tick) options.on_tick(*out, plant->generator().truth());
     ++result.ticks;
-    if (options.progress && static_cast<double>(k + 1) / static_cast<double>(total_ticks) >= next_progress) {
+    if (options.progress &&
+        static_cast<double>(k + 1) / static_cast<double>(total_ticks) >= next_progress) {
       options.progress(static_cast<double>(k + 1) / static_cast<double>(total_ticks));
       next_progress += 0.02;
     }

@@ -40,12 +40,12 @@ int main(int argc, char** argv) {
       ++received;
       if (s.tick() >= count) break;
     }
-    std::printf("DDS one-way latency at %.0f Hz over %.0f s: received %llu of %llu, out of order "
-                "%llu, median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
-                rate_hz, seconds, static_cast<unsigned long long>(received),
-                static_cast<unsigned long long>(count),
-                static_cast<unsigned long long>(out_of_order), h.percentile_us(0.5),
-                h.percentile_us(0.99), h.percentile_us(0.999), h.max_us());
+    std::printf(
+        "DDS one-way latency at %.0f Hz over %.0f s: received %llu of %llu, out of order "
+        "%llu, median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
+        rate_hz, seconds, static_cast<unsigned long long>(received),
+        static_cast<unsigned long long>(count), static_cast<unsigned long long>(out_of_order),
+        h.percentile_us(0.5), h.percentile_us(0.99), h.percentile_us(0.999), h.max_us());
     std::fflush(stdout);
     _exit(received > 0 ? 0 : 1);
   }

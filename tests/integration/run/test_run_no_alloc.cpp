@@ -51,10 +51,10 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   bool torque = false;
   const auto run = [&](int ticks, bool release, bool overrun) {
     for (int k = 0; k < ticks; ++k) {
-      // Every 97th tick: two periods elapsed (the simulated wearer catches up), and with
-      // `overrun` the previous tick is flagged overran (S11: latches deadline_overrun).
+      // With `overrun`, every 97th tick: the previous tick is flagged overran and a period
+      // was missed (S11: latches deadline_overrun).
       const bool late = k % 97 == 0;
-      loop->tick(now, late ? 2 : 1, overrun && late, release, stats);
+      loop->tick(now, overrun && late, release, stats);
       while (loop->queue().try_pop(s)) {
         standby = standby || s.out.mode == hesa::Mode::kStandby;
         torque = torque || s.out.legs[0].torque_command_nm != 0.0 ||
@@ -74,8 +74,8 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   run(15000, false, false);  // 30 s: calibration, standby, assist request, sign check, walking
   const bool standby_before_release = standby;
   const bool torque_before_release = torque;
-  run(1000, true, false);    // wind-down
-  run(500, false, true);     // overruns: the fault path
+  run(1000, true, false);  // wind-down
+  run(500, false, true);   // overruns: the fault path
   loop->disable_drives(now);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0u);
