@@ -12,7 +12,9 @@ ip link set lo up
 cd "$HESA_SOURCE_DIR"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-echo "interfaces in the namespace: $(ls /sys/class/net | tr '\n' ' ')"
+ifaces=$(ip -o link show | awk -F": " '{ print $2 }' | tr '\n' ' ')
+echo "interfaces in the namespace: $ifaces"
+[ "$ifaces" = "lo " ] || { echo "FAIL: the namespace has more than lo"; exit 1; }
 nonlo_tx() { awk -F'[: ]+' 'NR>2 { n=$2; if (n!="lo") { p+=$12; b+=$11 } } END { print p+0, b+0 }' /proc/net/dev; }
 lo_tx() { awk -F'[: ]+' 'NR>2 && $2=="lo" { print $12, $11 }' /proc/net/dev; }
 before=$(nonlo_tx)
