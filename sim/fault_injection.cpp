@@ -172,10 +172,10 @@ HardwareFaults FaultInjector::hardware(double t_s) const noexcept {
       case FaultKind::kDriveFault: h.drive_error_code[s] = 2; break;  // over-current
       case FaultKind::kDriveOverTemperature: h.drive_temperature_c[s] = 120.0; break;
       case FaultKind::kRangeOfMotion:
-        // A push toward flexion that rises over 0.8 s to 250 Nm: against the wearer's hip
+        // A push toward flexion that rises over 0.8 s to 350 Nm: against the wearer's hip
         // stiffness it drives the thigh well past the flexion soft limit, slowly enough that
         // the thigh gyro stays within its full scale.
-        h.external_hip_torque_nm[s] = 250.0 * std::fmin(1.0, (t_s - f.start_s) / 0.8);
+        h.external_hip_torque_nm[s] = 350.0 * std::fmin(1.0, (t_s - f.start_s) / 0.8);
         break;
       default: break;
     }

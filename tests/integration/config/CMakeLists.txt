@@ -3,7 +3,7 @@ set(hesa_exe $<TARGET_FILE:hesa>)
 add_test(NAME S34_hesa_config_check_default_file_ok
   COMMAND ${hesa_exe} config check ${PROJECT_SOURCE_DIR}/config/hesa.yaml)
 set_tests_properties(S34_hesa_config_check_default_file_ok PROPERTIES LABELS integration
-  PASS_REGULAR_EXPRESSION "config/hesa.yaml: ok \\(129 keys; 29 safety keys\\)")
+  PASS_REGULAR_EXPRESSION "config/hesa.yaml: ok \\(113 keys; 31 safety keys\\)")
 
 # A refused file: exit code exactly 1 and the message on stderr.
 add_test(NAME S34_hesa_config_check_bad_file_exit_1
