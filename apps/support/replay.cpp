@@ -1,6 +1,7 @@
 #include "apps/support/replay.hpp"
 
 #include <cerrno>
+#include <deque>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -61,6 +62,7 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
 
   std::unique_ptr<log::TickLogReader> ticks;
   log::TickRecord record;
+  std::array<std::deque<DeviceSample>, kDeviceCount> pending;
   if (!options.tick_log.empty()) {
     ticks = std::make_unique<log::TickLogReader>();
     ticks->open(options.tick_log);
@@ -75,26 +77,32 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
       in->bus = record.bus;
       in->previous_tick_overran = record.previous_tick_overran;
       in->actuators = record.actuators;
+      // Each device's samples in log order; a device's sample that belongs to this tick may
+      // come after a later-stamped sample of another device (raw-log v1 is in time order,
+      // ticks take per-device counts), so read ahead into per-device queues.
       for (std::size_t d = 0; d < kDeviceCount; ++d) {
         DeviceBatch& batch = in->devices[d];
-        while (batch.count < record.batch_count[d]) {
+        while (pending[d].size() < record.batch_count[d]) {
           if (!have) {
             throw std::runtime_error(options.tick_log + ": tick at t_ns " +
                                      std::to_string(record.stamp_ns) + " takes more " +
                                      std::string(kDeviceNames[d]) + " samples than " + input +
                                      " holds: the two files are not from the same run");
           }
-          if (index(sample.device) != d) {
-            throw std::runtime_error(
-                options.tick_log + ": tick at t_ns " + std::to_string(record.stamp_ns) +
-                " expects a " + std::string(kDeviceNames[d]) + " sample, but " + input +
-                " line " + std::to_string(reader.line_number()) + " is " +
-                std::string(kDeviceNames[index(sample.device)]) +
-                ": the two files are not from the same run");
+          pending[index(sample.device)].push_back(sample);
+          if (pending[index(sample.device)].size() > 4096) {
+            throw std::runtime_error(input + " line " + std::to_string(reader.line_number()) +
+                                     ": more than 4096 samples of " +
+                                     std::string(kDeviceNames[index(sample.device)]) +
+                                     " ahead of the tick log: the two files are not from the "
+                                     "same run");
           }
-          batch.samples[batch.count++] = sample;
-          ++summary.samples;
           have = reader.next(sample);
+        }
+        for (std::uint8_t k = 0; k < record.batch_count[d]; ++k) {
+          batch.samples[batch.count++] = pending[d].front();
+          pending[d].pop_front();
+          ++summary.samples;
         }
       }
     }
