@@ -108,7 +108,8 @@ int run_one(const SimArgs& a) {
   if (!a.quiet && tty) std::fprintf(stderr, "\n");
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
   if (!r.first_refusal.empty()) {
-    std::printf("assist was refused %s (failed pre-assist checks, S25)\n",
+    std::printf("note: the first assist request was refused %s (pre-assist checks not passed "
+                "yet, S25); the scripted operator presses again once a second\n",
                 r.first_refusal.c_str());
   }
   std::printf("hesa sim: scenario %s, %.1f s simulated (%llu ticks); %.1f s in assist; peak "
