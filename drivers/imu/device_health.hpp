@@ -19,16 +19,17 @@ using SampleQueue = SpscQueue<DeviceSample, kSampleQueueCapacity>;
 /// A consistent-enough copy of a device's counters.
 struct DeviceHealth {
   bool connected = false;
-  double rate_hz = 0.0;             ///< samples per second over the last full 1 s window
-  std::uint64_t samples = 0;        ///< samples pushed to the queue
-  std::uint64_t queue_drops = 0;    ///< samples refused by a full queue
-  std::uint64_t crc_errors = 0;     ///< serial: frames rejected for their CRC
-  std::uint64_t bad_headers = 0;    ///< serial: impossible headers after a sync pattern
-  std::uint64_t skipped_bytes = 0;  ///< serial: bytes outside accepted frames
-  std::uint64_t lost = 0;           ///< sequence gaps (serial) / missed periods (i2c)
-  std::uint64_t duplicates = 0;     ///< serial: repeated sequence numbers, dropped
-  std::uint64_t seq_backward = 0;   ///< serial: device restarts seen in the sequence
-  std::uint64_t wrong_device = 0;   ///< serial: frames from another device id, dropped
+  double rate_hz = 0.0;                ///< samples per second over the last full 1 s window
+  std::uint64_t samples = 0;           ///< samples pushed to the queue
+  std::uint64_t queue_drops = 0;       ///< samples refused by a full queue
+  std::uint64_t crc_errors = 0;        ///< serial: frames rejected for their CRC
+  std::uint64_t bad_headers = 0;       ///< serial: impossible headers after a sync pattern
+  std::uint64_t truncated_frames = 0;  ///< serial: cut-short frames completed by the next one
+  std::uint64_t skipped_bytes = 0;     ///< serial: bytes outside accepted frames
+  std::uint64_t lost = 0;              ///< sequence gaps (serial) / missed periods (i2c)
+  std::uint64_t duplicates = 0;        ///< serial: repeated sequence numbers, dropped
+  std::uint64_t seq_backward = 0;      ///< serial: device restarts seen in the sequence
+  std::uint64_t wrong_device = 0;      ///< serial: frames from another device id, dropped
   std::uint64_t read_errors = 0;  ///< i2c: failed transfers (each retry counts); serial: I/O errors
   std::uint64_t connects = 0;     ///< successful opens / initialisations
   std::uint64_t disconnects = 0;  ///< hang-ups (serial) / chip lost (i2c)
@@ -43,8 +44,8 @@ class HealthCounters {
   std::atomic<bool> connected{false};
   std::atomic<double> rate_hz{0.0};
   std::atomic<std::uint64_t> samples{0}, queue_drops{0}, crc_errors{0}, bad_headers{0},
-      skipped_bytes{0}, lost{0}, duplicates{0}, seq_backward{0}, wrong_device{0}, read_errors{0},
-      connects{0}, disconnects{0};
+      truncated_frames{0}, skipped_bytes{0}, lost{0}, duplicates{0}, seq_backward{0},
+      wrong_device{0}, read_errors{0}, connects{0}, disconnects{0};
   std::atomic<int> last_errno{0};
   std::atomic<std::int64_t> last_sample_ns{0}, last_hangup_ns{0};
 
@@ -57,6 +58,7 @@ class HealthCounters {
     h.queue_drops = queue_drops.load(r);
     h.crc_errors = crc_errors.load(r);
     h.bad_headers = bad_headers.load(r);
+    h.truncated_frames = truncated_frames.load(r);
     h.skipped_bytes = skipped_bytes.load(r);
     h.lost = lost.load(r);
     h.duplicates = duplicates.load(r);

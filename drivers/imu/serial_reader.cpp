@@ -5,7 +5,6 @@
 
 #include <array>
 
-#include "drivers/imu/device_clock.hpp"
 #include "drivers/imu/frame_sample.hpp"
 #include "drivers/imu/serial_port.hpp"
 
@@ -31,6 +30,8 @@ SerialReader::~SerialReader() { stop(); }
 
 void SerialReader::start() {
   stop_.store(false);
+  clock_ = DeviceClock{};
+  rate_ = RateMeter{};
   thread_ = std::thread([this] { run(); });
 }
 
@@ -49,12 +50,29 @@ void SerialReader::publish_decoder_stats() noexcept {
   h.lost.store(s.lost, r);
   h.duplicates.store(s.duplicates, r);
   h.seq_backward.store(s.seq_backward, r);
+  h.truncated_frames.store(s.truncated, r);
+}
+
+void SerialReader::deliver(const YimuFrame& frame, std::int64_t now_ns) noexcept {
+  auto& h = channel_.health;
+  constexpr auto r = std::memory_order_relaxed;
+  if (config_.expected_device_id >= 0 && frame.device_id != config_.expected_device_id) {
+    h.wrong_device.fetch_add(1, r);
+    return;
+  }
+  const std::int64_t stamp = clock_.to_host_ns(frame.device_time_us, now_ns);
+  const DeviceSample sample = to_device_sample(frame, channel_.device, stamp);
+  if (channel_.queue.try_push(sample)) {
+    h.samples.fetch_add(1, r);
+  } else {
+    h.queue_drops.fetch_add(1, r);
+  }
+  h.last_sample_ns.store(stamp, r);
+  if (rate_.add(now_ns)) h.rate_hz.store(rate_.rate_hz(), r);
 }
 
 void SerialReader::run() noexcept {
   SerialPort port;
-  DeviceClock clock;
-  RateMeter rate;
   std::array<std::uint8_t, 4096> buf{};
   auto& h = channel_.health;
   constexpr auto r = std::memory_order_relaxed;
@@ -70,8 +88,14 @@ void SerialReader::run() noexcept {
       h.connects.fetch_add(1, r);
       h.connected.store(true, r);
     }
-    const IoResult res = port.read(buf, config_.poll_timeout_ms);
+    const IoResult res =
+        port.read(buf, decoder_.holding() ? config_.hold_timeout_ms : config_.poll_timeout_ms);
     const std::int64_t now = monotonic_now_ns();
+    YimuFrame frame;
+    if (res.status != IoStatus::kOk) {
+      // No byte came: a frame held for its look-ahead is decided on what is there.
+      while (decoder_.release_held(frame)) deliver(frame, now);
+    }
     if (res.status == IoStatus::kHangup || res.status == IoStatus::kError) {
       if (res.status == IoStatus::kHangup) h.last_hangup_ns.store(now, r);
       if (res.status == IoStatus::kError) h.read_errors.fetch_add(1, r);
@@ -84,28 +108,14 @@ void SerialReader::run() noexcept {
       continue;
     }
     if (res.status == IoStatus::kTimeout) {
-      if (rate.roll(now)) h.rate_hz.store(rate.rate_hz(), r);
+      if (rate_.roll(now)) h.rate_hz.store(rate_.rate_hz(), r);
+      publish_decoder_stats();
       continue;
     }
     std::size_t at = 0;
-    YimuFrame frame;
     while (at < res.bytes) {
       at += decoder_.feed(std::span<const std::uint8_t>(buf.data() + at, res.bytes - at));
-      while (decoder_.next(frame)) {
-        if (config_.expected_device_id >= 0 && frame.device_id != config_.expected_device_id) {
-          h.wrong_device.fetch_add(1, r);
-          continue;
-        }
-        const std::int64_t stamp = clock.to_host_ns(frame.device_time_us, now);
-        const DeviceSample sample = to_device_sample(frame, channel_.device, stamp);
-        if (channel_.queue.try_push(sample)) {
-          h.samples.fetch_add(1, r);
-        } else {
-          h.queue_drops.fetch_add(1, r);
-        }
-        h.last_sample_ns.store(stamp, r);
-        if (rate.add(now)) h.rate_hz.store(rate.rate_hz(), r);
-      }
+      while (decoder_.next(frame)) deliver(frame, now);
     }
     publish_decoder_stats();
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "drivers/imu/device_clock.hpp"
 #include "drivers/imu/device_health.hpp"
 #include "drivers/imu/yimu_decoder.hpp"
 
@@ -18,8 +19,13 @@ namespace hesa::imu {
 struct SerialReaderConfig {
   std::string port;  ///< /dev/ttyUSB0, /dev/ttyAMA0, /dev/rfcomm0, a pty ...
   std::uint32_t baud = 921600;
-  int expected_device_id = -1;     ///< frames from another id are dropped; -1 accepts any
-  int poll_timeout_ms = 5;         ///< how long one read waits (bounds the stop latency)
+  int expected_device_id = -1;  ///< frames from another id are dropped; -1 accepts any
+  int poll_timeout_ms = 5;      ///< how long one read waits (bounds the stop latency)
+  /// How long a read waits while the decoder holds a complete frame for its look-ahead byte
+  /// (1 in 256 frames end in 0xA5, docs/yimu-protocol.md): in a running stream the next
+  /// frame's first byte decides it within one frame period; if the stream has paused, the
+  /// frame is released after this long.
+  int hold_timeout_ms = 2;
   int reconnect_interval_ms = 10;  ///< between attempts to reopen a vanished port
   /// Discard bytes the kernel buffered before the port was opened (stale samples).
   bool flush_on_open = true;
@@ -40,10 +46,13 @@ class SerialReader {
  private:
   void run() noexcept;
   void publish_decoder_stats() noexcept;
+  void deliver(const YimuFrame& frame, std::int64_t now_ns) noexcept;
 
   SerialReaderConfig config_;
   DeviceChannel& channel_;
   YimuDecoder decoder_;
+  DeviceClock clock_;  ///< reader thread only
+  RateMeter rate_;     ///< reader thread only
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -1,8 +1,9 @@
 // libFuzzer target for the yIMU stream decoder (SAFETY.md: parsers are fuzzed). The input is
 // split into feed() calls of varying size (taken from the first byte). Invariants checked:
 // the decoder never crashes or loops forever, never buffers more than it can hold, and every
-// frame it returns re-encodes to bytes that occur in the input with a valid CRC computed by an
-// independent bitwise CRC-16/CCITT-FALSE: it never accepts a frame with a bad CRC.
+// frame it returns (from next() or from release_held() when the stream pauses) re-encodes to
+// bytes that occur in the input with a valid CRC computed by an independent bitwise
+// CRC-16/CCITT-FALSE: it never accepts a frame with a bad CRC.
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -46,6 +47,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint64_t frame_bytes = 0;
   YimuFrame frame;
   std::array<std::uint8_t, kMaxFrameBytes> enc{};
+  std::uint64_t rounds = 0;
   while (at < n) {
     const std::size_t want = std::min(chunk, n - at);
     const std::size_t took = decoder.feed(std::span<const std::uint8_t>(in + at, want));
@@ -64,7 +66,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const std::uint8_t* end = in + at;
       check(std::search(in, end, enc.data(), enc.data() + len) != end);
     }
-    check(decoder.buffered() < kMaxFrameBytes);  // whatever is left is one incomplete candidate
+    // Whatever is left is one incomplete candidate, or one complete CRC-valid candidate held
+    // for the look-ahead bytes that tell whether a frame header starts at its last byte.
+    check(decoder.buffered() <= YimuDecoder::kMaxPendingBytes);
+    check(decoder.holding() || decoder.buffered() < kMaxFrameBytes);
+    check(!decoder.holding() || decoder.buffered() >= kMinFrameBytes);
+    // Every other round the stream "goes quiet" here and a held frame is released.
+    if (++rounds % 2 == 0) {
+      while (decoder.release_held(frame)) {
+        ++frames;
+        const std::size_t len = encode(frame, enc);
+        frame_bytes += len;
+        check(crc_bitwise(enc.data() + kLengthOffset, len - kLengthOffset - kCrcBytes) ==
+              static_cast<std::uint16_t>((enc[len - 2] << 8) | enc[len - 1]));
+        const std::uint8_t* end = in + at;
+        check(std::search(in, end, enc.data(), enc.data() + len) != end);
+      }
+      check(!decoder.holding());
+    }
   }
   const DecoderStats& s = decoder.stats();
   check(s.frames == frames);

@@ -65,6 +65,11 @@ void decode_stream(benchmark::State& state, bool dual, double garbage_share) {
         ++frames;
       }
     }
+    // End of the stream: a last frame held for its look-ahead byte is released.
+    while (d.release_held(f)) {
+      benchmark::DoNotOptimize(f);
+      ++frames;
+    }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(frames));
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(stream.size()));

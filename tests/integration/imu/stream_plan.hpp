@@ -141,9 +141,12 @@ inline std::vector<std::uint8_t> uart_resample(const std::vector<std::uint8_t>& 
   return out;
 }
 
-/// Appends the bytes of slots [begin, end) (the kUnplugged ones produce nothing).
+/// Appends the bytes of slots [begin, end) (the kUnplugged ones produce nothing). When
+/// `headed_cuts` is given, the kTruncated slots that keep a whole header (>= kHeaderBytes
+/// bytes, so the decoder must check and reject them once more bytes follow) are appended to it.
 inline void append_slots(const StreamPlan& p, std::uint8_t device_id, std::uint32_t begin,
-                         std::uint32_t end, std::mt19937_64& rng, std::vector<std::uint8_t>& out) {
+                         std::uint32_t end, std::mt19937_64& rng, std::vector<std::uint8_t>& out,
+                         std::vector<std::uint32_t>* headed_cuts = nullptr) {
   std::array<std::uint8_t, kMaxFrameBytes> buf{};
   std::vector<std::uint8_t> wrong_baud;
   for (std::uint32_t i = begin; i < end; ++i) {
@@ -171,9 +174,12 @@ inline void append_slots(const StreamPlan& p, std::uint8_t device_id, std::uint3
         put(n);
         break;
       }
-      case Slot::kTruncated:
-        put(std::uniform_int_distribution<std::size_t>(1, n - 1)(rng));
+      case Slot::kTruncated: {
+        const std::size_t kept = std::uniform_int_distribution<std::size_t>(1, n - 1)(rng);
+        if (headed_cuts != nullptr && kept >= kHeaderBytes) headed_cuts->push_back(i);
+        put(kept);
         break;
+      }
       case Slot::kWrongBaud:
         wrong_baud.insert(wrong_baud.end(), buf.begin(),
                           buf.begin() + static_cast<std::ptrdiff_t>(n));

@@ -124,7 +124,7 @@ struct DeviceRun {
   std::int64_t hangup_ns = 0;
   std::uint64_t mismatches = 0;
   std::uint64_t backward_stamps = 0;
-  std::uint64_t completed_truncations = 0;
+  std::vector<std::uint32_t> headed_cuts;  ///< truncated slots that kept a whole header
   std::string first_mismatch;
   bool writer_ok = true;
   std::string writer_error;
@@ -167,16 +167,7 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
             ++run.mismatches;
             continue;
           }
-          // A truncated frame whose missing tail is replaced by the next frame's first bytes
-          // is accepted when those bytes happen to equal its CRC (1 in 256 for a frame cut
-          // one byte short): its data are genuine, and the next frame is lost instead.
-          std::uint32_t slot = run.plan.good[k];
-          if (s.seq != (slot & 0xFFFFu) && slot > 0 &&
-              run.plan.slots[slot - 1] == testing::Slot::kTruncated &&
-              s.seq == ((slot - 1) & 0xFFFFu)) {
-            slot -= 1;
-            ++run.completed_truncations;
-          }
+          const std::uint32_t slot = run.plan.good[k];
           const YimuFrame want = testing::frame_for(run.id, slot);
           const DeviceSample expect = to_device_sample(want, run.channel.device, s.stamp_ns);
           const bool same =
@@ -230,7 +221,7 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
           }
         }
         bytes.clear();
-        testing::append_slots(run.plan, run.id, begin, end, rng, bytes);
+        testing::append_slots(run.plan, run.id, begin, end, rng, bytes, &run.headed_cuts);
         if (run.pty.write(bytes).status != IoStatus::kOk) {
           run.writer_ok = false;
           run.writer_error = "write to pty master failed";
@@ -263,12 +254,21 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
     const DeviceHealth h = run.channel.health.snapshot(monotonic_now_ns());
     const StreamPlan& p = run.plan;
     EXPECT_EQ(run.mismatches, 0u) << run.first_mismatch;  // no corrupted frame delivered
-    EXPECT_LT(run.completed_truncations, 10u);            // expected about 0.3 per device
-    EXPECT_EQ(run.received.load(), p.good.size());
+    EXPECT_EQ(run.received.load(), p.good.size());        // every good frame, in order
     EXPECT_EQ(h.samples, p.good.size());
     EXPECT_EQ(h.queue_drops, 0u);
-    EXPECT_EQ(h.lost, p.not_delivered());
+    EXPECT_EQ(h.lost, p.not_delivered());  // every frame not delivered is counted
     EXPECT_EQ(h.duplicates, p.duplicates);
+    // Every bit-flipped frame and every truncated one that kept its header is a complete
+    // candidate once the following bytes arrive, and must be rejected and counted: by its CRC,
+    // or (CRC matching by chance) because the next frame's header starts inside it. Not
+    // counted: a cut frame right before the unplug (its bytes go with the hang-up) or at the
+    // very end (nothing follows it).
+    std::uint64_t headed_cuts = 0;
+    for (std::uint32_t slot : run.headed_cuts) {
+      if (slot + 1 != p.unplug_at && slot + 1 != kSlots) ++headed_cuts;
+    }
+    EXPECT_GE(h.crc_errors + h.truncated_frames, p.bit_flips + headed_cuts);
     EXPECT_GE(h.crc_errors, p.bit_flips);
     EXPECT_EQ(h.wrong_device, 0u);
     EXPECT_EQ(h.seq_backward, 0u);
@@ -280,17 +280,19 @@ TEST(SerialPty, TenMinutesAt1kHzPerDeviceEveryGoodFrameDecodedEveryBadOneCounted
     EXPECT_LT(detect_ms, 5000.0);  // sanity only; the figure is reported, not asserted
     std::printf(
         "device %u: %zu good of %u slots; lost %llu (flips %llu, truncated %llu, wrong baud "
-        "%llu, unplugged %llu); crc_errors %llu, bad_headers %llu, skipped %llu B, "
-        "duplicates %llu, truncated frames completed by the next sync %llu; unplug detected "
-        "after %.3f ms\n",
+        "%llu, unplugged %llu); crc_errors %llu, truncated frames rejected although their "
+        "CRC matched %llu, bad_headers %llu, skipped %llu B, duplicates %llu; cut frames with "
+        "a header %llu (checked: %llu); unplug detected after %.3f ms\n",
         run.id, p.good.size(), kSlots, static_cast<unsigned long long>(h.lost),
         static_cast<unsigned long long>(p.bit_flips), static_cast<unsigned long long>(p.truncated),
         static_cast<unsigned long long>(p.wrong_baud), static_cast<unsigned long long>(p.unplugged),
         static_cast<unsigned long long>(h.crc_errors),
+        static_cast<unsigned long long>(h.truncated_frames),
         static_cast<unsigned long long>(h.bad_headers),
         static_cast<unsigned long long>(h.skipped_bytes),
         static_cast<unsigned long long>(h.duplicates),
-        static_cast<unsigned long long>(run.completed_truncations), detect_ms);
+        static_cast<unsigned long long>(run.headed_cuts.size()),
+        static_cast<unsigned long long>(headed_cuts), detect_ms);
     ::testing::Test::RecordProperty("unplug_detect_ms_device" + std::to_string(run.id),
                                     std::to_string(detect_ms));
     total += h.samples;
