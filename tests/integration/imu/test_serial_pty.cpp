@@ -112,6 +112,40 @@ TEST(SerialPort, HangupIsReportedAfterTheBufferedBytes) {
   EXPECT_EQ(r.status, IoStatus::kHangup);
 }
 
+TEST(SerialPty, FrameEndingInA5BeforeAPauseIsDeliveredWhenTheStreamGoesQuiet) {
+  // 1 in 256 frames end in 0xA5; the decoder holds such a frame until the next byte shows
+  // whether the next frame's header begins at that byte. With no next byte (the device
+  // paused), the reader's read times out and the frame is released.
+  PtyDevice dev;
+  const std::string dir = temp_dir();
+  dev.plug(dir + "/yimu", 921600);
+  DeviceChannel channel;
+  SerialReaderConfig cfg;
+  cfg.port = dir + "/yimu";
+  SerialReader reader(cfg, channel);
+  reader.start();
+  ASSERT_TRUE(wait_for([&] { return channel.health.connects.load() >= 1; }));
+  YimuFrame f = testing::frame_for(4, 0);
+  std::array<std::uint8_t, kMaxFrameBytes> buf{};
+  std::size_t n = encode(f, buf);
+  while (buf[n - 1] != kSync0) {
+    ++f.device_time_us;
+    n = encode(f, buf);
+  }
+  const std::int64_t t0 = monotonic_now_ns();
+  ASSERT_EQ(dev.write(std::span<const std::uint8_t>(buf.data(), n)).status, IoStatus::kOk);
+  DeviceSample s;
+  ASSERT_TRUE(wait_for([&] { return channel.queue.try_pop(s); }, 10.0));
+  // Reported, not asserted (hold_timeout_ms = 2 plus scheduling).
+  std::printf("frame ending in 0xA5, then a pause: delivered %.3f ms after the write\n",
+              static_cast<double>(monotonic_now_ns() - t0) * 1e-6);
+  EXPECT_EQ(s.seq, f.seq);
+  EXPECT_EQ(s.chip1.accel, to_device_sample(f, channel.device, 0).chip1.accel);
+  reader.stop();
+  dev.unplug();
+  ::rmdir(dir.c_str());
+}
+
 struct DeviceRun {
   std::uint8_t id = 0;
   StreamPlan plan;
