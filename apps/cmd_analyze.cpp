@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/command.hpp"
@@ -47,9 +48,10 @@ struct LoadedDevice {
 };
 
 LoadedDevice load_device(const std::string& path, DeviceId id, const ImuDeviceConfig& device) {
-  log::RawLogReader reader;
   LoadedDevice out;
-  out.header = reader.open(path);
+  // Every row of every device is checked; only this device's samples are kept.
+  log::RawLog raw = log::read_raw_log_parallel(path, id);
+  out.header = std::move(raw.header);
   estimation::Mpu6050ConverterConfig conversion;
   conversion.accel_range_g = static_cast<double>(device.accel_range_g);
   conversion.gyro_range_dps = static_cast<double>(device.gyro_range_dps);
@@ -65,11 +67,7 @@ LoadedDevice load_device(const std::string& path, DeviceId id, const ImuDeviceCo
           std::string(device_name(id)) + ".accel_range_g / gyro_range_dps)");
     }
   }
-  std::vector<DeviceSample> samples;
-  DeviceSample s;
-  while (reader.next(s)) {
-    if (s.device == id) samples.push_back(s);
-  }
+  const std::vector<DeviceSample>& samples = raw.samples;
   if (samples.empty()) {
     throw std::runtime_error(path + ": no sample of device '" + std::string(device_name(id)) +
                              "' (choose another --device)");
@@ -385,13 +383,33 @@ int run_analyze(const AnalyzeOptions& o) {
   }
   const fs::path dir(o.output);
   fs::create_directories(dir);
+  const auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  // One progress line per phase (stderr), each said when the phase starts.
+  const auto file_mb = [](const std::string& path) {
+    std::error_code ec;
+    const auto bytes = fs::file_size(path, ec);
+    return ec ? std::string() : " (" + std::to_string((bytes + 500'000) / 1'000'000) + " MB)";
+  };
+  std::fprintf(stderr, "hesa analyze: reading %s%s, keeping %s ...\n", o.input.c_str(),
+               file_mb(o.input).c_str(), o.device.c_str());
   const LoadedDevice dev = load_device(o.input, *id, device);
   const auto t_read = std::chrono::steady_clock::now();
+  const std::size_t channels = estimation::kAnalysisChannelCount * (dev.series.has_chip2 ? 3 : 1);
+  std::fprintf(stderr,
+               "hesa analyze: read in %.2f s: %zu samples of %s at %.0f Hz; analysing %zu "
+               "channels on %u threads ...\n",
+               seconds(t0, t_read), dev.series.samples, o.device.c_str(), dev.series.rate_hz,
+               channels, std::min<unsigned>(threads, static_cast<unsigned>(channels)));
   const estimation::CharacterisationConfig cfg;
   const Result result = estimation::characterise_device(dev.series, cfg);
   const auto t_analyse = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "hesa analyze: analysed in %.2f s; writing the report%s ...\n",
+               seconds(t_read, t_analyse), o.no_plots ? "" : " and plots");
   std::unique_ptr<estimation::TemperatureCharacterisation> thermal;
   if (!o.thermal.empty()) {
+    std::fprintf(stderr, "hesa analyze: reading the thermal log %s%s ...\n", o.thermal.c_str(),
+                 file_mb(o.thermal).c_str());
     const LoadedDevice th = load_device(o.thermal, *id, device);
     try {
       thermal = std::make_unique<estimation::TemperatureCharacterisation>(
@@ -426,12 +444,11 @@ int run_analyze(const AnalyzeOptions& o) {
     }
   }
   const auto t_end = std::chrono::steady_clock::now();
-  const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   std::fprintf(stderr,
                "hesa analyze: %s (%zu samples, %.0f Hz): read %.2f s, analysis %.2f s, "
                "report%s %.2f s; report %s\n",
-               o.device.c_str(), dev.series.samples, dev.series.rate_hz, sec(t0, t_read),
-               sec(t_read, t_analyse), plots ? " and plots" : "", sec(t_analyse, t_end),
+               o.device.c_str(), dev.series.samples, dev.series.rate_hz, seconds(t0, t_read),
+               seconds(t_read, t_analyse), plots ? " and plots" : "", seconds(t_analyse, t_end),
                (dir / "report.md").c_str());
   return kExitOk;
 }

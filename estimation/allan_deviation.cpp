@@ -33,7 +33,13 @@ AllanCurve allan_deviation(const std::vector<double>& y, double dt_s, const Alla
     acc += static_cast<long double>(y[i]) - mean;
     x[i + 1] = static_cast<double>(acc);
   }
-  AllanCurve curve;
+  // The cluster sizes m (distinct integers, log-spaced) and their start strides.
+  struct Cluster {
+    std::size_t m, stride;
+    double sum = 0.0;
+    std::size_t terms = 0;
+  };
+  std::vector<Cluster> clusters;
   const std::size_t m_max = n / min_clusters;
   std::size_t last_m = 0;
   const double step = 1.0 / static_cast<double>(config.points_per_decade);
@@ -45,20 +51,49 @@ AllanCurve allan_deviation(const std::vector<double>& y, double dt_s, const Alla
     // Every start k for small m; for m > overlap_stride_divisor a stride of m / divisor: the
     // clusters still overlap by (1 − 1/divisor), and the estimate keeps the confidence of the
     // fully overlapping one to within a few per cent at a fraction of the work.
-    const std::size_t last_start = n - 2 * m;  // k = 0 … last_start
     const std::size_t stride =
         config.overlap_stride_divisor == 0 ? 1
                                            : std::max<std::size_t>(1, m / config.overlap_stride_divisor);
-    double sum = 0.0;
-    std::size_t terms = 0;
-    const double* p = x.data();
-    for (std::size_t k = 0; k <= last_start; k += stride) {
-      const double d = p[k + 2 * m] - 2.0 * p[k + m] + p[k];
-      sum += d * d;
-      ++terms;
+    clusters.push_back({m, stride});
+  }
+  for (Cluster& cl : clusters) cl.terms = (n - 2 * cl.m) / cl.stride + 1;  // k ≤ n − 2m
+  const double* p = x.data();
+  const auto term = [p](std::size_t k, std::size_t m) {
+    const double d = p[k + 2 * m] - 2.0 * p[k + m] + p[k];
+    return d * d;
+  };
+  // Each m sums its terms in increasing k with its own accumulator, so the result does not
+  // depend on how the loops are arranged. Four sizes run side by side: four independent
+  // additions (and memory streams) per step instead of one dependent chain per term.
+  for (std::size_t c = 0; c < clusters.size(); c += 4) {
+    const std::size_t members = std::min<std::size_t>(4, clusters.size() - c);
+    Cluster* g = clusters.data() + c;
+    double sums[4] = {0.0, 0.0, 0.0, 0.0};
+    std::size_t common = g[0].terms;
+    for (std::size_t j = 1; j < members; ++j) common = std::min(common, g[j].terms);
+    if (members == 4) {
+      const std::size_t m0 = g[0].m, m1 = g[1].m, m2 = g[2].m, m3 = g[3].m;
+      const std::size_t s0 = g[0].stride, s1 = g[1].stride, s2 = g[2].stride, s3 = g[3].stride;
+      for (std::size_t t = 0; t < common; ++t) {
+        sums[0] += term(t * s0, m0);
+        sums[1] += term(t * s1, m1);
+        sums[2] += term(t * s2, m2);
+        sums[3] += term(t * s3, m3);
+      }
+    } else {
+      for (std::size_t t = 0; t < common; ++t) {
+        for (std::size_t j = 0; j < members; ++j) sums[j] += term(t * g[j].stride, g[j].m);
+      }
     }
-    const double md = static_cast<double>(m);
-    const double var = sum / (2.0 * md * md * static_cast<double>(terms));
+    for (std::size_t j = 0; j < members; ++j) {
+      for (std::size_t t = common; t < g[j].terms; ++t) sums[j] += term(t * g[j].stride, g[j].m);
+      g[j].sum = sums[j];
+    }
+  }
+  AllanCurve curve;
+  for (const Cluster& cl : clusters) {
+    const double md = static_cast<double>(cl.m);
+    const double var = cl.sum / (2.0 * md * md * static_cast<double>(cl.terms));
     curve.tau_s.push_back(md * dt_s);
     curve.deviation.push_back(std::sqrt(var));
     curve.cluster_count.push_back(static_cast<double>(n) / md);

@@ -1,10 +1,13 @@
 #include "estimation/imu_characterisation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace hesa::estimation {
 namespace {
@@ -12,66 +15,95 @@ namespace {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kGravityM_s2 = 9.80665;
 
-void push(ChannelSeries& s, const ImuSi& si) {
+void set(ChannelSeries& s, std::size_t i, const ImuSi& si) {
   for (std::size_t a = 0; a < 3; ++a) {
-    s.values[a].push_back(si.accel_m_s2[static_cast<Eigen::Index>(a)]);
-    s.values[3 + a].push_back(si.gyro_rad_s[static_cast<Eigen::Index>(a)] * kDegPerRad);
+    s.values[a][i] = si.accel_m_s2[static_cast<Eigen::Index>(a)];
+    s.values[3 + a][i] = si.gyro_rad_s[static_cast<Eigen::Index>(a)] * kDegPerRad;
   }
-  s.temperature_c.push_back(si.temperature_c);
+  s.temperature_c[i] = si.temperature_c;
+}
+
+std::size_t thread_count(std::size_t requested) {
+  return requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
 }  // namespace
 
 DeviceSeries build_device_series(const std::vector<DeviceSample>& samples, SampleUnits units,
                                  const Mpu6050ConverterConfig& conversion,
-                                 const DualChipFusionConfig& fusion) {
+                                 const DualChipFusionConfig& fusion, std::size_t threads) {
   if (samples.size() < 2) {
     throw std::invalid_argument("build_device_series: " + std::to_string(samples.size()) +
                                 " samples of the device (need a static log of minutes)");
   }
   const Mpu6050Converter converter(conversion);
   const DualChipFusion fuser(fusion);
+  const std::size_t n = samples.size();
   DeviceSeries out;
   out.has_chip2 = samples.front().has_chip2;
-  out.samples = samples.size();
-  for (auto& s : out.source) {
-    for (auto& v : s.values) v.reserve(samples.size());
-    s.temperature_c.reserve(samples.size());
+  out.samples = n;
+  for (std::size_t s = 0; s < (out.has_chip2 ? 3u : 1u); ++s) {
+    for (auto& v : out.source[s].values) v.resize(n);
+    out.source[s].temperature_c.resize(n);
   }
-  std::vector<std::int64_t> intervals;
-  intervals.reserve(samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const DeviceSample& d = samples[i];
-    if (d.has_chip2 != out.has_chip2) {
-      throw std::invalid_argument("build_device_series: sample " + std::to_string(i) +
-                                  (d.has_chip2 ? " has" : " lacks") +
-                                  " chip 2 unlike the first sample");
-    }
-    if (i > 0) {
-      intervals.push_back(d.stamp_ns - samples[i - 1].stamp_ns);
-      const auto step = static_cast<std::uint16_t>(d.seq - samples[i - 1].seq);
-      if (step > 1) out.sequence_gaps += static_cast<std::size_t>(step - 1);
-    }
-    const ConvertedChip c1 = converter.convert(d.chip1, units);
-    if (!c1.finite) {
-      throw std::invalid_argument("build_device_series: sample " + std::to_string(i) +
-                                  ": chip 1 value is not finite");
-    }
-    bool saturated = c1.saturated != 0;
-    push(out.source[0], c1.si);
-    if (out.has_chip2) {
-      const ConvertedChip c2 = converter.convert(d.chip2, units);
-      if (!c2.finite) {
-        throw std::invalid_argument("build_device_series: sample " + std::to_string(i) +
-                                    ": chip 2 value is not finite");
+  std::vector<std::int64_t> intervals(n - 1);
+  // Samples are independent: each thread converts and fuses one contiguous range.
+  struct Range {
+    std::size_t begin = 0, end = 0, gaps = 0, saturated = 0;
+    std::string error;  ///< the range's first bad sample
+  };
+  const auto work = [&](Range& r) {
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      const DeviceSample& d = samples[i];
+      if (d.has_chip2 != out.has_chip2) {
+        r.error = "build_device_series: sample " + std::to_string(i) +
+                  (d.has_chip2 ? " has" : " lacks") + " chip 2 unlike the first sample";
+        return;
       }
-      saturated = saturated || c2.saturated != 0;
-      push(out.source[1], c2.si);
-      FusionOutput f = fuser.fuse(c1.si, true, &c2.si, true);
-      f.fused.temperature_c = 0.5 * (c1.si.temperature_c + c2.si.temperature_c);
-      push(out.source[2], f.fused);
+      if (i > 0) {
+        intervals[i - 1] = d.stamp_ns - samples[i - 1].stamp_ns;
+        const auto step = static_cast<std::uint16_t>(d.seq - samples[i - 1].seq);
+        if (step > 1) r.gaps += static_cast<std::size_t>(step - 1);
+      }
+      const ConvertedChip c1 = converter.convert(d.chip1, units);
+      if (!c1.finite) {
+        r.error =
+            "build_device_series: sample " + std::to_string(i) + ": chip 1 value is not finite";
+        return;
+      }
+      bool saturated = c1.saturated != 0;
+      set(out.source[0], i, c1.si);
+      if (out.has_chip2) {
+        const ConvertedChip c2 = converter.convert(d.chip2, units);
+        if (!c2.finite) {
+          r.error =
+              "build_device_series: sample " + std::to_string(i) + ": chip 2 value is not finite";
+          return;
+        }
+        saturated = saturated || c2.saturated != 0;
+        set(out.source[1], i, c2.si);
+        FusionOutput f = fuser.fuse(c1.si, true, &c2.si, true);
+        f.fused.temperature_c = 0.5 * (c1.si.temperature_c + c2.si.temperature_c);
+        set(out.source[2], i, f.fused);
+      }
+      if (saturated) ++r.saturated;
     }
-    if (saturated) ++out.saturated_samples;
+  };
+  const std::size_t workers = std::min(thread_count(threads), std::max<std::size_t>(1, n / 65536));
+  std::vector<Range> ranges(workers);
+  for (std::size_t t = 0; t < workers; ++t) {
+    ranges[t].begin = n * t / workers;
+    ranges[t].end = n * (t + 1) / workers;
+  }
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back([&, t] { work(ranges[t]); });
+    work(ranges[0]);
+  }  // joined
+  for (const Range& r : ranges) {
+    if (!r.error.empty()) throw std::invalid_argument(r.error);  // the first bad sample
+    out.sequence_gaps += r.gaps;
+    out.saturated_samples += r.saturated;
   }
   std::nth_element(intervals.begin(), intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2),
                    intervals.end());
@@ -105,14 +137,33 @@ DeviceCharacterisation characterise_device(const DeviceSeries& series,
   DeviceCharacterisation out;
   out.rate_hz = series.rate_hz;
   out.has_chip2 = series.has_chip2;
-  for (std::size_t s = 0; s < 3; ++s) {
-    if (s > 0 && !series.has_chip2) continue;
-    std::array<ChannelCharacterisation, kAnalysisChannelCount> channels;
-    for (std::size_t c = 0; c < kAnalysisChannelCount; ++c) {
-      channels[c] = characterise_channel(series.source[s].values[c], series.rate_hz, config);
+  const std::size_t sources = series.has_chip2 ? 3 : 1;
+  std::array<std::array<ChannelCharacterisation, kAnalysisChannelCount>, 3> channels;
+  const std::size_t jobs = sources * kAnalysisChannelCount;
+  // Channels are independent: worker threads take the next channel in order. Each channel's
+  // result is the same whichever thread computes it.
+  std::vector<std::exception_ptr> errors(jobs);
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
+      const std::size_t s = j / kAnalysisChannelCount, c = j % kAnalysisChannelCount;
+      try {
+        channels[s][c] = characterise_channel(series.source[s].values[c], series.rate_hz, config);
+      } catch (...) {
+        errors[j] = std::current_exception();
+      }
     }
-    out.source[s] = std::move(channels);
+  };
+  const std::size_t threads = std::min(thread_count(config.threads), jobs);
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }  // joined
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);  // the first channel's error, as a serial run gives
   }
+  for (std::size_t s = 0; s < sources; ++s) out.source[s] = std::move(channels[s]);
   return out;
 }
 

@@ -56,17 +56,21 @@ struct DeviceSeries {
 };
 
 /// Converts (Mpu6050Converter) and fuses (DualChipFusion) one device's samples, which must all
-/// be of one device and in time order. Throws std::invalid_argument on fewer than 2 samples, a
-/// non-finite value, or a chip that is missing in some samples only.
+/// be of one device and in time order, on `threads` threads (0: one per hardware thread; the
+/// result does not depend on it). Throws std::invalid_argument on fewer than 2 samples, a
+/// non-finite value, or a chip that is missing in some samples only (the first such sample).
 DeviceSeries build_device_series(const std::vector<DeviceSample>& samples, SampleUnits units,
                                  const Mpu6050ConverterConfig& conversion,
-                                 const DualChipFusionConfig& fusion);
+                                 const DualChipFusionConfig& fusion, std::size_t threads = 0);
 
 struct CharacterisationConfig {
   AllanConfig allan;
   WelchConfig welch;
   HistogramConfig histogram;
   MarkovConfig markov;
+  /// Threads that characterise channels in parallel (0: one per hardware thread). The results
+  /// do not depend on it.
+  std::size_t threads = 0;
 };
 
 struct ChannelCharacterisation {
@@ -90,6 +94,8 @@ struct DeviceCharacterisation {
   std::array<std::optional<std::array<ChannelCharacterisation, kAnalysisChannelCount>>, 3> source;
 };
 
+/// Every channel of every source (chip 1, chip 2 and fused when the device has chip 2), on
+/// config.threads threads. Throws what characterise_channel throws (the first channel's).
 DeviceCharacterisation characterise_device(const DeviceSeries& series,
                                            const CharacterisationConfig& config);
 

@@ -42,15 +42,18 @@ NoiseDistribution noise_distribution(const std::vector<double>& y,
   const double width = 2.0 * config.half_width_sigmas * sigma / static_cast<double>(config.bins);
   std::vector<double> counts(config.bins, 0.0);
   std::size_t below = 0;
+  const double bins_d = static_cast<double>(config.bins);
   for (double v : y) {
-    const double b = std::floor((v - lo) / width);
-    if (b < 0.0) {
+    // The bin is floor(q); for finite q, floor(q) < 0 ⇔ q < 0 and floor(q) ≥ bins ⇔ q ≥ bins
+    // (bins is an integer), and for 0 ≤ q < bins the truncating cast is the floor.
+    const double q = (v - lo) / width;
+    if (q < 0.0) {
       ++below;
       ++out.outside;
-    } else if (b >= static_cast<double>(config.bins)) {
+    } else if (q >= bins_d) {
       ++out.outside;
     } else {
-      counts[static_cast<std::size_t>(b)] += 1.0;
+      counts[static_cast<std::size_t>(q)] += 1.0;
     }
   }
   out.bin_centre.resize(config.bins);

@@ -11,32 +11,82 @@
 
 namespace hesa::estimation {
 
-void fft_in_place(std::vector<std::complex<double>>& a) {
-  const std::size_t n = a.size();
-  if (n == 0 || (n & (n - 1)) != 0) {
+FftPlan::FftPlan(std::size_t n) : n_(n) {
+  if (n == 0 || (n & (n - 1)) != 0 || n > (std::size_t{1} << 31)) {
     throw std::invalid_argument("fft_in_place: size " + std::to_string(n) +
-                                " is not a power of two");
+                                " is not a power of two (up to 2^31)");
   }
   for (std::size_t i = 1, j = 0; i < n; ++i) {  // bit reversal
     std::size_t bit = n >> 1;
     for (; j & bit; bit >>= 1) j ^= bit;
     j ^= bit;
-    if (i < j) std::swap(a[i], a[j]);
+    if (i < j) swaps_.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
   }
-  for (std::size_t len = 2; len <= n; len <<= 1) {
-    const double angle = -2.0 * std::numbers::pi / static_cast<double>(len);
-    const std::complex<double> w_len(std::cos(angle), std::sin(angle));
-    for (std::size_t i = 0; i < n; i += len) {
-      std::complex<double> w(1.0, 0.0);
-      for (std::size_t k = 0; k < len / 2; ++k) {
-        const std::complex<double> u = a[i + k];
-        const std::complex<double> v = a[i + k + len / 2] * w;
-        a[i + k] = u + v;
-        a[i + k + len / 2] = u - v;
-        w *= w_len;
+  twiddle_.resize(n > 1 ? n - 1 : 0);
+  for (std::size_t h = 1; h < n; h <<= 1) {
+    for (std::size_t k = 0; k < h; ++k) {
+      const double angle = -std::numbers::pi * static_cast<double>(k) / static_cast<double>(h);
+      twiddle_[h - 1 + k] = {std::cos(angle), std::sin(angle)};
+    }
+  }
+}
+
+namespace {
+
+struct Cx {
+  double re, im;
+};
+inline Cx operator+(Cx a, Cx b) noexcept { return {a.re + b.re, a.im + b.im}; }
+inline Cx operator-(Cx a, Cx b) noexcept { return {a.re - b.re, a.im - b.im}; }
+// Plain product: std::complex's operator* checks for NaN/Inf (C Annex G) on every call.
+inline Cx operator*(Cx a, Cx w) noexcept {
+  return {a.re * w.re - a.im * w.im, a.re * w.im + a.im * w.re};
+}
+
+}  // namespace
+
+void FftPlan::transform(std::complex<double>* a) const noexcept {
+  for (const auto& [i, j] : swaps_) std::swap(a[i], a[j]);
+  // std::complex<double> is layout-compatible with double[2] ([complex.numbers]).
+  Cx* x = reinterpret_cast<Cx*>(a);
+  const Cx* tw = reinterpret_cast<const Cx*>(twiddle_.data());
+  const std::size_t n = n_;
+  std::size_t h = 1;
+  // Two radix-2 stages (half-lengths h and 2h) per pass over the data: the same butterflies
+  // as one stage at a time, with half the loads and stores.
+  for (; 4 * h <= n; h *= 4) {
+    const Cx* w1 = tw + (h - 1);
+    const Cx* w2 = tw + (2 * h - 1);
+    for (std::size_t block = 0; block < n; block += 4 * h) {
+      Cx* p = x + block;
+      for (std::size_t k = 0; k < h; ++k) {
+        const Cx x0 = p[k], x1 = p[k + h], x2 = p[k + 2 * h], x3 = p[k + 3 * h];
+        const Cx t1 = x1 * w1[k];
+        const Cx t3 = x3 * w1[k];
+        const Cx a0 = x0 + t1, a1 = x0 - t1, a2 = x2 + t3, a3 = x2 - t3;
+        const Cx t2 = a2 * w2[k];
+        const Cx t4 = a3 * w2[k + h];
+        p[k] = a0 + t2;
+        p[k + 2 * h] = a0 - t2;
+        p[k + h] = a1 + t4;
+        p[k + 3 * h] = a1 - t4;
       }
     }
   }
+  if (h < n) {  // an odd number of stages: the last one (h = n/2) alone
+    const Cx* w = tw + (h - 1);
+    for (std::size_t k = 0; k < h; ++k) {
+      const Cx u = x[k];
+      const Cx t = x[k + h] * w[k];
+      x[k] = u + t;
+      x[k + h] = u - t;
+    }
+  }
+}
+
+void fft_in_place(std::vector<std::complex<double>>& a) {
+  const FftPlan plan(a.size());
+  plan.transform(a.data());
 }
 
 PowerSpectrum welch_psd(const std::vector<double>& y, double rate_hz, const WelchConfig& config) {
@@ -63,6 +113,7 @@ PowerSpectrum welch_psd(const std::vector<double>& y, double rate_hz, const Welc
   out.density.assign(bins, 0.0);
   // Two real segments per complex FFT (z = a + i·b; A_k = (Z_k + conj Z_{N−k})/2, …).
   std::vector<std::complex<double>> z(nfft);
+  const FftPlan plan(nfft);
   const std::size_t hop = nfft / 2;
   std::vector<std::size_t> starts;
   for (std::size_t s = 0; s + nfft <= y.size(); s += hop) starts.push_back(s);
@@ -82,10 +133,10 @@ PowerSpectrum welch_psd(const std::vector<double>& y, double rate_hz, const Welc
       const double b = pair ? (y[sb + i] - mb) * window[i] : 0.0;
       z[i] = {a, b};
     }
-    fft_in_place(z);
+    plan.transform(z.data());
     for (std::size_t k = 0; k < bins; ++k) {
       const std::complex<double> zk = z[k];
-      const std::complex<double> zc = std::conj(z[(nfft - k) % nfft]);
+      const std::complex<double> zc = std::conj(z[k == 0 ? 0 : nfft - k]);
       const std::complex<double> fa = 0.5 * (zk + zc);
       const std::complex<double> fb = std::complex<double>(0.0, -0.5) * (zk - zc);
       out.density[k] += std::norm(fa) + (pair ? std::norm(fb) : 0.0);

@@ -7,6 +7,8 @@
 
 #include <complex>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace hesa::estimation {
@@ -25,7 +27,25 @@ struct PowerSpectrum {
   std::size_t segments = 0;
 };
 
-/// In-place radix-2 FFT (size a power of two; throws std::invalid_argument otherwise).
+/// Forward DFT A_k = Σ a_i·e^{−2πi·ik/n} of one size n (a power of two), radix 2 with the
+/// twiddle factors and the bit-reversal permutation computed once (direct cos/sin, not a
+/// recurrence). Build it once, transform many segments.
+class FftPlan {
+ public:
+  /// Throws std::invalid_argument when n is not a power of two.
+  explicit FftPlan(std::size_t n);
+  std::size_t size() const noexcept { return n_; }
+  /// In place on a[0 … n).
+  void transform(std::complex<double>* a) const noexcept;
+
+ private:
+  std::size_t n_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> swaps_;  ///< bit reversal, i < j
+  /// Stage with half-length h (1, 2, 4, …, n/2): twiddles e^{−iπk/h}, k < h, at [h − 1, 2h − 1).
+  std::vector<std::complex<double>> twiddle_;
+};
+
+/// In-place FFT (size a power of two; throws std::invalid_argument otherwise): FftPlan(n) once.
 void fft_in_place(std::vector<std::complex<double>>& a);
 
 /// Welch PSD of y sampled at rate_hz. Throws std::invalid_argument when y is shorter than one

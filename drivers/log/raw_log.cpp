@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "common/units.hpp"
+#include "drivers/log/mapped_file.hpp"
 
 namespace hesa::log {
 namespace {
@@ -63,10 +66,20 @@ const RawLogHeader& RawLogReader::open_string(std::string_view text, std::string
   return read_header();
 }
 
+void RawLogReader::open_chunk(const RawLogReader& parent, std::string_view chunk) {
+  source_->open_memory(chunk, parent.source_->source());
+  header_ = parent.header_;
+  columns_ = parent.columns_;
+  have_row_ = false;
+  last_t_ns_ = 0;
+  first_t_ns_.reset();
+}
+
 const RawLogHeader& RawLogReader::read_header() {
   header_ = RawLogHeader{};
   have_row_ = false;
   last_t_ns_ = 0;
+  first_t_ns_.reset();
   detail::Preamble pre =
       detail::read_preamble(*source_, kRawLogMagic, kRawLogColumns, "raw-log v1");
   auto line_of = [&](std::string_view key) {
@@ -119,6 +132,72 @@ const RawLogHeader& RawLogReader::read_header() {
   return header_;
 }
 
+namespace {
+
+// Fast path of a raw-units row without extra columns: digits, '-' and ',' only, every cell in
+// range. It accepts a subset of what the strict parser below accepts, with the same values;
+// any other row (and every error) goes to the strict parser, which gives the message.
+class FastRawRow {
+ public:
+  explicit FastRawRow(std::string_view line) noexcept
+      : p_(line.data()), end_(line.data() + line.size()) {}
+
+  // Integer of at most max_digits digits, optionally negative, followed by ',' (or the end of
+  // the line when last).
+  bool integer(std::int64_t& v, int max_digits, bool allow_negative, bool last) noexcept {
+    const char* q = p_;
+    const bool negative = allow_negative && q != end_ && *q == '-';
+    if (negative) ++q;
+    const char* digits = q;
+    std::int64_t x = 0;
+    while (q != end_ && static_cast<unsigned>(*q - '0') < 10u) {
+      x = x * 10 + (*q - '0');
+      ++q;
+      if (q - digits > max_digits) return false;
+    }
+    if (q == digits) return false;
+    if (last ? q != end_ : (q == end_ || *q != ',')) return false;
+    p_ = last ? q : q + 1;
+    v = negative ? -x : x;
+    return true;
+  }
+  bool register_value(double& out, bool last) noexcept {
+    std::int64_t v = 0;
+    if (!integer(v, 5, true, last) || v < -32768 || v > 32767) return false;
+    out = static_cast<double>(v);
+    return true;
+  }
+  bool chip(ChipReading& c, bool last) noexcept {
+    return register_value(c.accel[0], false) && register_value(c.accel[1], false) &&
+           register_value(c.accel[2], false) && register_value(c.gyro[0], false) &&
+           register_value(c.gyro[1], false) && register_value(c.gyro[2], false) &&
+           register_value(c.temperature, last);
+  }
+  bool device(DeviceId& id) noexcept {
+    const char* q = p_;
+    while (q != end_ && *q != ',') ++q;
+    if (q == end_) return false;
+    const auto found = device_from_name(std::string_view(p_, static_cast<std::size_t>(q - p_)));
+    if (!found) return false;
+    id = *found;
+    p_ = q + 1;
+    return true;
+  }
+  // The seven empty chip-2 cells of a single-chip device: ",,,,,," then the end of the line.
+  bool empty_chip2() noexcept {
+    constexpr std::string_view kEmpty = ",,,,,,";
+    if (static_cast<std::size_t>(end_ - p_) != kEmpty.size()) return false;
+    return std::string_view(p_, kEmpty.size()) == kEmpty;
+  }
+  bool at_empty_cell() const noexcept { return p_ != end_ && *p_ == ','; }
+
+ private:
+  const char* p_;
+  const char* end_;
+};
+
+}  // namespace
+
 bool RawLogReader::next(DeviceSample& s) {
   std::string_view line;
   do {
@@ -127,10 +206,43 @@ bool RawLogReader::next(DeviceSample& s) {
   if (line.empty()) {
     source_->fail_line("empty line; expected a data row (remove blank lines)");
   }
+  if (header_.units == SampleUnits::kRaw && header_.extra_columns.empty()) {
+    FastRawRow fast(line);
+    std::int64_t t_ns = 0, seq = 0;
+    DeviceId id{};
+    if (fast.integer(t_ns, 18, true, false)) {
+      if (!have_row_ && !first_t_ns_) first_t_ns_ = t_ns;
+      if ((!have_row_ || t_ns >= last_t_ns_) && fast.device(id) &&
+          fast.integer(seq, 5, false, false) && seq <= 65535 && fast.chip(s.chip1, false)) {
+        bool ok = false;
+        if (fast.at_empty_cell()) {
+          ok = fast.empty_chip2();
+          if (ok) {
+            s.has_chip2 = false;
+            s.chip2 = ChipReading{};
+          }
+        } else {
+          ok = fast.chip(s.chip2, true);
+          s.has_chip2 = true;
+        }
+        if (ok) {
+          s.stamp_ns = t_ns;
+          s.device = id;
+          s.seq = static_cast<std::uint16_t>(seq);
+          last_t_ns_ = t_ns;
+          have_row_ = true;
+          return true;
+        }
+      }
+    }
+    // Not a plain row: the strict parser below refuses it with the precise message (or reads
+    // it, when it is a form the fast path does not take).
+  }
   detail::CsvRow row(line, *source_, columns_);
 
   const std::int64_t t_ns = row.take_int(std::numeric_limits<std::int64_t>::min(),
                                          std::numeric_limits<std::int64_t>::max(), "int64");
+  if (!have_row_ && !first_t_ns_) first_t_ns_ = t_ns;
   if (have_row_ && t_ns < last_t_ns_) {
     row.fail("backwards time: t_ns " + std::to_string(t_ns) + " is before the previous row's " +
              std::to_string(last_t_ns_) + "; rows must come in non-decreasing t_ns");
@@ -222,6 +334,148 @@ RawLog read_raw_log_from_string(std::string_view text, std::string source_name) 
   DeviceSample s;
   while (reader.next(s)) log.samples.push_back(s);
   return log;
+}
+
+namespace {
+
+/// What one chunk's reader found.
+struct ChunkRead {
+  std::vector<DeviceSample> samples;
+  std::size_t lines = 0;  ///< lines of the chunk read (all of them unless error)
+  std::optional<std::int64_t> first_t_ns, last_t_ns;
+  std::exception_ptr error;  ///< a FormatError with chunk-relative line numbers
+};
+
+void read_chunk(const RawLogReader& parent, std::string_view chunk, std::optional<DeviceId> device,
+                ChunkRead& out) {
+  RawLogReader reader;
+  reader.open_chunk(parent, chunk);
+  // Reserve from the first rows' length (reserved pages are only committed when written).
+  const std::string_view head = chunk.substr(0, std::size_t{1} << 16);
+  const auto head_lines = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n'));
+  if (head_lines > 0) {
+    out.samples.reserve(chunk.size() / std::max<std::size_t>(1, head.size() / head_lines) + 1024);
+  }
+  try {
+    DeviceSample s;
+    if (device) {
+      while (reader.next(s)) {
+        if (s.device == *device) out.samples.push_back(s);
+      }
+    } else {
+      while (reader.next(s)) out.samples.push_back(s);
+    }
+  } catch (const FormatError&) {
+    out.error = std::current_exception();
+  }
+  out.lines = reader.line_number();
+  out.first_t_ns = reader.first_t_ns();
+  out.last_t_ns = reader.last_t_ns();
+}
+
+RawLog read_chunks(RawLogReader& reader, std::string_view text, const std::string& source_name,
+                   std::optional<DeviceId> device, std::size_t threads,
+                   std::size_t min_chunk_bytes) {
+  RawLog log;
+  log.header = reader.header();
+  const std::size_t header_lines = reader.line_number();
+  const std::string_view data = text.substr(static_cast<std::size_t>(reader.bytes_read()));
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  // Chunks end after a '\n' (the last one at the end of the text); small inputs stay whole.
+  threads = std::max<std::size_t>(
+      1, std::min(threads, data.size() / std::max<std::size_t>(1, min_chunk_bytes)));
+  std::vector<std::string_view> chunks;
+  std::size_t begin = 0;
+  for (std::size_t t = 1; t < threads && begin < data.size(); ++t) {
+    const std::size_t target = std::max(begin, data.size() * t / threads);
+    const std::size_t nl = data.find('\n', target);
+    if (nl == std::string_view::npos) break;
+    chunks.push_back(data.substr(begin, nl + 1 - begin));
+    begin = nl + 1;
+  }
+  chunks.push_back(data.substr(begin));
+  std::vector<ChunkRead> parts(chunks.size());
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t c = 1; c < chunks.size(); ++c) {
+      pool.emplace_back([&, c] { read_chunk(reader, chunks[c], device, parts[c]); });
+    }
+    read_chunk(reader, chunks[0], device, parts[0]);
+  }  // joined
+  // The first error in file order, with file line numbers, as the streaming reader reports it.
+  std::size_t line_offset = header_lines;
+  std::optional<std::int64_t> previous_t_ns;
+  std::size_t total = 0;
+  for (ChunkRead& part : parts) {
+    if (previous_t_ns && part.first_t_ns && *part.first_t_ns < *previous_t_ns) {
+      // The chunk's first row goes back in time against the previous chunk's last row: that
+      // is the first error of the file unless this row's t_ns cell itself was malformed.
+      std::size_t first_row_line = 0;
+      const std::string_view chunk = chunks[static_cast<std::size_t>(&part - parts.data())];
+      for (std::size_t pos = 0, line = 1; pos < chunk.size(); ++line) {
+        if (chunk[pos] != '#') {
+          first_row_line = line;
+          break;
+        }
+        const std::size_t nl = chunk.find('\n', pos);
+        pos = nl == std::string_view::npos ? chunk.size() : nl + 1;
+      }
+      throw FormatError(source_name, line_offset + first_row_line, 1,
+                        std::string(kRawLogColumns[0]),
+                        "backwards time: t_ns " + std::to_string(*part.first_t_ns) +
+                            " is before the previous row's " + std::to_string(*previous_t_ns) +
+                            "; rows must come in non-decreasing t_ns");
+    }
+    if (part.error) {
+      try {
+        std::rethrow_exception(part.error);
+      } catch (const FormatError& e) {
+        throw FormatError(e.file(), line_offset + e.line(), e.column(), e.column_name(),
+                          e.message());
+      }
+    }
+    line_offset += part.lines;
+    if (part.last_t_ns) previous_t_ns = part.last_t_ns;
+    total += part.samples.size();
+  }
+  if (parts.size() == 1) {
+    log.samples = std::move(parts[0].samples);
+  } else {
+    log.samples.reserve(total);
+    for (ChunkRead& part : parts) {
+      log.samples.insert(log.samples.end(), part.samples.begin(), part.samples.end());
+      part.samples = {};
+    }
+  }
+  return log;
+}
+
+}  // namespace
+
+RawLog read_raw_log_parallel_from_string(std::string_view text, std::string source_name,
+                                         std::optional<DeviceId> device, std::size_t threads,
+                                         std::size_t min_chunk_bytes) {
+  RawLogReader reader;
+  reader.open_string(text, source_name);
+  return read_chunks(reader, text, source_name, device, threads, min_chunk_bytes);
+}
+
+RawLog read_raw_log_parallel(const std::string& path, std::optional<DeviceId> device,
+                             std::size_t threads) {
+  const detail::MappedFile file(path);
+  if (!file.mapped()) {  // a pipe or the like: one streaming reader
+    RawLogReader reader;
+    RawLog log;
+    log.header = reader.open(path);
+    DeviceSample s;
+    while (reader.next(s)) {
+      if (!device || s.device == *device) log.samples.push_back(s);
+    }
+    return log;
+  }
+  RawLogReader reader;
+  reader.open_string(file.text(), path);
+  return read_chunks(reader, file.text(), path, device, threads, std::size_t{1} << 20);
 }
 
 // ---------------------------------------------------------------------------------------------

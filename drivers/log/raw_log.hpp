@@ -73,6 +73,18 @@ class RawLogReader {
   std::size_t line_number() const noexcept;  ///< line of the row last returned
   std::uint64_t bytes_read() const noexcept;
 
+  /// For parallel readers: reads the data rows of `chunk`, a part of the file whose preamble
+  /// `parent` read that starts at a line start, with parent's header. Line numbers count from
+  /// the chunk's start (the caller adds the lines before it); the non-decreasing t_ns rule is
+  /// checked inside the chunk only (the caller checks it across chunks with first_t_ns()).
+  void open_chunk(const RawLogReader& parent, std::string_view chunk);
+  /// t_ns of the first data row, once its t_ns cell has been read (also when a later cell of
+  /// that row is malformed); nullopt before.
+  std::optional<std::int64_t> first_t_ns() const noexcept { return first_t_ns_; }
+  std::optional<std::int64_t> last_t_ns() const noexcept {
+    return have_row_ ? std::optional<std::int64_t>(last_t_ns_) : std::nullopt;
+  }
+
  private:
   const RawLogHeader& read_header();
 
@@ -81,6 +93,7 @@ class RawLogReader {
   std::vector<std::string> columns_;
   std::int64_t last_t_ns_ = 0;
   bool have_row_ = false;
+  std::optional<std::int64_t> first_t_ns_;
 };
 
 struct RawLog {
@@ -91,6 +104,20 @@ struct RawLog {
 /// Loads a whole raw log. Throws FormatError.
 RawLog read_raw_log(const std::string& path);
 RawLog read_raw_log_from_string(std::string_view text, std::string source_name);
+
+/// Loads a whole raw log on `threads` threads (0: one per hardware thread), keeping only the
+/// samples of `device` (every sample when nullopt). The file is memory-mapped and its data rows
+/// are split at line ends into one chunk per thread, each read by a RawLogReader: every row of
+/// every device gets the checks RawLogReader makes, and a malformed file is refused with the
+/// FormatError the streaming reader gives (its first error: same line, column and message).
+/// A file that is not a regular file (a pipe) is read by one streaming RawLogReader.
+RawLog read_raw_log_parallel(const std::string& path, std::optional<DeviceId> device,
+                             std::size_t threads = 0);
+/// The same over text held by the caller (tests, fuzzing). Data shorter than threads ×
+/// min_chunk_bytes is split into fewer chunks (tests make it small to split small texts).
+RawLog read_raw_log_parallel_from_string(std::string_view text, std::string source_name,
+                                         std::optional<DeviceId> device, std::size_t threads,
+                                         std::size_t min_chunk_bytes = std::size_t{1} << 20);
 
 /// What a RawLogWriter writes in the preamble.
 struct RawLogWriterConfig {
