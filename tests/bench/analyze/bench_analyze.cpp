@@ -1,7 +1,8 @@
 // Issue 9: a one-hour 1 kHz static log of a dual-chip device analysed in under 10 s.
 // BM_CharacteriseDevice1h: every analysis of chip 1, chip 2 and fused (18 channels of 3.6 M
 // samples); BM_BuildDeviceSeries1h: raw register samples → converted and fused series.
-// Reading the CSV file is `hesa analyze`'s other cost (its stderr line reports it).
+// Reading the CSV file is `hesa analyze`'s other cost (its stderr line reports it); the whole
+// command as a user runs it is timed by bench_analyze_end_to_end.sh beside this file.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
