@@ -1,5 +1,9 @@
 // hesa monitor: subscribes to the controller's DDS telemetry and shows a live terminal view
-// (mode, faults, phase and torque per leg, loop statistics); --csv records what it receives.
+// (mode, faults, phase and torque per leg, loop statistics, device health); --csv records the
+// state samples it receives, --health-csv the device-health samples.
+#include <unistd.h>
+
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -9,7 +13,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 #include "apps/command.hpp"
 #include "drivers/dds/generated/ExoState.h"
@@ -25,6 +28,8 @@ struct MonitorOptions {
   int domain_id = 0;
   std::string transport = "shm_and_loopback";
   std::string csv;
+  std::string health_csv;
+  bool reliable = false;
   double duration_s = 0.0;  // 0 = until interrupted
   long long samples = 0;    // 0 = unlimited
   bool quiet = false;
@@ -44,17 +49,62 @@ void write_csv_row(std::FILE* f, const msg::ExoState& s) {
                s.mode().c_str(), s.fault_names().c_str(), s.left().hip_flexion_deg(),
                s.left().gait_phase(), s.left().walking() ? 1 : 0, s.left().torque_command_nm(),
                s.right().hip_flexion_deg(), s.right().gait_phase(), s.right().walking() ? 1 : 0,
-               s.right().torque_command_nm(),
-               static_cast<unsigned long long>(s.loop().overruns()));
+               s.right().torque_command_nm(), static_cast<unsigned long long>(s.loop().overruns()));
 }
+
+void write_health_csv_header(std::FILE* f) {
+  std::fprintf(f,
+               "tick,stamp_ns,device,connected,rate_hz,samples,lost,dropped,crc_errors,"
+               "last_sample_age_ms,stale\n");
+}
+
+void write_health_csv_row(std::FILE* f, const msg::DeviceHealth& h) {
+  std::fprintf(
+      f, "%llu,%lld,%s,%d,%.17g,%llu,%llu,%llu,%llu,%.17g,%d\n",
+      static_cast<unsigned long long>(h.tick()), static_cast<long long>(h.stamp_ns()),
+      h.device().c_str(), h.connected() ? 1 : 0, h.rate_hz(),
+      static_cast<unsigned long long>(h.samples()), static_cast<unsigned long long>(h.lost()),
+      static_cast<unsigned long long>(h.dropped()), static_cast<unsigned long long>(h.crc_errors()),
+      h.last_sample_age_ms(), h.stale() ? 1 : 0);
+}
+
+/// The newest health sample per device, for the live view.
+struct HealthView {
+  std::array<msg::DeviceHealth, kDeviceCount> latest;
+  std::array<bool, kDeviceCount> have{};
+  void add(const msg::DeviceHealth& h) {
+    for (std::size_t i = 0; i < kDeviceCount; ++i) {
+      if (h.device() == device_name(static_cast<DeviceId>(i))) {
+        latest[i] = h;
+        have[i] = true;
+      }
+    }
+  }
+  void print(std::FILE* f) const {
+    for (std::size_t i = 0; i < kDeviceCount; ++i) {
+      if (!have[i]) continue;
+      const msg::DeviceHealth& h = latest[i];
+      std::fprintf(f, "%s %s %.0f Hz age %.1f ms lost %llu crc %llu%s\033[K\n", h.device().c_str(),
+                   h.stale() ? "STALE" : "fresh", h.rate_hz(), h.last_sample_age_ms(),
+                   static_cast<unsigned long long>(h.lost()),
+                   static_cast<unsigned long long>(h.crc_errors()),
+                   h.connected() ? "" : " DISCONNECTED");
+    }
+  }
+  int lines() const {
+    int n = 0;
+    for (bool b : have) n += b ? 1 : 0;
+    return n;
+  }
+};
 
 int run_monitor(const MonitorOptions& o) {
   dds::ParticipantConfig pc;
   pc.domain_id = static_cast<std::uint32_t>(o.domain_id);
-  pc.transport = o.transport == "network" ? dds::Transport::kNetwork
-                                          : dds::Transport::kShmAndLoopback;
+  pc.transport =
+      o.transport == "network" ? dds::Transport::kNetwork : dds::Transport::kShmAndLoopback;
   pc.name = "hesa_monitor";
-  dds::TelemetrySubscriber sub(pc);
+  dds::TelemetrySubscriber sub(pc, o.reliable);
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
   if (!o.csv.empty()) {
     csv.reset(std::fopen(o.csv.c_str(), "w"));
@@ -62,6 +112,14 @@ int run_monitor(const MonitorOptions& o) {
       throw std::runtime_error("cannot write " + o.csv + ": " + std::strerror(errno));
     }
     write_csv_header(csv.get());
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> health_csv(nullptr, &std::fclose);
+  if (!o.health_csv.empty()) {
+    health_csv.reset(std::fopen(o.health_csv.c_str(), "w"));
+    if (!health_csv) {
+      throw std::runtime_error("cannot write " + o.health_csv + ": " + std::strerror(errno));
+    }
+    write_health_csv_header(health_csv.get());
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -75,8 +133,12 @@ int run_monitor(const MonitorOptions& o) {
   long long received = 0;
   unsigned long long last_tick = 0;
   long long out_of_order = 0;
+  long long health_received = 0;
   msg::ExoState s;
   msg::FaultEvent e;
+  msg::DeviceHealth h;
+  HealthView health;
+  int drawn_lines = 0;  // lines of the live view below the cursor's line
   while (!g_stop) {
     const auto now = std::chrono::steady_clock::now();
     if (o.duration_s > 0 && std::chrono::duration<double>(now - start).count() > o.duration_s) {
@@ -94,6 +156,11 @@ int run_monitor(const MonitorOptions& o) {
                    static_cast<unsigned long long>(e.tick()), e.kind().c_str(), e.name().c_str(),
                    e.value(), e.threshold());
     }
+    while (sub.take_health(h)) {
+      ++health_received;
+      health.add(h);
+      if (health_csv) write_health_csv_row(health_csv.get(), h);
+    }
     if (!sub.take_state(s, 200)) continue;
     last_sample = std::chrono::steady_clock::now();
     if (received > 0 && s.tick() <= last_tick) ++out_of_order;
@@ -101,21 +168,26 @@ int run_monitor(const MonitorOptions& o) {
     ++received;
     if (csv) write_csv_row(csv.get(), s);
     if (tty && received % 25 == 0) {
+      // The live view: one state line, then one line per device; redrawn in place.
+      if (drawn_lines > 0) std::fprintf(stdout, "\033[%dA", drawn_lines);
       std::fprintf(stdout,
                    "\r%-11s L: phase %5.2f %6.1f Nm %5.1f deg | R: phase %5.2f %6.1f Nm %5.1f deg"
-                   " | overruns %llu | %s   ",
+                   " | overruns %llu | %s\033[K\n",
                    s.mode().c_str(), s.left().gait_phase(), s.left().torque_command_nm(),
                    s.left().hip_flexion_deg(), s.right().gait_phase(),
                    s.right().torque_command_nm(), s.right().hip_flexion_deg(),
                    static_cast<unsigned long long>(s.loop().overruns()),
                    s.fault_names().empty() ? "no faults" : s.fault_names().c_str());
+      health.print(stdout);
+      drawn_lines = 1 + health.lines();
       std::fflush(stdout);
     }
     if (o.samples > 0 && received >= o.samples) break;
   }
-  if (tty) std::fprintf(stdout, "\n");
-  std::fprintf(stderr, "hesa monitor: received %lld state samples, %lld out of order\n",
-               received, out_of_order);
+  std::fprintf(stderr,
+               "hesa monitor: received %lld state samples, %lld out of order; %lld device-health "
+               "samples\n",
+               received, out_of_order, health_received);
   return kExitOk;
 }
 
@@ -126,6 +198,11 @@ void register_monitor(CLI::App& root, Commands& commands) {
   sub->add_option("--transport", o->transport, "shm_and_loopback (default) or network")
       ->check(CLI::IsMember({"shm_and_loopback", "network"}));
   sub->add_option("--csv", o->csv, "record every received state sample to this CSV file");
+  sub->add_option("--health-csv", o->health_csv,
+                  "record every received device-health sample to this CSV file");
+  sub->add_flag("--reliable", o->reliable,
+                "ask for reliable state delivery (a recording monitor; needs "
+                "telemetry.state_reliability: reliable in the controller's config)");
   sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)");
   sub->add_option("--samples", o->samples, "stop after this many state samples (0: no limit)");
   sub->add_option("--wait", o->wait_s, "give up after this many seconds without a sample");

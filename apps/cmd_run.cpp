@@ -73,6 +73,30 @@ int run_run(const RunArgs& a) {
       static_cast<unsigned long long>(r.publish_failed), static_cast<unsigned long long>(r.events),
       static_cast<unsigned long long>(r.telemetry_dropped),
       std::string(mode_name(r.final_mode)).c_str());
+  std::fprintf(stdout, "hesa run: device health published %llu samples\n",
+               static_cast<unsigned long long>(r.health_published));
+  std::fprintf(stdout,
+               "hesa run: control thread in its loop: %llu voluntary context switches for %llu "
+               "sleeps, %llu preemptions\n",
+               static_cast<unsigned long long>(r.control_voluntary_switches),
+               static_cast<unsigned long long>(r.control_sleeps),
+               static_cast<unsigned long long>(r.control_involuntary_switches));
+  for (std::size_t i = 0; i < r.overrun_record_count; ++i) {
+    const OverrunRecord& rec = r.overrun_records[i];
+    std::fprintf(stdout,
+                 "hesa run: overrun before tick %llu: the previous tick woke %.1f us late, its "
+                 "step took %.1f us, it ended %.1f us past its deadline\n",
+                 static_cast<unsigned long long>(rec.tick), rec.previous_wake_late_us,
+                 rec.previous_step_us, rec.previous_end_late_us);
+  }
+  if (r.overruns > r.overrun_record_count) {
+    std::fprintf(stdout, "hesa run: (%llu more overruns not listed)\n",
+                 static_cast<unsigned long long>(r.overruns - r.overrun_record_count));
+  }
+  if (r.deadline_overrun_tick != 0) {
+    std::fprintf(stdout, "hesa run: S11 latched deadline_overrun at tick %llu\n",
+                 static_cast<unsigned long long>(r.deadline_overrun_tick));
+  }
   if (!r.recording_dir.empty()) {
     std::fprintf(
         stdout,

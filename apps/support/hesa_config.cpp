@@ -94,6 +94,15 @@ void describe(schema::Section& s, TelemetryConfig& c) {
   s.integer("domain_id", c.domain_id, 0, 232, "DDS domain id", 0);
   s.choice("transport", c.transport_index, names(kTelemetryTransportNames),
            "shared memory and loopback only, or opt into the network", 0);
+  s.choice(
+      "state_reliability", c.state_reliability_index, names(kStateReliabilityNames),
+      "rt/hesa/state delivery: best_effort (a slow reader loses samples) or reliable (keep-all, "
+      "for a recording monitor; the telemetry thread may wait, the control thread never)",
+      0);
+  s.real("state_max_blocking_s", c.state_max_blocking_s, 0.001, 1.0,
+         "reliable state: longest wait of one write for a reader's acknowledgement", 0.05);
+  s.real("health_rate_hz", c.health_rate_hz, 0.1, 50.0,
+         "rt/hesa/health: device-health samples per second per device", 10.0);
 }
 
 void describe(schema::Section& s, RecordingConfig& c) {
@@ -121,13 +130,14 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
   controller::describe_estimation(
-      root.section("estimation", "yIMU estimation: calibration, fusion, filters, orientation, "
-                                 "alignment, hip angles",
+      root.section("estimation",
+                   "yIMU estimation: calibration, fusion, filters, orientation, "
+                   "alignment, hip angles",
                    &c.estimation_present),
       c.cycle);
-  estimation::describe(root.section("gait", "gait phase estimation and walking logic",
-                                    &c.gait_present),
-                       c.cycle.gait);
+  estimation::describe(
+      root.section("gait", "gait phase estimation and walking logic", &c.gait_present),
+      c.cycle.gait);
   controller::describe(root.section("assist", "the hip-assist strategy", &c.assist_present),
                        c.cycle.assist);
 }

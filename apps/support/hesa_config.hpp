@@ -88,13 +88,19 @@ enum class TelemetryTransport : std::size_t { kShmAndLoopback = 0, kNetwork = 1 
 inline constexpr std::array<const char*, 2> kTelemetryTransportNames = {"shm_and_loopback",
                                                                         "network"};
 
+inline constexpr std::array<const char*, 2> kStateReliabilityNames = {"best_effort", "reliable"};
+
 struct TelemetryConfig {
   bool enabled = true;
   std::int64_t domain_id = 0;
-  std::size_t transport_index = 0;  ///< index into kTelemetryTransportNames
+  std::size_t transport_index = 0;          ///< index into kTelemetryTransportNames
+  std::size_t state_reliability_index = 0;  ///< index into kStateReliabilityNames
+  double state_max_blocking_s = 0.05;       ///< reliable state: longest wait of one write
+  double health_rate_hz = 10.0;             ///< rt/hesa/health samples per second per device
   TelemetryTransport transport() const noexcept {
     return static_cast<TelemetryTransport>(transport_index);
   }
+  bool state_reliable() const noexcept { return state_reliability_index == 1; }
 };
 
 struct RecordingConfig {

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -188,6 +189,17 @@ double ControlLoop::period_s() const noexcept { return parts_->dt_s; }
 
 const TickOutput& ControlLoop::last_output() const noexcept { return scratch_->out; }
 
+bool ControlLoop::device_present(DeviceId device) const noexcept {
+  return parts_->present[index(device)];
+}
+
+bool ControlLoop::reader_health(DeviceId device, std::int64_t now_ns,
+                                imu::DeviceHealth& out) const noexcept {
+  if (!parts_->devices || !parts_->devices->has(device)) return false;
+  out = parts_->devices->health(device, now_ns);
+  return true;
+}
+
 // rt-safe
 void ControlLoop::tick(std::int64_t now_ns, bool previous_overran, bool release,
                        const dds::LoopStatsValues& loop) noexcept {
@@ -252,6 +264,15 @@ void ControlLoop::tick(std::int64_t now_ns, bool previous_overran, bool release,
 
   p.cycle->step(in, snap.out);
   const TickOutput& out = snap.out;
+  const auto& monitors = p.cycle->supervisor().state().devices;
+  for (std::size_t i = 0; i < kDeviceCount; ++i) {
+    samples_[i] += in.devices[i].count;
+    DeviceTickHealth& h = snap.health[i];
+    h.samples = samples_[i];
+    h.lost = monitors[i].lost_samples_total;
+    h.last_sample_ns = monitors[i].last_valid_stamp_ns;
+    h.seen = monitors[i].seen;
+  }
 
   if (p.actuators) {
     if (out.drives_enabled && !drives_on_) p.actuators->enable_all(stamp_ns);
@@ -296,6 +317,59 @@ void block_signals() {
   sigaddset(&set, SIGUSR2);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
+
+/// Telemetry thread: turns the latest snapshot into rt/hesa/health samples, the rate from the
+/// samples counted since the previous health sample over the snapshots' own clock.
+class HealthReporter {
+ public:
+  HealthReporter(const ControlLoop& loop, double stream_timeout_s)
+      : loop_(loop), timeout_ns_(static_cast<std::int64_t>(stream_timeout_s * 1e9)) {}
+
+  template <typename Publish>
+  void report(const RunSnapshot& s, Publish&& publish) {
+    for (std::size_t i = 0; i < kDeviceCount; ++i) {
+      const auto id = static_cast<DeviceId>(i);
+      if (!loop_.device_present(id)) continue;
+      const DeviceTickHealth& t = s.health[i];
+      dds::DeviceHealthValues h;
+      h.device = id;
+      h.tick = s.out.tick;
+      h.stamp_ns = s.in.stamp_ns;
+      h.samples = t.samples;
+      h.lost = t.lost;
+      if (previous_[i].valid && s.in.stamp_ns > previous_[i].stamp_ns) {
+        h.rate_hz = static_cast<double>(t.samples - previous_[i].samples) * 1e9 /
+                    static_cast<double>(s.in.stamp_ns - previous_[i].stamp_ns);
+      }
+      previous_[i] = {true, t.samples, s.in.stamp_ns};
+      if (t.seen) {
+        const std::int64_t age_ns = s.in.stamp_ns - t.last_sample_ns;
+        h.last_sample_age_ms = static_cast<double>(age_ns) / 1e6;
+        h.stale = age_ns > timeout_ns_;
+      } else {
+        h.last_sample_age_ms = -1.0;
+        h.stale = true;
+      }
+      imu::DeviceHealth r;
+      if (loop_.reader_health(id, imu::monotonic_now_ns(), r)) {
+        h.connected = r.connected;
+        h.dropped = r.queue_drops;
+        h.crc_errors = r.crc_errors;
+      }
+      publish(h);
+    }
+  }
+
+ private:
+  struct Previous {
+    bool valid = false;
+    std::uint64_t samples = 0;
+    std::int64_t stamp_ns = 0;
+  };
+  const ControlLoop& loop_;
+  std::int64_t timeout_ns_;
+  std::array<Previous, kDeviceCount> previous_{};
+};
 
 struct Recording {
   std::ofstream raw_file, tick_file, out_file, event_file;
@@ -368,10 +442,16 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
                        ? dds::Transport::kNetwork
                        : dds::Transport::kShmAndLoopback;
     pc.name = "hesa_run";
-    publisher = std::make_unique<dds::TelemetryPublisher>(pc);
+    dds::StateQos sq;
+    sq.reliable = config.telemetry.state_reliable();
+    sq.max_blocking_s = config.telemetry.state_max_blocking_s;
+    publisher = std::make_unique<dds::TelemetryPublisher>(pc, sq);
     if (!options.quiet) {
-      std::fprintf(stderr, "hesa run: telemetry on DDS domain %u (%s), topic %s\n", pc.domain_id,
-                   kTelemetryTransportNames[config.telemetry.transport_index], dds::kStateTopic);
+      std::fprintf(
+          stderr, "hesa run: telemetry on DDS domain %u (%s), topics %s (%s), %s, %s (%.1f Hz)\n",
+          pc.domain_id, kTelemetryTransportNames[config.telemetry.transport_index],
+          dds::kStateTopic, kStateReliabilityNames[config.telemetry.state_reliability_index],
+          dds::kEventTopic, dds::kHealthTopic, config.telemetry.health_rate_hz);
     }
   }
 
@@ -414,6 +494,11 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     RunSnapshot s;
     std::int64_t last_flush = runtime::monotonic_ns();
     const std::int64_t every = std::max<std::int64_t>(1, options.publish_every);
+    HealthReporter health(loop, config.safety.stream_timeout_s);
+    const auto health_every_ns =
+        static_cast<std::int64_t>(1e9 / std::max(0.1, config.telemetry.health_rate_hz));
+    std::int64_t last_health = 0;
+    bool have_snapshot = false;
     try {
       for (;;) {
         if (!loop.queue().try_pop(s)) {
@@ -432,8 +517,15 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
             report.events += s.out.event_count;
           }
           rec.write(s);
+          have_snapshot = true;
         }
         const std::int64_t now = runtime::monotonic_ns();
+        if (publisher && have_snapshot && now - last_health >= health_every_ns) {
+          health.report(s, [&](const dds::DeviceHealthValues& h) {
+            if (publisher->publish(h)) ++report.health_published;
+          });
+          last_health = now;
+        }
         if (now - last_flush >= 500'000'000) {  // S32: at least once a second
           rec.flush();
           last_flush = now;
@@ -476,14 +568,30 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     bool releasing = false;
     std::int64_t release_deadline_ns = 0;
     const double wind_down_s = config.cycle.assist.ramp_out_s + 1.0;
+    std::int64_t previous_late = 0, previous_step = 0;
+    std::uint64_t sleeps = 0;
+    rusage usage_start{};
+    getrusage(RUSAGE_THREAD, &usage_start);  // before the loop: the loop itself makes no call
     for (;;) {
-      const bool overran = runtime::monotonic_ns() > clock.deadline_ns();
+      const std::int64_t end_late = runtime::monotonic_ns() - clock.deadline_ns();
+      const bool overran = end_late > 0;
       std::int64_t missed = 0;
       const std::int64_t late = clock.wait(missed);
+      ++sleeps;
       const std::int64_t woke = runtime::monotonic_ns();
       wake->add(late);
       report.missed_periods += static_cast<std::uint64_t>(missed);
-      if (overran) ++report.overruns;
+      if (overran) {
+        ++report.overruns;
+        if (report.overrun_record_count < kOverrunRecords) {
+          OverrunRecord& r = report.overrun_records[report.overrun_record_count++];
+          r.tick = loop.ticks();  // the index of the tick about to run
+          r.previous_wake_late_us = static_cast<double>(previous_late) / 1e3;
+          r.previous_step_us = static_cast<double>(previous_step) / 1e3;
+          r.previous_end_late_us = static_cast<double>(end_late) / 1e3;
+        }
+      }
+      previous_late = late;
       const bool stop_now =
           (options.stop && options.stop->load(std::memory_order_relaxed)) || woke >= end_ns;
       if (stop_now && !releasing) {
@@ -492,7 +600,12 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
       }
       loop.tick(woke, overran, releasing, stats);
       const std::int64_t done = runtime::monotonic_ns();
+      previous_step = done - woke;
       step->add(done - woke);
+      if (report.deadline_overrun_tick == 0 &&
+          loop.last_output().faults.test(Fault::kDeadlineOverrun)) {
+        report.deadline_overrun_tick = loop.last_output().tick;
+      }
       frame->add(loop.last_frame_ns() - woke);
       stats.overruns = report.overruns;
       stats.step_time_max_us = step->max_us();
@@ -508,6 +621,13 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
         }
       }
     }
+    rusage usage_end{};
+    getrusage(RUSAGE_THREAD, &usage_end);
+    report.control_sleeps = sleeps;
+    report.control_voluntary_switches =
+        static_cast<std::uint64_t>(usage_end.ru_nvcsw - usage_start.ru_nvcsw);
+    report.control_involuntary_switches =
+        static_cast<std::uint64_t>(usage_end.ru_nivcsw - usage_start.ru_nivcsw);
     report.ticks = loop.ticks();
     report.wake_median_us = wake->percentile_us(0.5);
     report.wake_p99_us = wake->percentile_us(0.99);

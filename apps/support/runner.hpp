@@ -6,17 +6,17 @@
 // never blocks, S17). The telemetry thread publishes over DDS and writes the run recording.
 #pragma once
 
-#include "apps/support/operator_script.hpp"
-
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
 
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/operator_script.hpp"
 #include "common/spsc_queue.hpp"
 #include "common/tick.hpp"
 #include "drivers/dds/telemetry.hpp"
+#include "drivers/imu/device_health.hpp"
 
 namespace hesa {
 
@@ -37,11 +37,20 @@ struct RunOptions {
   const std::atomic<bool>* reset = nullptr;           ///< edge, consumed (SIGUSR2)
 };
 
+/// A device's figures as the control thread saw them after a tick (for rt/hesa/health).
+struct DeviceTickHealth {
+  std::uint64_t samples = 0;        ///< samples handed to the Cycle since the start
+  std::uint64_t lost = 0;           ///< the supervisor's S20 counter (gaps + batch overflows)
+  std::int64_t last_sample_ns = 0;  ///< stamp of the newest valid sample
+  bool seen = false;                ///< a valid sample has arrived
+};
+
 /// What one control tick hands to the telemetry thread.
 struct RunSnapshot {
   TickInput in;
   TickOutput out;
   dds::LoopStatsValues loop;
+  std::array<DeviceTickHealth, kDeviceCount> health{};
 };
 using SnapshotQueue = SpscQueue<RunSnapshot, 1024>;
 
@@ -68,6 +77,10 @@ class ControlLoop {
   void disable_drives(std::int64_t now_ns) noexcept;
 
   const TickOutput& last_output() const noexcept;
+  /// Any thread: the reader-side counters of a real device (lock-free atomics); false for a
+  /// simulated or absent device.
+  bool reader_health(DeviceId device, std::int64_t now_ns, imu::DeviceHealth& out) const noexcept;
+  bool device_present(DeviceId device) const noexcept;
   /// CLOCK_MONOTONIC right after the tick's command frames were handed to the bus.
   std::int64_t last_frame_ns() const noexcept { return last_frame_ns_; }
   std::uint64_t ticks() const noexcept { return ticks_; }
@@ -86,6 +99,7 @@ class ControlLoop {
   std::unique_ptr<SnapshotQueue> queue_;
   std::unique_ptr<RunSnapshot> scratch_;
   std::uint64_t ticks_ = 0;
+  std::array<std::uint64_t, kDeviceCount> samples_{};
   std::atomic<std::uint64_t> dropped_{0};
   bool simulated_devices_ = true;
   bool drives_on_ = false;
@@ -100,11 +114,30 @@ class ControlLoop {
   Mode last_mode_ = Mode::kBoot;
 };
 
+/// One overrun (S11) and what the tick before it spent: attribution of the late deadline.
+struct OverrunRecord {
+  std::uint64_t tick = 0;            ///< the tick that saw previous_tick_overran
+  double previous_wake_late_us = 0;  ///< how late the previous tick woke
+  double previous_step_us = 0;       ///< how long the previous tick's ControlLoop::tick took
+  double previous_end_late_us = 0;   ///< how far past its deadline the previous tick ended
+};
+inline constexpr std::size_t kOverrunRecords = 16;
+
 struct RunReport {
   std::uint64_t ticks = 0;
   std::uint64_t last_tick = 0;  ///< TickOutput::tick of the last tick
   std::uint64_t missed_periods = 0;
   std::uint64_t overruns = 0;  ///< ticks whose previous tick ended after its deadline
+  std::array<OverrunRecord, kOverrunRecords> overrun_records{};  ///< the first ones
+  std::size_t overrun_record_count = 0;
+  std::uint64_t deadline_overrun_tick = 0;  ///< tick at which S11 latched; 0: it did not
+  std::uint64_t health_published = 0;
+  /// The control thread in its loop (getrusage(RUSAGE_THREAD) before and after): a voluntary
+  /// context switch is the thread blocking; each sleep accounts for at most one, so more
+  /// switches than sleeps would mean it waited on something else (a lock, a queue, I/O).
+  std::uint64_t control_sleeps = 0;
+  std::uint64_t control_voluntary_switches = 0;
+  std::uint64_t control_involuntary_switches = 0;  ///< preemptions (other threads, hypervisor)
   double wake_median_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
   double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
   /// Wake-up (the tick's samples are taken) to the command frames handed to the CAN bus.

@@ -11,15 +11,14 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <stdexcept>
 #include <string>
 
 #include "common/units.hpp"
-#include "drivers/log/event_log.hpp"
-#include "drivers/log/replay_out.hpp"
 #include "drivers/dds/generated/ExoState.h"
 #include "drivers/dds/generated/ExoStatePubSubTypes.h"
+#include "drivers/log/event_log.hpp"
+#include "drivers/log/replay_out.hpp"
 
 namespace hesa::dds {
 
@@ -45,7 +44,6 @@ void fill_leg(const LegState& leg, msg::LegState& m) {
   m.drive_temperature_c(leg.drive_temperature_c);
 }
 
-
 }  // namespace
 
 void to_message(const TickOutput& t, const LoopStatsValues& loop, msg::ExoState& m) {
@@ -65,6 +63,20 @@ void to_message(const TickOutput& t, const LoopStatsValues& loop, msg::ExoState&
   m.loop().telemetry_dropped(loop.telemetry_dropped);
 }
 
+void to_message(const DeviceHealthValues& h, msg::DeviceHealth& m) {
+  m.device(std::string(device_name(h.device)));
+  m.tick(h.tick);
+  m.stamp_ns(h.stamp_ns);
+  m.connected(h.connected);
+  m.rate_hz(h.rate_hz);
+  m.samples(h.samples);
+  m.lost(h.lost);
+  m.dropped(h.dropped);
+  m.crc_errors(h.crc_errors);
+  m.last_sample_age_ms(h.last_sample_age_ms);
+  m.stale(h.stale);
+}
+
 void to_message(const Event& e, msg::FaultEvent& m) {
   m.tick(e.tick);
   m.stamp_ns(e.stamp_ns);
@@ -82,21 +94,26 @@ struct Endpoints {
   fdds::DomainParticipant* participant = nullptr;
   fdds::TypeSupport state_type{new msg::ExoStatePubSubType()};
   fdds::TypeSupport event_type{new msg::FaultEventPubSubType()};
+  fdds::TypeSupport health_type{new msg::DeviceHealthPubSubType()};
   fdds::Topic* state_topic = nullptr;
   fdds::Topic* event_topic = nullptr;
+  fdds::Topic* health_topic = nullptr;
 
   explicit Endpoints(const ParticipantConfig& config) {
     participant = create_participant(config);
     if (state_type.register_type(participant) != ReturnCode_t::RETCODE_OK ||
-        event_type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+        event_type.register_type(participant) != ReturnCode_t::RETCODE_OK ||
+        health_type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
       delete_participant(participant);
       throw std::runtime_error("Fast DDS refused to register the telemetry types");
     }
-    state_topic = participant->create_topic(kStateTopic, state_type.get_type_name(),
-                                            fdds::TOPIC_QOS_DEFAULT);
-    event_topic = participant->create_topic(kEventTopic, event_type.get_type_name(),
-                                            fdds::TOPIC_QOS_DEFAULT);
-    if (state_topic == nullptr || event_topic == nullptr) {
+    state_topic =
+        participant->create_topic(kStateTopic, state_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    event_topic =
+        participant->create_topic(kEventTopic, event_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    health_topic = participant->create_topic(kHealthTopic, health_type.get_type_name(),
+                                             fdds::TOPIC_QOS_DEFAULT);
+    if (state_topic == nullptr || event_topic == nullptr || health_topic == nullptr) {
       delete_participant(participant);
       throw std::runtime_error("Fast DDS refused to create the telemetry topics");
     }
@@ -104,7 +121,36 @@ struct Endpoints {
   ~Endpoints() { delete_participant(participant); }
 };
 
-fdds::DataWriterQos state_writer_qos() {
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto ns = static_cast<std::int64_t>(s * 1e9);
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
+                                        static_cast<std::uint32_t>(ns % 1'000'000'000));
+}
+
+fdds::DataWriterQos state_writer_qos(const StateQos& sq) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  if (!sq.reliable) {
+    q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 8;
+    return q;
+  }
+  // Keep-all: a sample leaves the history only once every reliable reader acknowledged it; a
+  // write on a full history waits up to max_blocking_s (telemetry thread) and then fails.
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = duration(sq.max_blocking_s);
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.resource_limits().max_samples = sq.reliable_history_samples;
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples_per_instance = sq.reliable_history_samples;
+  q.resource_limits().allocated_samples = sq.reliable_history_samples;
+  // Acknowledgements are requested every 20 ms (Fast DDS's default heartbeat is 3 s, far longer
+  // than the history lasts at 500 Hz), so a live reader frees the history long before it fills.
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.02);
+  return q;
+}
+fdds::DataWriterQos health_writer_qos() {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -119,11 +165,25 @@ fdds::DataWriterQos event_writer_qos() {
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   return q;
 }
-fdds::DataReaderQos state_reader_qos() {
+fdds::DataReaderQos state_reader_qos(bool reliable) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  if (!reliable) {
+    q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 256;
+    return q;
+  }
+  // A recording reader: keep-all, so an unread sample is never overwritten; when its history is
+  // full it stops acknowledging and the writer waits (flow control) rather than losing samples.
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return q;
+}
+fdds::DataReaderQos health_reader_qos() {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 256;
+  q.history().depth = 64;
   return q;
 }
 fdds::DataReaderQos event_reader_qos() {
@@ -140,21 +200,24 @@ struct TelemetryPublisher::Impl {
   fdds::Publisher* publisher = nullptr;
   fdds::DataWriter* state_writer = nullptr;
   fdds::DataWriter* event_writer = nullptr;
+  fdds::DataWriter* health_writer = nullptr;
   msg::ExoState state_msg;
   msg::FaultEvent event_msg;
-  explicit Impl(const ParticipantConfig& c) : endpoints(c) {
+  msg::DeviceHealth health_msg;
+  Impl(const ParticipantConfig& c, const StateQos& sq) : endpoints(c) {
     publisher = endpoints.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (publisher == nullptr) throw std::runtime_error("Fast DDS refused to create a publisher");
-    state_writer = publisher->create_datawriter(endpoints.state_topic, state_writer_qos());
+    state_writer = publisher->create_datawriter(endpoints.state_topic, state_writer_qos(sq));
     event_writer = publisher->create_datawriter(endpoints.event_topic, event_writer_qos());
-    if (state_writer == nullptr || event_writer == nullptr) {
+    health_writer = publisher->create_datawriter(endpoints.health_topic, health_writer_qos());
+    if (state_writer == nullptr || event_writer == nullptr || health_writer == nullptr) {
       throw std::runtime_error("Fast DDS refused to create the telemetry writers");
     }
   }
 };
 
-TelemetryPublisher::TelemetryPublisher(const ParticipantConfig& config)
-    : impl_(std::make_unique<Impl>(config)) {}
+TelemetryPublisher::TelemetryPublisher(const ParticipantConfig& config, const StateQos& state_qos)
+    : impl_(std::make_unique<Impl>(config, state_qos)) {}
 TelemetryPublisher::~TelemetryPublisher() = default;
 
 bool TelemetryPublisher::publish(const TickOutput& tick, const LoopStatsValues& loop) {
@@ -165,6 +228,11 @@ bool TelemetryPublisher::publish(const TickOutput& tick, const LoopStatsValues& 
 bool TelemetryPublisher::publish(const Event& event) {
   to_message(event, impl_->event_msg);
   return impl_->event_writer->write(&impl_->event_msg);
+}
+
+bool TelemetryPublisher::publish(const DeviceHealthValues& health) {
+  to_message(health, impl_->health_msg);
+  return impl_->health_writer->write(&impl_->health_msg);
 }
 
 int TelemetryPublisher::matched_state_readers() const {
@@ -178,19 +246,22 @@ struct TelemetrySubscriber::Impl {
   fdds::Subscriber* subscriber = nullptr;
   fdds::DataReader* state_reader = nullptr;
   fdds::DataReader* event_reader = nullptr;
-  explicit Impl(const ParticipantConfig& c) : endpoints(c) {
+  fdds::DataReader* health_reader = nullptr;
+  Impl(const ParticipantConfig& c, bool reliable_state) : endpoints(c) {
     subscriber = endpoints.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber == nullptr) throw std::runtime_error("Fast DDS refused to create a subscriber");
-    state_reader = subscriber->create_datareader(endpoints.state_topic, state_reader_qos());
+    state_reader =
+        subscriber->create_datareader(endpoints.state_topic, state_reader_qos(reliable_state));
     event_reader = subscriber->create_datareader(endpoints.event_topic, event_reader_qos());
-    if (state_reader == nullptr || event_reader == nullptr) {
+    health_reader = subscriber->create_datareader(endpoints.health_topic, health_reader_qos());
+    if (state_reader == nullptr || event_reader == nullptr || health_reader == nullptr) {
       throw std::runtime_error("Fast DDS refused to create the telemetry readers");
     }
   }
 };
 
-TelemetrySubscriber::TelemetrySubscriber(const ParticipantConfig& config)
-    : impl_(std::make_unique<Impl>(config)) {}
+TelemetrySubscriber::TelemetrySubscriber(const ParticipantConfig& config, bool reliable_state)
+    : impl_(std::make_unique<Impl>(config, reliable_state)) {}
 TelemetrySubscriber::~TelemetrySubscriber() = default;
 
 bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms) {
@@ -199,9 +270,8 @@ bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms) {
       info.valid_data) {
     return true;
   }
-  const eprosima::fastrtps::Duration_t timeout(timeout_ms / 1000,
-                                               static_cast<std::uint32_t>(timeout_ms % 1000) *
-                                                   1'000'000u);
+  const eprosima::fastrtps::Duration_t timeout(
+      timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u);
   if (!impl_->state_reader->wait_for_unread_message(timeout)) return false;
   return impl_->state_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
          info.valid_data;
@@ -210,6 +280,12 @@ bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms) {
 bool TelemetrySubscriber::take_event(msg::FaultEvent& out) {
   fdds::SampleInfo info;
   return impl_->event_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
+         info.valid_data;
+}
+
+bool TelemetrySubscriber::take_health(msg::DeviceHealth& out) {
+  fdds::SampleInfo info;
+  return impl_->health_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
          info.valid_data;
 }
 
