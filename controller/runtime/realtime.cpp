@@ -44,8 +44,7 @@ RealtimeReport apply_realtime(const RealtimeConfig& config) {
     if (rc == 0) {
       r.affinity = true;
     } else {
-      note("CPU affinity " + std::to_string(config.cpu) + " refused (" + std::strerror(rc) +
-           ")");
+      note("CPU affinity " + std::to_string(config.cpu) + " refused (" + std::strerror(rc) + ")");
     }
   }
   return r;
@@ -60,9 +59,12 @@ std::int64_t monotonic_ns() noexcept {
 std::int64_t PeriodicClock::wait(std::int64_t& missed) noexcept {
   missed = 0;
   std::int64_t now = monotonic_ns();
-  if (now > next_ns_ + period_ns_) {
-    // Overran by at least one whole period: skip to the next future deadline.
-    missed = (now - next_ns_) / period_ns_;
+  if (now > next_ns_) {
+    // The previous tick ended after this tick's release (an overrun, S11): release at the next
+    // future period boundary instead of running this tick late. A catch-up tick would start up to
+    // a period late and could end past its own deadline too, so that one late wake-up would count
+    // as two consecutive overruns; skipped releases are counted in `missed`.
+    missed = (now - next_ns_) / period_ns_ + 1;
     next_ns_ += missed * period_ns_;
   }
   timespec ts{};

@@ -10,10 +10,10 @@
 namespace hesa::runtime {
 
 struct RealtimeConfig {
-  bool fifo = true;           ///< SCHED_FIFO when permitted
-  int fifo_priority = 80;     ///< 1..99
-  bool lock_memory = true;    ///< mlockall(MCL_CURRENT | MCL_FUTURE) when permitted
-  int cpu = -1;               ///< pin the control thread to this CPU; -1: no affinity
+  bool fifo = true;         ///< SCHED_FIFO when permitted
+  int fifo_priority = 80;   ///< 1..99
+  bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) when permitted
+  int cpu = -1;             ///< pin the control thread to this CPU; -1: no affinity
 };
 
 /// What the calling thread actually got; `notes` says what was refused and why.
@@ -38,8 +38,9 @@ class PeriodicClock {
   explicit PeriodicClock(std::int64_t period_ns) noexcept : period_ns_(period_ns) {}
   void start(std::int64_t first_deadline_ns) noexcept { next_ns_ = first_deadline_ns; }
   /// rt-safe. Sleeps until the next deadline; returns how late the wake-up was (ns, ≥ 0). When
-  /// the deadline had already passed (overrun), skips to the next future deadline and reports
-  /// the number of missed periods in `missed`.
+  /// that deadline had already passed (the previous tick overran), skips to the next future
+  /// deadline (never a catch-up tick that starts late) and reports the number of skipped
+  /// releases in `missed` (≥ 1).
   std::int64_t wait(std::int64_t& missed) noexcept;
   std::int64_t deadline_ns() const noexcept { return next_ns_; }
   std::int64_t period_ns() const noexcept { return period_ns_; }
