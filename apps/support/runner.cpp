@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "apps/imu_devices.hpp"
 #include "apps/support/setup.hpp"
@@ -386,31 +387,49 @@ struct Recording {
     if (out) out->flush();
     if (events) events->flush();
   }
+  /// raw-log v1 is in time order, but a tick's batches are not: a sample stamped just before a
+  /// tick's drain can land in the next tick, after a later-stamped sample of another device. So
+  /// samples wait here, in stamp order, until they are `hold_ns` older than the tick (every
+  /// sample that old has been drained by then); `hesa replay --ticks` regroups them per device.
+  std::vector<DeviceSample> pending;
+  std::int64_t hold_ns = 20'000'000;
+
+  void write_raw(std::int64_t before_ns) {
+    std::size_t n = 0;
+    while (n < pending.size() && pending[n].stamp_ns < before_ns) raw->write(pending[n++]);
+    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+  void raw_failed(std::uint64_t tick, const std::invalid_argument& e) {
+    notes += std::string("raw log and tick log end at tick ") + std::to_string(tick) + ": " +
+             e.what() + "\n";
+    raw->flush();
+    raw.reset();
+    ticks->flush();
+    ticks.reset();
+  }
+  /// End of the run: the samples still held.
+  void finish(std::uint64_t tick) {
+    if (!raw) return;
+    try {
+      write_raw(INT64_MAX);
+    } catch (const std::invalid_argument& e) {
+      raw_failed(tick, e);
+    }
+  }
   void write(const RunSnapshot& s) {
     if (raw) {
       try {
-        // raw-log v1 is in time order: merge the tick's device batches by stamp.
-        std::array<std::size_t, kDeviceCount> next{};
-        for (;;) {
-          std::size_t best = kDeviceCount;
-          for (std::size_t d = 0; d < kDeviceCount; ++d) {
-            const DeviceBatch& b = s.in.devices[d];
-            if (next[d] >= b.count) continue;
-            if (best == kDeviceCount ||
-                b.samples[next[d]].stamp_ns < s.in.devices[best].samples[next[best]].stamp_ns) {
-              best = d;
-            }
-          }
-          if (best == kDeviceCount) break;
-          raw->write(s.in.devices[best].samples[next[best]++]);
+        for (std::size_t d = 0; d < kDeviceCount; ++d) {
+          const DeviceBatch& b = s.in.devices[d];
+          for (std::size_t k = 0; k < b.count; ++k) pending.push_back(b.samples[k]);
         }
+        // Stable: a device's own samples keep their order (the replay takes them per device).
+        std::stable_sort(
+            pending.begin(), pending.end(),
+            [](const DeviceSample& a, const DeviceSample& b) { return a.stamp_ns < b.stamp_ns; });
+        write_raw(s.in.stamp_ns - hold_ns);
       } catch (const std::invalid_argument& e) {
-        notes += std::string("raw log and tick log end at tick ") + std::to_string(s.out.tick) +
-                 ": " + e.what() + "\n";
-        raw->flush();
-        raw.reset();
-        ticks->flush();
-        ticks.reset();
+        raw_failed(s.out.tick, e);
       }
     }
     if (ticks) ticks->write(log::make_tick_record(s.in));
@@ -534,6 +553,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     } catch (const std::exception& e) {
       telemetry_error = e.what();
     }
+    rec.finish(s.out.tick);
     rec.flush();
   });
 

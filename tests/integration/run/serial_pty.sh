@@ -1,0 +1,113 @@
+#!/bin/bash
+# hesa run on real kernel ttys: the config names three serial yIMUs (torso, thigh_left,
+# thigh_right), each a pty fed by `hesa imu emulate` (protocol v1 frames at 1 kHz, 1 Mbaud), no
+# drives (actuators section removed). hesa monitor --health-csv records rt/hesa/health in a
+# separate process; private domain 158, default SHM + 127.0.0.1, inside `unshare -n`. About 5 s in,
+# the thigh_left emulator is killed (its pty hangs up). Asserted:
+#  - the run completes and records: raw.csv holds all three devices with the emulators' values
+#    (at rest: chip 1 a_y = +8192 = 1 g at 4 g, chip 2 opposed), samples pass the CRC;
+#  - health before the kill: every device connected, samples rising, no CRC error, not stale;
+#  - after the kill: thigh_left's health turns stale with the age above S12's 20 ms, and S12
+#    latches imu_stale for thigh_left (events.csv); the mode stays fault to the end (S14);
+#  - hesa replay of the recording (raw.csv + ticks.csv: ~2 samples per device per tick) reproduces
+#    the run's mode, faults and torque columns exactly (S33 on a real-tty recording).
+set -euo pipefail
+: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
+if [ -z "${HESA_IN_NETNS:-}" ]; then
+  exec unshare -n env HESA_IN_NETNS=1 bash "$0" "$@"
+fi
+ip link set lo up
+cd "$HESA_SOURCE_DIR"
+tmp=$(mktemp -d)
+pids=()
+# (an emulator blocked writing into a pty nobody reads ignores SIGTERM: SIGKILL)
+trap 'for p in "${pids[@]}"; do kill -9 $p 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$tmp"' EXIT
+python3 - config/hesa.yaml "$tmp" <<'PY'
+import sys
+src, tmp = sys.argv[1], sys.argv[2]
+s = open(src).read()
+for d in ("torso", "thigh_left", "thigh_right"):
+    old = "  %s:\n    source: simulated" % d
+    assert old in s, "config/hesa.yaml no longer has a simulated " + d
+    s = s.replace(old, "  %s:\n    source: serial\n    serial_port: %s/%s\n    serial_baud_rate_bps: 1000000" % (d, tmp, d), 1)
+a, t = s.index("\nactuators:"), s.index("\ntelemetry:")
+s = s[:a] + "\n" + s[t:]
+open(tmp + "/serial.yaml", "w").write(s)
+PY
+"$HESA" config check "$tmp/serial.yaml"
+id=0
+declare -A emu
+for d in torso thigh_left thigh_right; do
+  "$HESA" imu emulate --port "$tmp/$d" --device-id $id --baud 1000000 --duration-s 60 >"$tmp/emu_$d.log" 2>&1 &
+  emu[$d]=$!
+  pids+=($!)
+  id=$((id + 1))
+done
+for d in torso thigh_left thigh_right; do
+  for _ in $(seq 1 500); do [ -L "$tmp/$d" ] && break; sleep 0.01; done  # bounded (5 s)
+  [ -L "$tmp/$d" ] || { echo "FAIL: emulator did not publish $tmp/$d: $(cat "$tmp/emu_$d.log")"; exit 1; }
+done
+"$HESA" monitor --domain 158 --csv "$tmp/state.csv" --health-csv "$tmp/health.csv" --duration 60 \
+  --wait 5 --quiet >/dev/null 2>"$tmp/mon.err" &
+mon=$!
+pids+=($mon)
+"$HESA" run --config "$tmp/serial.yaml" --duration 9 --domain 158 --record "$tmp/rec" >"$tmp/run.out" 2>&1 &
+run=$!
+pids+=($run)
+rows() { local n; n=$(grep -c '^[0-9]' "$tmp/rec/replay_out.csv" 2>/dev/null) || true; echo "${n:-0}"; }
+for _ in $(seq 1 300); do  # bounded poll (30 s): 5 s of ticks recorded (flushed every 0.5 s)
+  [ "$(rows)" -gt 2500 ] && break
+  sleep 0.1
+done
+kill_tick=$(rows)  # the run is at least this far (rows are flushed late, never early)
+kill -9 "${emu[thigh_left]}"  # the device dies: its pty hangs up
+echo "thigh_left emulator killed at about tick $kill_tick"
+rc=0
+wait $run || rc=$?
+wait $mon || true
+cat "$tmp/run.out" "$tmp/mon.err"
+[ $rc -eq 0 ] || { echo "FAIL: hesa run exit $rc"; exit 1; }
+grep -q "serial $tmp/torso at 1000000 baud" "$tmp/run.out" || { echo "FAIL: run did not open the serial torso"; exit 1; }
+
+echo "== raw.csv"
+awk -F, '/^[0-9]+,/ { n[$2]++; if ($5 != 8192 || $12 != -8192) bad++ }
+  END { for (d in n) printf "%s: %d rows\n", d, n[d]; printf "rows with other values: %d\n", bad
+        exit !(n["torso"] > 3000 && n["thigh_right"] > 3000 && n["thigh_left"] > 2000 && bad == 0) }' \
+  "$tmp/rec/raw.csv" || { echo "FAIL: raw.csv"; exit 1; }
+
+echo "== health"
+awk -F, -v kill_tick="$kill_tick" '
+  NR == 1 { next }
+  $1 < kill_tick - 250 && $1 > 500 {  # before the kill (and past start-up)
+    pre[$3]++
+    if ($4 != 1 || $9 != 0 || $11 != 0 || $6 <= last[$3]) { printf "FAIL: before the kill: %s\n", $0; bad++ }
+  }
+  $3 == "thigh_left" && $1 > kill_tick && $11 == 1 && $10 > 20 { stale++ }
+  $3 != "thigh_left" && $1 > 500 && $9 != 0 { printf "FAIL: CRC errors: %s\n", $0; bad++ }
+  { last[$3] = $6 }
+  END {
+    printf "health rows before the kill: torso %d, thigh_left %d, thigh_right %d; thigh_left stale rows after it: %d\n", pre["torso"], pre["thigh_left"], pre["thigh_right"], stale
+    if (pre["torso"] < 10 || pre["thigh_left"] < 10 || pre["thigh_right"] < 10) { print "FAIL: too few health rows"; bad++ }
+    if (stale < 1) { print "FAIL: thigh_left never reported stale after its emulator died"; bad++ }
+    exit bad > 0
+  }' "$tmp/health.csv" || exit 1
+grep "thigh_left" "$tmp/health.csv" | awk -F, -v k="$kill_tick" '$1 > k' | head -3
+
+echo "== S12"
+grep ",fault,imu_stale," "$tmp/rec/events.csv" || { echo "FAIL: no imu_stale fault"; exit 1; }
+grep ",fault,imu_stale,.*,thigh_left," "$tmp/rec/events.csv" >/dev/null || { echo "FAIL: imu_stale not for thigh_left"; exit 1; }
+fault_ns=$(grep ",fault,imu_stale," "$tmp/rec/events.csv" | head -1 | cut -d, -f2)
+# S12 latches, S14: no automatic restart: every tick from the fault on is in mode fault.
+awk -F, -v f="$fault_ns" '/^[0-9]/ && $1 >= f { n++; if ($2 != "fault") bad++ }
+  END { printf "ticks from the fault on: %d, not in fault: %d\n", n, bad; exit !(n > 0 && bad == 0) }' \
+  "$tmp/rec/replay_out.csv" || { echo "FAIL: the S12 fault did not hold"; exit 1; }
+
+echo "== replay"
+"$HESA" replay --config "$tmp/serial.yaml" --input "$tmp/rec/raw.csv" --ticks "$tmp/rec/ticks.csv" \
+  --output "$tmp/replay.csv" --quiet
+cols() { grep -v '^#' "$1" | cut -d, -f1,2,3,10,17; }
+cols "$tmp/rec/replay_out.csv" >"$tmp/a"
+cols "$tmp/replay.csv" >"$tmp/b"
+echo "recorded rows $(wc -l <"$tmp/a"), replayed rows $(wc -l <"$tmp/b"); modes: $(cut -d, -f2 "$tmp/a" | tail -n +2 | uniq | tr '\n' ' ')"
+diff "$tmp/a" "$tmp/b" >/dev/null || { echo "FAIL: replay differs"; diff "$tmp/a" "$tmp/b" | head; exit 1; }
+echo PASS
