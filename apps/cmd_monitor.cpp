@@ -152,9 +152,10 @@ int run_monitor(const MonitorOptions& o) {
       return received > 0 ? kExitOk : kExitFailure;
     }
     while (sub.take_event(e)) {
-      std::fprintf(stdout, "%sevent tick %llu: %s %s value %g threshold %g\n", tty ? "\n" : "",
+      std::fprintf(stdout, "event tick %llu: %s %s value %g threshold %g\n",
                    static_cast<unsigned long long>(e.tick()), e.kind().c_str(), e.name().c_str(),
                    e.value(), e.threshold());
+      drawn_lines = 0;  // the live view is redrawn below the event
     }
     while (sub.take_health(h)) {
       ++health_received;
