@@ -41,6 +41,27 @@ double AdaptiveOscillator::fundamental_phase() const noexcept {
   return state_.phase_rad[0] / (2.0 * kPi);
 }
 
+void AdaptiveOscillator::correct_frequency(double frequency_hz, double weight) noexcept {
+  if (!std::isfinite(frequency_hz) || !(frequency_hz > 0.0)) return;
+  const double w = std::clamp(weight, 0.0, 1.0);
+  state_.omega_rad_s = std::clamp(
+      state_.omega_rad_s + w * (2.0 * kPi * frequency_hz - state_.omega_rad_s), min_omega_rad_s_,
+      max_omega_rad_s_);
+}
+
+void AdaptiveOscillator::seed(double centre_rad, double amplitude_rad) noexcept {
+  if (!std::isfinite(centre_rad) || !std::isfinite(amplitude_rad) || !(amplitude_rad > 0.0)) return;
+  auto& s = state_;
+  s.offset_rad = centre_rad;
+  for (std::size_t i = 0; i < n_; ++i) {
+    s.phase_rad[i] = std::fmod(static_cast<double>(i + 1) * 0.5 * kPi, 2.0 * kPi);
+    s.amplitude_rad[i] = i == 0 ? amplitude_rad : 0.01;
+  }
+  double estimate = s.offset_rad;
+  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * std::sin(s.phase_rad[i]);
+  s.estimate_rad = estimate;
+}
+
 void AdaptiveOscillator::update(double q, double dt_s) noexcept {
   if (!std::isfinite(q) || !(dt_s > 0.0)) return;
   auto& s = state_;

@@ -42,6 +42,12 @@ class AdaptiveOscillator {
   /// rt-safe. θ̂ predicted `ahead_s` into the future.
   double predict(double ahead_s) const noexcept;
   void reset() noexcept;
+  /// rt-safe. Moves ω by `weight` ∈ [0, 1] of the way to 2π·`frequency_hz` (clamped to the
+  /// configured band): the stride frequency measured from the gait events.
+  void correct_frequency(double frequency_hz, double weight) noexcept;
+  /// rt-safe. Warm start at a maximum-flexion event: offset a_0 = `centre_rad`, fundamental
+  /// amplitude `amplitude_rad` at phase π/2 (its maximum), the harmonics small and in phase.
+  void seed(double centre_rad, double amplitude_rad) noexcept;
   /// Phase of the fundamental oscillator, [0, 1).
   double fundamental_phase() const noexcept;
   const AdaptiveOscillatorState& state() const noexcept { return state_; }

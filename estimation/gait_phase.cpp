@@ -28,6 +28,14 @@ double wrap_half(double x) noexcept { return x - std::round(x); }
 /// Largest lag of the portrait's stride progress behind the time since the stride began, as a
 /// fraction of the running stride period, before the phase is no longer trusted.
 constexpr double kMaxProgressLag = 0.25;
+/// Early in the stride the portrait is not trusted alone: the phase is the time since the
+/// maximum-flexion event over the running stride period up to kTimingBlendStart of the stride,
+/// then blends linearly into the portrait by kTimingBlendEnd (calibrated: docs/gait.md).
+constexpr double kTimingBlendStart = 0.15;
+constexpr double kTimingBlendEnd = 0.25;
+/// Weight of the gait events' stride frequency in the oscillator's ω at each plausible maximum
+/// flexion once walking (before walking is confirmed: 1, ω is set). Calibrated: docs/gait.md.
+constexpr double kOscillatorFrequencyPull = 0.5;
 }  // namespace
 
 GaitPhaseEstimator::GaitPhaseEstimator(const GaitPhaseConfig& config)
@@ -115,6 +123,7 @@ void GaitPhaseEstimator::finish_stride(const StrideStats& stats, bool plausible,
   state_.stride_start_s = time_s;
   state_.stride_start_turns = state_.portrait_turns;
   state_.progress = 0.0;
+  state_.output_progress = 0.0;
   state_.bin_entry_s.fill(-1.0);
 }
 
@@ -124,6 +133,7 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
     return output_;
   }
   const StrideStats stats_before = events_.state().current;
+  const bool was_walking = events_.state().walking;
   const std::uint8_t ev = events_.update(q, v, dt_s);
   const auto& es = events_.state();
   const double t = es.time_s;
@@ -132,9 +142,22 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
     const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;
     finish_stride(stats_before, plausible, t);
-    // Anchor the oscillator's phase to maximum flexion (circular low-pass).
+    // Lock the oscillator to the gait events. Its own frequency adaptation drifts while the
+    // wearer stands (it fits the sway) and, from there, needs many strides at a walking onset;
+    // so: ω is pulled to the events' stride frequency at every plausible stride, and until
+    // walking is confirmed the oscillator is warm-started from the stride just completed
+    // (centre, half range, fundamental at its maximum) and its offset is set, not filtered.
+    if (plausible && es.stride_period_s > 0.0) {
+      oscillator_.correct_frequency(1.0 / es.stride_period_s,
+                                    was_walking ? kOscillatorFrequencyPull : 1.0);
+      if (!was_walking) {
+        oscillator_.seed(0.5 * (stats_before.flexion_max_rad + stats_before.flexion_min_rad),
+                         0.5 * (stats_before.flexion_max_rad - stats_before.flexion_min_rad));
+      }
+    }
+    // Anchor the oscillator's phase to maximum flexion (circular low-pass once walking).
     const double measured = oscillator_.fundamental_phase();
-    if (!state_.oscillator_anchored) {
+    if (!state_.oscillator_anchored || !was_walking) {
       state_.oscillator_offset = measured;
       state_.oscillator_anchored = true;
     } else {
@@ -153,6 +176,16 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
       progress = std::max(progress, state_.progress);  // monotone within the stride
     }
     state_.progress = progress;
+    if (es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0) {
+      const double tau = (t - state_.stride_start_s) / es.stride_period_s;
+      const double w = std::clamp(
+          (kTimingBlendEnd - tau) / (kTimingBlendEnd - kTimingBlendStart), 0.0, 1.0);
+      progress = w * std::min(tau, 0.999999) + (1.0 - w) * progress;
+    }
+    if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) == 0) {
+      progress = std::max(progress, state_.output_progress);
+    }
+    state_.output_progress = progress;
   } else {
     const double portrait = portrait_progress(q, v, t);
     state_.progress = (ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0

@@ -58,6 +58,7 @@ struct GaitPhaseState {
   double stride_start_turns = 0.0;
   double stride_start_s = -1.0;
   double progress = 0.0;           ///< monotone stride progress since maximum flexion, [0, 1)
+  double output_progress = 0.0;
   std::array<double, kPhaseTableBins + 1> table{};       ///< progress → time fraction
   std::array<double, kPhaseTableBins> bin_entry_s{};     ///< this stride's first entry per bin
   bool table_learned = false;

@@ -170,26 +170,12 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
       EXPECT_LE(std::abs(r.mean_err), 0.01);  // max_flexion_phase is calibrated
       EXPECT_LE(r.misses, r.strikes / 50);
       EXPECT_GT(r.strikes, 400);
-      if (m == 0) {
-        // phase_portrait: phase RMSE target met (measured 0.97 / 0.94 %).
-        EXPECT_LE(r.rmse, 0.03);
-        EXPECT_GT(r.rmse, 0.004);  // two-sided: half the measured figure
-        // TARGET NOT MET (reported in BENCHMARKS.md): heel-strike MAE measured 42.8 / 39.0 ms
-        // against <= 30 ms, a systematic +40 ms: the phase lags ~3 % in the first 5 % after
-        // heel strike (the linearising map is flat just after the maximum-flexion reset). This
-        // band pins the measured figure so that a fix or a regression shows.
-        EXPECT_GT(r.hs_mae_ms, 30.0) << "heel-strike target now met: tighten this test";
-        EXPECT_LT(r.hs_mae_ms, 50.0);
-      } else {
-        // adaptive_oscillator: heel-strike MAE target met (measured 6.6 / 4.4 ms).
-        EXPECT_LE(r.hs_mae_ms, 30.0);
-        EXPECT_GT(r.hs_mae_ms, 1.0);  // two-sided
-        // TARGET NOT MET (reported in BENCHMARKS.md): phase RMSE measured 4.69 / 4.82 % against
-        // <= 3 %; the per-phase mean error is small (<= 0.7 %), the RMSE comes from slips of
-        // the oscillator (9 heel strikes per leg without an estimate within 0.3 s). Pinned:
-        EXPECT_GT(r.rmse, 0.03) << "phase RMSE target now met: tighten this test";
-        EXPECT_LT(r.rmse, 0.06);
-      }
+      // Issue 4 targets, both estimators (measured: BENCHMARKS.md, "Gait phase and assist").
+      EXPECT_LE(r.rmse, 0.03);
+      EXPECT_LE(r.hs_mae_ms, 30.0);
+      // Two-sided: an error of exactly zero would mean the truth is scored against itself.
+      EXPECT_GT(r.rmse, 0.001);
+      EXPECT_GT(r.hs_mae_ms, 0.2);
     }
   }
 }
