@@ -37,8 +37,9 @@ inline double burst_shape(double phase, double onset, double peak, double offset
 /// normalised so that its maximum magnitude over the cycle is `peak` when r₂ = 0.
 inline double phase_oscillator_shape(double phase, double shift, double second_ratio,
                                      double second_shift) noexcept {
-  return std::sin(2.0 * kPi * (phase - shift)) +
-         second_ratio * std::sin(4.0 * kPi * (phase - second_shift));
+  const double first = std::sin(2.0 * kPi * (phase - shift));
+  if (second_ratio == 0.0) return first;  // the default: no second sine to evaluate
+  return first + second_ratio * std::sin(4.0 * kPi * (phase - second_shift));
 }
 
 }  // namespace hesa::controller

@@ -77,7 +77,15 @@ std::string validate(const AssistConfig& c, double safety_ramp_time_s) {
 }
 
 AssistController::AssistController(const AssistConfig& config, double mass_kg, double dt_s)
-    : active_{config, config}, pending_(config), mass_kg_(mass_kg), dt_s_(dt_s) {}
+    : active_{config, config}, pending_(config), mass_kg_(mass_kg), dt_s_(dt_s) {
+  active_delay_ticks_.fill(delay_ticks(config));
+}
+
+std::size_t AssistController::delay_ticks(const AssistConfig& c) const noexcept {
+  return static_cast<std::size_t>(
+      std::clamp(std::lround(c.delayed_feedback.delay_s / dt_s_), 0L,
+                 static_cast<long>(AssistState::kDelayCapacity - 1)));
+}
 
 double AssistController::max_delay_s() const noexcept {
   return static_cast<double>(AssistState::kDelayCapacity - 1) * dt_s_;
@@ -157,50 +165,60 @@ AssistController::RawTorque AssistController::raw_torque(
 
 void AssistController::step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
                             std::array<double, kSideCount>& torque_nm) noexcept {
+  begin_tick(legs, enabled);
+  for (std::size_t i = 0; i < kSideCount; ++i) {
+    torque_nm[i] = step_leg(static_cast<Side>(i), legs, enabled);
+  }
+}
+
+void AssistController::begin_tick(const std::array<LegAssistInput, kSideCount>& legs,
+                                  bool enabled) noexcept {
   // Delayed-feedback history (always recorded, so a switch to it has a filled delay line).
   const auto& l = legs[index(Side::kLeft)];
   const auto& r = legs[index(Side::kRight)];
-  const double y = (l.angles_valid && r.angles_valid)
-                       ? std::sin(r.hip_flexion_rad) - std::sin(l.hip_flexion_rad)
-                       : 0.0;
-  state_.delay_line[state_.delay_head] = y;
+  state_.delay_right_rad[state_.delay_head] = r.hip_flexion_rad;
+  state_.delay_left_rad[state_.delay_head] = l.hip_flexion_rad;
+  state_.delay_valid[state_.delay_head] = l.angles_valid && r.angles_valid;
   state_.delay_head = (state_.delay_head + 1) % AssistState::kDelayCapacity;
   state_.delay_filled = std::min(state_.delay_filled + 1, AssistState::kDelayCapacity);
   state_.bench_time_s = enabled ? state_.bench_time_s + dt_s_ : 0.0;
+}
 
-  for (std::size_t i = 0; i < kSideCount; ++i) {
-    const auto side = static_cast<Side>(i);
-    // New parameters at this leg's stride boundary, or at once while its gain is zero.
-    if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) {
-      active_[i] = pending_;
-      state_.pending[i] = false;
-      state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
-    }
-    const auto& c = active_[i];
-    const auto delay_ticks = static_cast<std::size_t>(
-        std::clamp(std::lround(c.delayed_feedback.delay_s / dt_s_), 0L,
-                   static_cast<long>(AssistState::kDelayCapacity - 1)));
-    double delayed = 0.0;
-    if (state_.delay_filled > delay_ticks) {
-      const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay_ticks) %
-                             AssistState::kDelayCapacity;
-      delayed = state_.delay_line[at];
-    }
-    const RawTorque rt = legs[i].present ? raw_torque(side, legs, delayed) : RawTorque{};
-    const double raw = rt.torque;
-    const bool active = enabled && rt.available && std::isfinite(raw);
-    if (!enabled || !legs[i].present || !std::isfinite(raw)) {
-      state_.gain[i] = 0.0;  // withdrawn: re-entry ramps in from zero (S5)
-    } else if (active) {
-      state_.gain[i] = std::min(1.0, state_.gain[i] + dt_s_ / c.ramp_in_s);
-    } else {
-      // The strategy cannot assist (phase unknown, not walking): its torque is zero at once
-      // (the supervisor's rate limit S4 bounds the drop) and the gain ramps out, so that a
-      // return of the phase within ramp_out_s resumes smoothly, and from zero after that.
-      state_.gain[i] = std::max(0.0, state_.gain[i] - dt_s_ / c.ramp_out_s);
-    }
-    torque_nm[i] = active ? state_.gain[i] * raw : 0.0;
+double AssistController::step_leg(Side side, const std::array<LegAssistInput, kSideCount>& legs,
+                                  bool enabled) noexcept {
+  const std::size_t i = index(side);
+  // New parameters at this leg's stride boundary, or at once while its gain is zero.
+  if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) {
+    active_[i] = pending_;
+    active_delay_ticks_[i] = delay_ticks(pending_);
+    state_.pending[i] = false;
+    state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
   }
+  const auto& c = active_[i];
+  const std::size_t delay = active_delay_ticks_[i];
+  double delayed = 0.0;
+  if (static_cast<StrategyKind>(c.strategy) == StrategyKind::kDelayedFeedback &&
+      state_.delay_filled > delay) {
+    const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay) %
+                           AssistState::kDelayCapacity;
+    if (state_.delay_valid[at]) {
+      delayed = std::sin(state_.delay_right_rad[at]) - std::sin(state_.delay_left_rad[at]);
+    }
+  }
+  const RawTorque rt = legs[i].present ? raw_torque(side, legs, delayed) : RawTorque{};
+  const double raw = rt.torque;
+  const bool active = enabled && rt.available && std::isfinite(raw);
+  if (!enabled || !legs[i].present || !std::isfinite(raw)) {
+    state_.gain[i] = 0.0;  // withdrawn: re-entry ramps in from zero (S5)
+  } else if (active) {
+    state_.gain[i] = std::min(1.0, state_.gain[i] + dt_s_ / c.ramp_in_s);
+  } else {
+    // The strategy cannot assist (phase unknown, not walking): its torque is zero at once
+    // (the supervisor's rate limit S4 bounds the drop) and the gain ramps out, so that a
+    // return of the phase within ramp_out_s resumes smoothly, and from zero after that.
+    state_.gain[i] = std::max(0.0, state_.gain[i] - dt_s_ / c.ramp_out_s);
+  }
+  return active ? state_.gain[i] * raw : 0.0;
 }
 
 }  // namespace hesa::controller

@@ -100,7 +100,11 @@ struct AssistState {
   std::array<bool, kSideCount> pending{};  ///< a parameter change waits for this leg's stride
   double bench_time_s = 0.0;
   static constexpr std::size_t kDelayCapacity = 2048;
-  std::array<double, kDelayCapacity> delay_line{};  ///< y history for delayed feedback
+  /// History for delayed feedback: both hip angles (y = sin q_R − sin q_L is formed when read,
+  /// so that strategies which do not use it pay no sine per tick) and whether both were valid.
+  std::array<double, kDelayCapacity> delay_right_rad{};
+  std::array<double, kDelayCapacity> delay_left_rad{};
+  std::array<bool, kDelayCapacity> delay_valid{};
   std::size_t delay_head = 0;
   std::size_t delay_filled = 0;
 };
@@ -114,6 +118,13 @@ class AssistController {
   /// and the operator's request). Writes the desired torque per side (Nm, + flexion).
   void step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
             std::array<double, kSideCount>& torque_nm) noexcept;
+
+  /// The two halves of step(), for per-leg measurement: begin_tick() records what the tick
+  /// shares between the legs (delayed-feedback history, bench time); step_leg() is one leg.
+  /// step() is begin_tick() then step_leg() for the left and the right leg. rt-safe.
+  void begin_tick(const std::array<LegAssistInput, kSideCount>& legs, bool enabled) noexcept;
+  double step_leg(Side side, const std::array<LegAssistInput, kSideCount>& legs,
+                  bool enabled) noexcept;
 
   /// Queues new parameters; each leg takes them at its next stride boundary (or at once while
   /// it assists with zero gain), then ramps in again (S5). Not rt-safe on a different strategy
@@ -133,8 +144,10 @@ class AssistController {
   RawTorque raw_torque(Side side, const std::array<LegAssistInput, kSideCount>& legs,
                        double delayed_y) const noexcept;
   double scale(const AssistConfig& c) const noexcept;
+  std::size_t delay_ticks(const AssistConfig& c) const noexcept;
 
   std::array<AssistConfig, kSideCount> active_;
+  std::array<std::size_t, kSideCount> active_delay_ticks_{};  ///< delay_ticks(active_[i])
   AssistConfig pending_;
   double mass_kg_;
   double dt_s_;

@@ -7,6 +7,11 @@
 
 namespace hesa::estimation {
 
+namespace {
+/// Largest phase step (rad per tick) whose sine and cosine are taken from the series.
+constexpr double kMaxRotationStep = 0.25;
+}  // namespace
+
 void describe(schema::Section& s, AdaptiveOscillatorConfig& c) {
   s.integer("harmonics", c.harmonics, 1, static_cast<std::int64_t>(kMaxOscillatorHarmonics),
             "number of harmonic oscillators learning the hip trajectory", 3);
@@ -35,6 +40,22 @@ void AdaptiveOscillator::reset() noexcept {
   state_ = AdaptiveOscillatorState{};
   state_.omega_rad_s = 2.0 * kPi * config_.initial_frequency_hz;
   for (std::size_t i = 0; i < n_; ++i) state_.amplitude_rad[i] = 0.01;
+  refresh();
+}
+
+void AdaptiveOscillator::set_state(const AdaptiveOscillatorState& s) noexcept {
+  state_ = s;
+  refresh();
+}
+
+void AdaptiveOscillator::refresh() noexcept {
+  double estimate = state_.offset_rad;
+  for (std::size_t i = 0; i < n_; ++i) {
+    sin_phase_[i] = std::sin(state_.phase_rad[i]);
+    cos_phase_[i] = std::cos(state_.phase_rad[i]);
+    estimate += state_.amplitude_rad[i] * sin_phase_[i];
+  }
+  state_.estimate_rad = estimate;
 }
 
 double AdaptiveOscillator::fundamental_phase() const noexcept {
@@ -57,9 +78,7 @@ void AdaptiveOscillator::seed(double centre_rad, double amplitude_rad) noexcept 
     s.phase_rad[i] = std::fmod(static_cast<double>(i + 1) * 0.5 * kPi, 2.0 * kPi);
     s.amplitude_rad[i] = i == 0 ? amplitude_rad : 0.01;
   }
-  double estimate = s.offset_rad;
-  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * std::sin(s.phase_rad[i]);
-  s.estimate_rad = estimate;
+  refresh();
 }
 
 void AdaptiveOscillator::update(double q, double dt_s) noexcept {
@@ -71,21 +90,61 @@ void AdaptiveOscillator::update(double q, double dt_s) noexcept {
   const double e = q - s.estimate_rad;
   s.error_rad = e;
   const double coupling = e / sum_a;
-  const double omega_step = config_.frequency_gain * coupling * std::cos(s.phase_rad[0]);
+  const double omega_step = config_.frequency_gain * coupling * cos_phase_[0];
+  constexpr double kTwoPi = 2.0 * kPi;
   for (std::size_t i = 0; i < n_; ++i) {
     const double harmonic = static_cast<double>(i + 1);
     const double phase_rate =
-        harmonic * s.omega_rad_s + config_.phase_gain * coupling * std::cos(s.phase_rad[i]);
-    const double sin_phase = std::sin(s.phase_rad[i]);
-    s.amplitude_rad[i] += dt_s * config_.amplitude_gain * e * sin_phase;
-    s.phase_rad[i] = std::fmod(s.phase_rad[i] + dt_s * phase_rate, 2.0 * kPi);
-    if (s.phase_rad[i] < 0.0) s.phase_rad[i] += 2.0 * kPi;
+        harmonic * s.omega_rad_s + config_.phase_gain * coupling * cos_phase_[i];
+    s.amplitude_rad[i] += dt_s * config_.amplitude_gain * e * sin_phase_[i];
+    // Wrap to [0, 2π): one step moves the phase by far less than a turn, so one subtraction
+    // or addition suffices (exact, as fmod is); fmod stays for anything larger.
+    const double step = dt_s * phase_rate;
+    double phase = s.phase_rad[i] + step;
+    bool exact = false;
+    if (phase >= kTwoPi) {
+      phase -= kTwoPi;
+      exact = true;
+    } else if (phase < 0.0) {
+      phase += kTwoPi;
+      exact = true;
+    }
+    if (!(phase >= 0.0 && phase < kTwoPi)) {
+      phase = std::fmod(phase, kTwoPi);
+      if (phase < 0.0) phase += kTwoPi;
+    }
+    s.phase_rad[i] = phase;
+    // sin/cos of the new phase: the old ones rotated by the (small) step, whose sine and cosine
+    // are Taylor series to the 11th / 12th power (truncation < 1e-17 for |step| ≤ 0.25), instead of
+    // two libm calls per harmonic and tick. Recomputed exactly at every turn of the phase (so
+    // the rounding of the rotations never accumulates over more than one turn) and for a large
+    // step.
+    if (exact || !(std::abs(step) <= kMaxRotationStep)) {
+      sin_phase_[i] = std::sin(phase);
+      cos_phase_[i] = std::cos(phase);
+    } else {
+      const double d2 = step * step;
+      const double sin_step =
+          step * (1.0 + d2 * (-1.0 / 6.0 +
+                              d2 * (1.0 / 120.0 +
+                                    d2 * (-1.0 / 5040.0 +
+                                          d2 * (1.0 / 362880.0 + d2 * (-1.0 / 39916800.0))))));
+      const double cos_step =
+          1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 +
+                                   d2 * (-1.0 / 720.0 +
+                                         d2 * (1.0 / 40320.0 +
+                                               d2 * (-1.0 / 3628800.0 + d2 / 479001600.0)))));
+      const double sp = sin_phase_[i];
+      const double cp = cos_phase_[i];
+      sin_phase_[i] = sp * cos_step + cp * sin_step;
+      cos_phase_[i] = cp * cos_step - sp * sin_step;
+    }
   }
   s.offset_rad += dt_s * config_.amplitude_gain * e;
   s.omega_rad_s = std::clamp(s.omega_rad_s + dt_s * omega_step, min_omega_rad_s_,
                              max_omega_rad_s_);
   double estimate = s.offset_rad;
-  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * std::sin(s.phase_rad[i]);
+  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * sin_phase_[i];
   s.estimate_rad = estimate;
 }
 

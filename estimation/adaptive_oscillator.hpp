@@ -51,14 +51,18 @@ class AdaptiveOscillator {
   /// Phase of the fundamental oscillator, [0, 1).
   double fundamental_phase() const noexcept;
   const AdaptiveOscillatorState& state() const noexcept { return state_; }
-  void set_state(const AdaptiveOscillatorState& s) noexcept { state_ = s; }
+  void set_state(const AdaptiveOscillatorState& s) noexcept;
 
  private:
+  /// θ̂ from the state, and sin/cos of every phase for the next update.
+  void refresh() noexcept;
   AdaptiveOscillatorConfig config_;
   std::size_t n_;
   double min_omega_rad_s_;
   double max_omega_rad_s_;
   AdaptiveOscillatorState state_;
+  std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
+  std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
 };
 
 }  // namespace hesa::estimation

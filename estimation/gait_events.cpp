@@ -84,6 +84,8 @@ std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
     state_.slot_min_rad.fill(q);
     state_.current = empty_stats();
     state_.slot_start_s = state_.time_s;
+    state_.others_max_rad = q;
+    state_.others_min_rad = q;
     state_.started = true;
   }
   if (state_.time_s - state_.slot_start_s >= slot_s_) {
@@ -91,6 +93,16 @@ std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
     state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)] = q;
     state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)] = q;
     state_.slot_start_s = state_.time_s;
+    // The window's extremes without the new slot, once per slot rather than every tick.
+    double hi = -kInf;
+    double lo = kInf;
+    for (int i = 0; i < GaitEventsState::kSlots; ++i) {
+      if (i == state_.slot_index) continue;
+      hi = std::max(hi, state_.slot_max_rad[static_cast<std::size_t>(i)]);
+      lo = std::min(lo, state_.slot_min_rad[static_cast<std::size_t>(i)]);
+    }
+    state_.others_max_rad = hi;
+    state_.others_min_rad = lo;
   }
   auto& smax = state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)];
   auto& smin = state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)];
@@ -98,8 +110,10 @@ std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
   smin = std::min(smin, q);
   widen(state_.current, q, v);
 
-  const double range = recent_range_rad();
-  const double lo = recent_min_rad();
+  // Same as recent_range_rad() / recent_min_rad(), from the cached extremes of the other slots.
+  const double window_max = std::max(state_.others_max_rad, smax);
+  const double lo = std::min(state_.others_min_rad, smin);
+  const double range = window_max > lo ? window_max - lo : 0.0;
   const bool moving_enough = range >= min_amplitude_rad_;
 
   if (v > hysteresis_rad_s_) state_.velocity_was_positive = true;

@@ -64,6 +64,8 @@ struct GaitEventsState {
   std::array<double, kSlots> slot_min_rad{};
   int slot_index = 0;
   double slot_start_s = 0.0;
+  double others_max_rad = 0.0;  ///< max / min over every slot but slot_index (cached per slot)
+  double others_min_rad = 0.0;
   bool started = false;
 };
 

@@ -137,11 +137,15 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   const std::uint8_t ev = events_.update(q, v, dt_s);
   const auto& es = events_.state();
   const double t = es.time_s;
-  oscillator_.update(q, dt_s);
+  const bool use_oscillator = method_ == PhaseMethod::kAdaptiveOscillator;
+  if (use_oscillator) oscillator_.update(q, dt_s);
 
   if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
     const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;
     finish_stride(stats_before, plausible, t);
+  }
+  if (use_oscillator && (ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
+    const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;
     // Lock the oscillator to the gait events. Its own frequency adaptation drifts while the
     // wearer stands (it fits the sway) and, from there, needs many strides at a walking onset;
     // so: ω is pulled to the events' stride frequency at every plausible stride, and until
@@ -164,7 +168,9 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
       state_.oscillator_offset =
           wrap01(state_.oscillator_offset + 0.5 * wrap_half(measured - state_.oscillator_offset));
     }
-  } else if (!state_.normalised && es.last_max_flexion_time_s >= 0.0) {
+  }
+  if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) == 0 && !state_.normalised &&
+      es.last_max_flexion_time_s >= 0.0) {
     // Before the first complete stride: normalise from the partial stride so far.
     renormalise(es.current);
   }

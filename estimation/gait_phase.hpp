@@ -81,6 +81,7 @@ class GaitPhaseEstimator {
   const GaitPhaseOutput& output() const noexcept { return output_; }
   const GaitPhaseState& state() const noexcept { return state_; }
   const GaitEvents& events() const noexcept { return events_; }
+  /// Runs only with the adaptive_oscillator method (with phase_portrait it stays reset).
   const AdaptiveOscillator& oscillator() const noexcept { return oscillator_; }
 
  private:

@@ -1,5 +1,13 @@
 // Cost of the gait phase estimator and the assist strategy per leg and tick (issue 4 target:
-// ≤ 200 ns per leg), on a synthetic 0.9 Hz hip trajectory sampled at 500 Hz.
+// ≤ 200 ns per leg), on a synthetic 0.9 Hz hip trajectory sampled at 500 Hz, strategy
+// hesa_phase, assist enabled (the strategy's full path: phase valid, ramp, torque).
+//
+//   BM_<estimator>_OneLeg   one leg: GaitPhaseEstimator::update + AssistController::begin_tick
+//                           (the tick's shared part, counted whole for this one leg) +
+//                           AssistController::step_leg for that leg. The issue's figure.
+//   BM_<estimator>_TwoLegTick  both legs as the Cycle runs them (two estimators, one
+//                           AssistController::step); the counter ns_per_leg is time / 2.
+//   BM_Component_*          parts alone, for diagnosis.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -14,62 +22,161 @@ namespace {
 
 using namespace hesa;
 
+constexpr double kDt = 0.002;
+
 struct Sample {
   double q, v;
 };
 
-std::vector<Sample> trajectory() {
+/// 0.9 Hz stride, the second leg half a stride behind.
+std::vector<Sample> trajectory(double phase0) {
   std::vector<Sample> s;
-  const double dt = 0.002;
-  double phase = 0.0;
+  double phase = phase0;
   for (int i = 0; i < 30000; ++i) {
     const double w = 2.0 * kPi * phase;
     s.push_back({deg_to_rad(8.0 + 22.0 * std::cos(w - 5.65) + 4.0 * std::cos(2.0 * w - 1.2)),
                  deg_to_rad(-0.9 * 2.0 * kPi *
                             (22.0 * std::sin(w - 5.65) + 8.0 * std::sin(2.0 * w - 1.2)))});
-    phase += 0.9 * dt;
+    phase += 0.9 * kDt;
     phase -= std::floor(phase);
   }
   return s;
 }
 
-void run(benchmark::State& state, estimation::PhaseMethod method) {
-  const auto traj = trajectory();
+controller::AssistConfig hesa_phase_config() {
+  controller::AssistConfig ac;
+  ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  return ac;
+}
+
+void fill_leg(controller::LegAssistInput& l, const Sample& s,
+              const estimation::GaitPhaseOutput& out) {
+  l.present = true;
+  l.angles_valid = true;
+  l.hip_flexion_rad = s.q;
+  l.phase_valid = out.valid;
+  l.gait_phase = out.phase;
+  l.phase_confidence = out.confidence;
+  l.walking = out.walking;
+  l.heel_strike = (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
+}
+
+/// Runs 20 s of walking first, so that the measured ticks are converged walking (phase valid,
+/// torque non-zero) rather than the start-up.
+constexpr std::size_t kWarmupTicks = 10000;
+
+void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
+  const auto traj = trajectory(0.0);
   estimation::GaitPhaseConfig gc;
   gc.method = static_cast<std::size_t>(method);
   estimation::GaitPhaseEstimator est(gc);
-  controller::AssistConfig ac;
-  ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
-  controller::AssistController assist(ac, 75.0, 0.002);
+  controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
+  std::array<controller::LegAssistInput, kSideCount> legs{};
+  // The other leg is present with valid angles (begin_tick's shared work is then complete:
+  // both legs' delayed-feedback input) but is not stepped: not part of this measurement.
+  legs[1] = {true, true, 0.1, false, 0.0, 0.0, false, false};
+  std::size_t k = 0;
+  for (; k < kWarmupTicks; ++k) {
+    fill_leg(legs[0], traj[k], est.update(traj[k].q, traj[k].v, kDt));
+    assist.begin_tick(legs, true);
+    benchmark::DoNotOptimize(assist.step_leg(Side::kLeft, legs, true));
+  }
+  std::size_t valid = 0;
+  for (auto _ : state) {
+    const Sample& s = traj[k];
+    const auto& out = est.update(s.q, s.v, kDt);
+    fill_leg(legs[0], s, out);
+    assist.begin_tick(legs, true);
+    const double torque = assist.step_leg(Side::kLeft, legs, true);
+    benchmark::DoNotOptimize(torque);
+    valid += out.valid ? 1 : 0;
+    if (++k == traj.size()) k = 0;
+  }
+  state.counters["valid_share"] =
+      static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+
+void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
+  const std::array<std::vector<Sample>, kSideCount> traj{trajectory(0.0), trajectory(0.5)};
+  estimation::GaitPhaseConfig gc;
+  gc.method = static_cast<std::size_t>(method);
+  std::array<estimation::GaitPhaseEstimator, kSideCount> est{estimation::GaitPhaseEstimator(gc),
+                                                            estimation::GaitPhaseEstimator(gc)};
+  controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
   std::array<controller::LegAssistInput, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
   std::size_t k = 0;
-  for (auto _ : state) {
-    const Sample& s = traj[k];
-    const auto& out = est.update(s.q, s.v, 0.002);
-    for (auto& l : legs) {
-      l.present = true;
-      l.angles_valid = true;
-      l.hip_flexion_rad = s.q;
-      l.phase_valid = out.valid;
-      l.gait_phase = out.phase;
-      l.phase_confidence = out.confidence;
-      l.walking = out.walking;
+  auto tick = [&] {
+    for (std::size_t i = 0; i < kSideCount; ++i) {
+      const Sample& s = traj[i][k];
+      fill_leg(legs[i], s, est[i].update(s.q, s.v, kDt));
     }
-    assist.step(legs, true, torque);  // both legs' strategy: counted as two legs below
-    benchmark::DoNotOptimize(torque[0]);
-    if (++k == traj.size()) k = 0;
-  }
-  state.counters["legs"] = 1;
+    assist.step(legs, true, torque);
+    benchmark::DoNotOptimize(torque);
+    if (++k == traj[0].size()) k = 0;
+  };
+  for (std::size_t w = 0; w < kWarmupTicks; ++w) tick();
+  for (auto _ : state) tick();
+  state.counters["ns_per_leg"] = benchmark::Counter(
+      static_cast<double>(2 * state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_PhasePortraitPlusStrategy(benchmark::State& s) {
-  run(s, estimation::PhaseMethod::kPhasePortrait);
+void BM_PhasePortrait_OneLeg(benchmark::State& s) {
+  one_leg(s, estimation::PhaseMethod::kPhasePortrait);
 }
-void BM_AdaptiveOscillatorPlusStrategy(benchmark::State& s) {
-  run(s, estimation::PhaseMethod::kAdaptiveOscillator);
+void BM_AdaptiveOscillator_OneLeg(benchmark::State& s) {
+  one_leg(s, estimation::PhaseMethod::kAdaptiveOscillator);
 }
-BENCHMARK(BM_PhasePortraitPlusStrategy);
-BENCHMARK(BM_AdaptiveOscillatorPlusStrategy);
+void BM_PhasePortrait_TwoLegTick(benchmark::State& s) {
+  two_leg_tick(s, estimation::PhaseMethod::kPhasePortrait);
+}
+void BM_AdaptiveOscillator_TwoLegTick(benchmark::State& s) {
+  two_leg_tick(s, estimation::PhaseMethod::kAdaptiveOscillator);
+}
+
+void BM_Component_GaitEvents(benchmark::State& state) {
+  const auto traj = trajectory(0.0);
+  estimation::GaitEvents ev(estimation::GaitEventsConfig{});
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ev.update(traj[k].q, traj[k].v, kDt));
+    if (++k == traj.size()) k = 0;
+  }
+}
+
+void BM_Component_AdaptiveOscillator(benchmark::State& state) {
+  const auto traj = trajectory(0.0);
+  estimation::AdaptiveOscillator ao(estimation::AdaptiveOscillatorConfig{});
+  std::size_t k = 0;
+  for (auto _ : state) {
+    ao.update(traj[k].q, kDt);
+    benchmark::DoNotOptimize(ao.state().estimate_rad);
+    if (++k == traj.size()) k = 0;
+  }
+}
+
+void BM_Component_StrategyLeg(benchmark::State& state) {
+  controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
+  std::array<controller::LegAssistInput, kSideCount> legs{};
+  legs[0] = {true, true, 0.2, true, 0.0, 1.0, true, false};
+  legs[1] = {true, true, 0.1, false, 0.0, 0.0, false, false};
+  double phase = 0.0;
+  for (auto _ : state) {
+    phase += 0.0018;
+    if (phase >= 1.0) phase -= 1.0;
+    legs[0].gait_phase = phase;
+    assist.begin_tick(legs, true);
+    benchmark::DoNotOptimize(assist.step_leg(Side::kLeft, legs, true));
+  }
+}
+
+BENCHMARK(BM_PhasePortrait_OneLeg);
+BENCHMARK(BM_AdaptiveOscillator_OneLeg);
+BENCHMARK(BM_PhasePortrait_TwoLegTick);
+BENCHMARK(BM_AdaptiveOscillator_TwoLegTick);
+BENCHMARK(BM_Component_GaitEvents);
+BENCHMARK(BM_Component_AdaptiveOscillator);
+BENCHMARK(BM_Component_StrategyLeg);
 
 }  // namespace

@@ -1,2 +1,3 @@
 hesa_test(test_gait_phase SOURCES test_gait_phase.cpp DEPS hesa::estimation LABELS unit)
 hesa_test(test_assist SOURCES test_assist.cpp DEPS hesa::controller LABELS unit)
+hesa_test(test_gait_no_allocation SOURCES test_gait_no_allocation.cpp DEPS hesa::controller LABELS unit)

@@ -1,0 +1,104 @@
+// Issue 4: the phase estimator and the strategy step allocate nothing (DESIGN.md: no heap on
+// the control thread). This binary replaces the global operator new to count allocations
+// around both estimators and every strategy over walking, stopping and invalid input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+#include "controller/assist_strategy.hpp"
+#include "estimation/gait_phase.hpp"
+#include "synthetic_gait.hpp"
+
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// GCC cannot see that these deletes pair with the malloc-based new above.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace hesa {
+namespace {
+
+constexpr double kDt = 0.002;
+
+TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
+  // Walk 30 s, stand 5 s, walk 25 s (built before counting: the vector allocates).
+  const auto gait = test::make_gait(
+      60.0, kDt, [](double t) { return t < 30.0 || t >= 35.0 ? 0.95 : 0.0; }, 0.3);
+  std::array<estimation::GaitPhaseEstimator, 2> est{
+      estimation::GaitPhaseEstimator([] {
+        estimation::GaitPhaseConfig c;
+        c.method = static_cast<std::size_t>(estimation::PhaseMethod::kPhasePortrait);
+        return c;
+      }()),
+      estimation::GaitPhaseEstimator([] {
+        estimation::GaitPhaseConfig c;
+        c.method = static_cast<std::size_t>(estimation::PhaseMethod::kAdaptiveOscillator);
+        return c;
+      }())};
+  controller::AssistConfig configs[4];
+  configs[0].strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  configs[1].strategy = static_cast<std::size_t>(controller::StrategyKind::kSplineProfile);
+  configs[2].strategy = static_cast<std::size_t>(controller::StrategyKind::kDelayedFeedback);
+  configs[3].strategy = static_cast<std::size_t>(controller::StrategyKind::kBench);
+  configs[3].bench_mode = true;
+  configs[3].bench.profile = static_cast<std::size_t>(controller::BenchProfile::kChirp);
+  controller::AssistController assist(configs[0], 75.0, kDt);
+
+  const std::uint64_t probe = g_allocations.load();
+  ::operator delete(::operator new(8));  // the counter is live (a call, not elidable)
+  ASSERT_EQ(g_allocations.load(), probe + 1);
+
+  const std::uint64_t before = g_allocations.load();
+  std::array<controller::LegAssistInput, kSideCount> legs{};
+  std::array<double, kSideCount> torque{};
+  int valid_ticks = 0;
+  double torque_abs_sum = 0.0;
+  for (std::size_t k = 0; k < gait.size(); ++k) {
+    const auto& g = gait[k];
+    // A burst of non-finite input at 50 s resets the estimators.
+    const double q = (k % 25000 == 24999) ? std::numeric_limits<double>::quiet_NaN() : g.flexion_rad;
+    for (std::size_t i = 0; i < kSideCount; ++i) {
+      const auto& out = est[i].update(q, g.velocity_rad_s, kDt);
+      valid_ticks += out.valid ? 1 : 0;
+      legs[i] = {true, std::isfinite(q), g.flexion_rad * (i == 0 ? 1.0 : -1.0), out.valid,
+                 out.phase, out.confidence, out.walking,
+                 (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0};
+    }
+    if (k % 5000 == 0) assist.request_parameters(configs[(k / 5000) % 4]);
+    if (k % 2 == 0) {
+      assist.step(legs, true, torque);
+    } else {
+      assist.begin_tick(legs, true);
+      for (std::size_t i = 0; i < kSideCount; ++i) {
+        torque[i] = assist.step_leg(static_cast<Side>(i), legs, true);
+      }
+    }
+    torque_abs_sum += std::abs(torque[0]) + std::abs(torque[1]);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0u);
+  // The path under test really ran: phases valid and torque commanded.
+  EXPECT_GT(valid_ticks, 20000);
+  EXPECT_GT(torque_abs_sum, 0.0);
+}
+
+}  // namespace
+}  // namespace hesa
