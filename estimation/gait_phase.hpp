@@ -5,9 +5,13 @@
 //  - phase_portrait: φ = atan2(−k·(θ̇ − θ̇_c), θ − θ_c) with centre and scale renormalised once
 //    per stride (Villarreal & Gregg; Quintero; the HeSA phase angle), then linearised in time by
 //    a monotone map learned from the previous stride (a hip trajectory is not a pure sine, so the
-//    raw portrait angle runs unevenly through the stride);
+//    raw portrait angle runs unevenly through the stride); over the first 15–25 % of the stride
+//    (through heel strike, where the portrait stalls) the phase is timed from the
+//    maximum-flexion event with the running stride period instead;
 //  - adaptive_oscillator: the fundamental oscillator's phase (adaptive_oscillator.hpp), its
-//    offset to maximum flexion learned at every maximum-flexion event.
+//    offset to maximum flexion learned at every maximum-flexion event, its frequency pulled to
+//    the events' stride frequency, warm-started from the first strides of a walking bout.
+// docs/gait.md gives the reasons and the calibrated constants.
 //
 // Both anchor the phase at the maximum-flexion event, which the hip reaches late in swing; the
 // heel-strike offset `max_flexion_phase` (gait phase at which maximum flexion occurs) is a
