@@ -42,17 +42,27 @@ class AdaptiveOscillator {
   /// rt-safe. θ̂ predicted `ahead_s` into the future.
   double predict(double ahead_s) const noexcept;
   void reset() noexcept;
+  /// rt-safe. Moves ω by `weight` ∈ [0, 1] of the way to 2π·`frequency_hz` (clamped to the
+  /// configured band): the stride frequency measured from the gait events.
+  void correct_frequency(double frequency_hz, double weight) noexcept;
+  /// rt-safe. Warm start at a maximum-flexion event: offset a_0 = `centre_rad`, fundamental
+  /// amplitude `amplitude_rad` at phase π/2 (its maximum), the harmonics small and in phase.
+  void seed(double centre_rad, double amplitude_rad) noexcept;
   /// Phase of the fundamental oscillator, [0, 1).
   double fundamental_phase() const noexcept;
   const AdaptiveOscillatorState& state() const noexcept { return state_; }
-  void set_state(const AdaptiveOscillatorState& s) noexcept { state_ = s; }
+  void set_state(const AdaptiveOscillatorState& s) noexcept;
 
  private:
+  /// θ̂ from the state, and sin/cos of every phase for the next update.
+  void refresh() noexcept;
   AdaptiveOscillatorConfig config_;
   std::size_t n_;
   double min_omega_rad_s_;
   double max_omega_rad_s_;
   AdaptiveOscillatorState state_;
+  std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
+  std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
 };
 
 }  // namespace hesa::estimation

@@ -5,9 +5,13 @@
 //  - phase_portrait: φ = atan2(−k·(θ̇ − θ̇_c), θ − θ_c) with centre and scale renormalised once
 //    per stride (Villarreal & Gregg; Quintero; the HeSA phase angle), then linearised in time by
 //    a monotone map learned from the previous stride (a hip trajectory is not a pure sine, so the
-//    raw portrait angle runs unevenly through the stride);
+//    raw portrait angle runs unevenly through the stride); over the first 15–25 % of the stride
+//    (through heel strike, where the portrait stalls) the phase is timed from the
+//    maximum-flexion event with the running stride period instead;
 //  - adaptive_oscillator: the fundamental oscillator's phase (adaptive_oscillator.hpp), its
-//    offset to maximum flexion learned at every maximum-flexion event.
+//    offset to maximum flexion learned at every maximum-flexion event, its frequency pulled to
+//    the events' stride frequency, warm-started from the first strides of a walking bout.
+// docs/gait.md gives the reasons and the calibrated constants.
 //
 // Both anchor the phase at the maximum-flexion event, which the hip reaches late in swing; the
 // heel-strike offset `max_flexion_phase` (gait phase at which maximum flexion occurs) is a
@@ -58,6 +62,7 @@ struct GaitPhaseState {
   double stride_start_turns = 0.0;
   double stride_start_s = -1.0;
   double progress = 0.0;           ///< monotone stride progress since maximum flexion, [0, 1)
+  double output_progress = 0.0;
   std::array<double, kPhaseTableBins + 1> table{};       ///< progress → time fraction
   std::array<double, kPhaseTableBins> bin_entry_s{};     ///< this stride's first entry per bin
   bool table_learned = false;
@@ -80,6 +85,7 @@ class GaitPhaseEstimator {
   const GaitPhaseOutput& output() const noexcept { return output_; }
   const GaitPhaseState& state() const noexcept { return state_; }
   const GaitEvents& events() const noexcept { return events_; }
+  /// Runs only with the adaptive_oscillator method (with phase_portrait it stays reset).
   const AdaptiveOscillator& oscillator() const noexcept { return oscillator_; }
 
  private:
