@@ -9,7 +9,20 @@
 // Noise and bias instability: the conversion and the dual-chip fusion stage (the same
 // Mpu6050Converter and DualChipFusion the estimator uses, before the filters, which would
 // shape the noise), per axis: white noise = standard deviation of the samples; bias
-// instability = minimum of the overlapping Allan deviation / 0.664 (IEEE 952).
+// instability = minimum of the overlapping Allan deviation / 0.664 (IEEE 952) over the cluster
+// times the log resolves to about 10 %: tau <= T/50 (at least 50 independent clusters; the
+// relative error of an Allan deviation is about 1/sqrt(2(T/tau - 1)), IEEE 952 annex C).
+//
+// Why T/50 and not the whole curve: the drifting biases are first-order Markov processes with
+// correlation times of 3-50 s (Tables 2.11/2.12), so the Allan deviation has a plateau (the
+// bias instability) and then falls again for tau >> the correlation time, where the drift
+// averages out like white noise. Taken up to T/9, the minimum lands on the last cluster time
+// (328 s, 11 clusters, about +-25 %), a figure of the record's luck rather than of the device.
+// On accel x, the axis where chip 2 is not opposed to chip 1, the common-mode share adds
+// (fused/chip ratio sqrt((1 + 0.4)/2) = 0.84 for the generator's share 0.4), and a Monte Carlo
+// of the generator's x-axis error model (100 one-hour records) had the fused figure below both
+// chips' in only 73 % of the hours with tau up to T/9, against 60 of 60 with tau up to T/50
+// (mean ratio 0.84 either way). BENCHMARKS.md records the numbers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,6 +48,9 @@ double heading_rad(const Quat& q) {
 
 double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 
+/// Bias instability is taken over cluster times with at least this many clusters (see above).
+constexpr std::size_t kMinClusters = 50;
+
 struct Stats {
   double std = 0;
   double bias_instability = 0;
@@ -53,7 +69,7 @@ Stats stats_of(const std::vector<float>& y, double dt_s) {
   std::vector<double> c(y.size() + 1, 0.0);
   for (std::size_t i = 0; i < y.size(); ++i) c[i + 1] = c[i] + (y[i] - mean);
   double best = 1e300;
-  for (std::size_t m = 1; m <= y.size() / 9; m *= 2) {
+  for (std::size_t m = 1; m <= y.size() / kMinClusters; m *= 2) {
     double sum = 0;
     std::size_t terms = 0;
     for (std::size_t k = 0; k + 2 * m <= y.size(); ++k) {
@@ -171,20 +187,13 @@ TEST(StaticFusion, OneHourHeadingDriftNoiseAndBiasInstability) {
     const double min_std = std::min(st[1].std, st[2].std);
     const double min_bi = std::min(st[1].bias_instability, st[2].bias_instability);
     EXPECT_LT(st[0].std, min_std) << ch_names[ch];
-    if (ch == 3) {
-      // NOT asserted, reported: accel x is the axis where chip 2 is NOT opposed to chip 1
-      // (M = 180 deg about x), so the common-mode share adds instead of cancelling (model:
-      // fused Markov variance 0.7 of a chip's, BI ratio ~0.84), and one hour gives ~11
-      // independent 328 s clusters (about +-20 % on the BI). Measured (seed 1): fused 4.40 vs
-      // chip 1 3.84 / chip 2 6.51 mm/s^2 -- lower than chip 2 only.
-      std::printf("        accel x bias instability is not asserted (see the comment)\n");
-    } else {
-      EXPECT_LT(st[0].bias_instability, min_bi) << ch_names[ch];
-    }
+    EXPECT_LT(st[0].bias_instability, min_bi) << ch_names[ch];
     // Two-sided: the model gives fused variance 0.3 (y, z) and 0.7 (x) of a chip's for the
     // common-mode share 0.4, i.e. std ratios ~0.55 and ~0.84; two independent chips alone
     // would give 0.71. A ratio below 0.4 would mean the fusion removes more than it can.
     EXPECT_GT(st[0].std / min_std, 0.4) << ch_names[ch];
+    // The same band for the bias instability: the drift shares the 0.4 common-mode split.
+    EXPECT_GT(st[0].bias_instability / min_bi, 0.4) << ch_names[ch];
   }
 }
 
