@@ -30,7 +30,25 @@ void describe(schema::Section& s, DualChipFusionConfig& c) {
 }
 
 DualChipFusion::DualChipFusion(const DualChipFusionConfig& c)
-    : chip2_to_chip1_(rotation_from_intrinsic_xyz_deg(c.chip2_rotation_xyz_deg)) {}
+    : chip2_to_chip1_(rotation_from_intrinsic_xyz_deg(c.chip2_rotation_xyz_deg)) {
+  // A signed permutation: each row holds one exact ±1 and two exact zeros.
+  bool permutation = true;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    int ones = 0;
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      const double m = chip2_to_chip1_(i, j);
+      if (m == 1.0 || m == -1.0) {
+        ++ones;
+        axis_[static_cast<std::size_t>(i)] = j;
+        sign_[static_cast<std::size_t>(i)] = m;
+      } else if (m != 0.0) {
+        permutation = false;
+      }
+    }
+    permutation = permutation && ones == 1;
+  }
+  signed_permutation_ = permutation;
+}
 
 // rt-safe
 FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
@@ -38,8 +56,8 @@ FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
   FusionOutput out;
   const bool have2 = c2 != nullptr && use2;
   if (use1 && have2) {
-    const Vec3 a2 = chip2_to_chip1_ * c2->accel_m_s2;
-    const Vec3 g2 = chip2_to_chip1_ * c2->gyro_rad_s;
+    const Vec3 a2 = to_chip1(c2->accel_m_s2);
+    const Vec3 g2 = to_chip1(c2->gyro_rad_s);
     out.fused.accel_m_s2 = 0.5 * (c1.accel_m_s2 + a2);
     out.fused.gyro_rad_s = 0.5 * (c1.gyro_rad_s + g2);
     out.fused.temperature_c = 0.5 * (c1.temperature_c + c2->temperature_c);
@@ -50,8 +68,8 @@ FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
     out.fused = c1;
     out.source = FusionSource::kChip1Only;
   } else if (have2) {
-    out.fused.accel_m_s2 = chip2_to_chip1_ * c2->accel_m_s2;
-    out.fused.gyro_rad_s = chip2_to_chip1_ * c2->gyro_rad_s;
+    out.fused.accel_m_s2 = to_chip1(c2->accel_m_s2);
+    out.fused.gyro_rad_s = to_chip1(c2->gyro_rad_s);
     out.fused.temperature_c = c2->temperature_c;
     out.source = FusionSource::kChip2Only;
   }

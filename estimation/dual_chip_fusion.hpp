@@ -6,6 +6,8 @@
 // ‖chip1 − M·chip2‖ is published for the supervisor (S23).
 #pragma once
 
+#include <array>
+
 #include "common/schema.hpp"
 #include "estimation/imu_types.hpp"
 
@@ -26,7 +28,7 @@ Mat3 rotation_from_intrinsic_xyz_deg(const schema::Triple& xyz) noexcept;
 enum class FusionSource : std::uint8_t { kBoth, kChip1Only, kChip2Only, kNone };
 
 struct FusionOutput {
-  ImuSi fused;                  ///< chip 1's axes (the device axes)
+  ImuSi fused;  ///< chip 1's axes (the device axes)
   FusionSource source = FusionSource::kNone;
   double accel_disagreement_m_s2 = 0.0;  ///< ‖a1 − M·a2‖, 0 with fewer than two chips
   double gyro_disagreement_rad_s = 0.0;  ///< ‖g1 − M·g2‖
@@ -43,7 +45,17 @@ class DualChipFusion {
   const Mat3& chip2_to_chip1() const noexcept { return chip2_to_chip1_; }
 
  private:
+  /// M·v, by index and sign when M is a signed permutation (every right-angle mounting, the
+  /// default 180° about x included), else the full product.
+  Vec3 to_chip1(const Vec3& v) const noexcept {
+    if (!signed_permutation_) return chip2_to_chip1_ * v;
+    return Vec3(sign_[0] * v[axis_[0]], sign_[1] * v[axis_[1]], sign_[2] * v[axis_[2]]);
+  }
+
   Mat3 chip2_to_chip1_ = Mat3::Identity();
+  bool signed_permutation_ = false;
+  std::array<Eigen::Index, 3> axis_{0, 1, 2};
+  std::array<double, 3> sign_{1.0, 1.0, 1.0};
 };
 
 }  // namespace hesa::estimation

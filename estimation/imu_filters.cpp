@@ -9,8 +9,7 @@ void describe(schema::Section& s, ImuFiltersConfig& c) {
          "nominal device sample rate the filters are designed for", 200.0);
   s.boolean("accel_lowpass_enabled", c.accel_lowpass_enabled,
             "second-order low-pass on the accelerometer", true);
-  s.real("accel_cutoff_hz", c.accel_cutoff_hz, 0.1, 4000.0, "accelerometer low-pass cut-off",
-         20.0);
+  s.real("accel_cutoff_hz", c.accel_cutoff_hz, 0.1, 4000.0, "accelerometer low-pass cut-off", 20.0);
   s.boolean("gyro_lowpass_enabled", c.gyro_lowpass_enabled,
             "second-order low-pass band limit on the gyroscope", true);
   s.real("gyro_cutoff_hz", c.gyro_cutoff_hz, 0.1, 4000.0, "gyroscope band-limit cut-off", 40.0);
@@ -21,29 +20,22 @@ void describe(schema::Section& s, ImuFiltersConfig& c) {
 }
 
 ImuFilters::ImuFilters(const ImuFiltersConfig& c) : config_(c) {
-  if (c.accel_lowpass_enabled) {
-    accel_.fill(Biquad(design_lowpass(c.accel_cutoff_hz, c.sample_rate_hz)));
-  }
-  if (c.gyro_lowpass_enabled) {
-    gyro_.fill(Biquad(design_lowpass(c.gyro_cutoff_hz, c.sample_rate_hz)));
-  }
+  if (c.accel_lowpass_enabled) accel_.c = design_lowpass(c.accel_cutoff_hz, c.sample_rate_hz);
+  if (c.gyro_lowpass_enabled) gyro_.c = design_lowpass(c.gyro_cutoff_hz, c.sample_rate_hz);
 }
 
 // rt-safe
 void ImuFilters::update(ImuSi& x) noexcept {
   if (!primed_) {
-    for (int i = 0; i < 3; ++i) {
-      accel_[static_cast<std::size_t>(i)].prime(x.accel_m_s2[i]);
-      gyro_[static_cast<std::size_t>(i)].prime(x.gyro_rad_s[i]);
-    }
+    accel_.prime(x.accel_m_s2);
+    gyro_.prime(x.gyro_rad_s);
     primed_ = true;
   }
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (config_.accel_lowpass_enabled) x.accel_m_s2[i] = accel_[k].step(x.accel_m_s2[i]);
-    if (config_.gyro_lowpass_enabled) x.gyro_rad_s[i] = gyro_[k].step(x.gyro_rad_s[i]);
-    if (config_.gyro_threshold_enabled && std::abs(x.gyro_rad_s[i]) < config_.gyro_threshold_rad_s) {
-      x.gyro_rad_s[i] = 0.0;
+  if (config_.accel_lowpass_enabled) x.accel_m_s2 = accel_.step(x.accel_m_s2);
+  if (config_.gyro_lowpass_enabled) x.gyro_rad_s = gyro_.step(x.gyro_rad_s);
+  if (config_.gyro_threshold_enabled) {
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      if (std::abs(x.gyro_rad_s[i]) < config_.gyro_threshold_rad_s) x.gyro_rad_s[i] = 0.0;
     }
   }
 }

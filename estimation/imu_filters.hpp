@@ -2,8 +2,9 @@
 // gyroscope band limiting, and a threshold filter on the residual gyro noise.
 //
 // Band limiting of the gyro is a low-pass at the upper band edge only: a lower (high-pass) edge
-// would remove the constant rate of a turn that the orientation filter integrates; the low-frequency
-// error is the bias, removed by calibration instead. The biquads assume the nominal sample rate.
+// would remove the constant rate of a turn that the orientation filter integrates; the
+// low-frequency error is the bias, removed by calibration instead. The biquads assume the nominal
+// sample rate.
 #pragma once
 
 #include <array>
@@ -20,7 +21,7 @@ struct ImuFiltersConfig {
   double accel_cutoff_hz = 20.0;
   bool gyro_lowpass_enabled = true;
   double gyro_cutoff_hz = 40.0;
-  bool gyro_threshold_enabled = false;  ///< thesis: removes residual noise, costs slow motion
+  bool gyro_threshold_enabled = false;   ///< thesis: removes residual noise, costs slow motion
   double gyro_threshold_rad_s = 0.0087;  ///< |ω_i| below this is set to 0 (0.5 °/s)
 };
 
@@ -35,9 +36,28 @@ class ImuFilters {
   void reset() noexcept { primed_ = false; }
 
  private:
+  /// The same section on the three axes of a vector (Biquad's arithmetic, per component).
+  struct AxisBiquads {
+    BiquadCoefficients c;
+    Vec3 z1 = Vec3::Zero();
+    Vec3 z2 = Vec3::Zero();
+    Vec3 step(const Vec3& x) noexcept {  // rt-safe
+      const Vec3 y = c.b0 * x + z1;
+      z1 = c.b1 * x - c.a1 * y + z2;
+      z2 = c.b2 * x - c.a2 * y;
+      return y;
+    }
+    void prime(const Vec3& x) noexcept {  // rt-safe; Biquad::prime per component
+      const double dc = (c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2);
+      const Vec3 y = dc * x;
+      z2 = c.b2 * x - c.a2 * y;
+      z1 = y - c.b0 * x;
+    }
+  };
+
   ImuFiltersConfig config_;
-  std::array<Biquad, 3> accel_{};
-  std::array<Biquad, 3> gyro_{};
+  AxisBiquads accel_{};
+  AxisBiquads gyro_{};
   bool primed_ = false;
 };
 

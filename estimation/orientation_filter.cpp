@@ -226,9 +226,11 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     const Quat step(cos_h, v.x(), v.y(), v.z());
     sensor_to_inertial = sensor_to_inertial * step;
   }
-  const double norm_error = std::abs(sensor_to_inertial.norm() - 1.0);
+  // One norm for the S24 check and the renormalisation (what normalize() would compute again).
+  const double inertial_norm = sensor_to_inertial.norm();
+  const double norm_error = std::abs(inertial_norm - 1.0);
   if (norm_error > config_.norm_error_limit) flags |= bit(OrientationFlag::kNormError);
-  sensor_to_inertial.normalize();
+  if (inertial_norm > 0.0) sensor_to_inertial.coeffs() /= inertial_norm;
 
   // 3. The specific force in the inertial frame, low-passed (initially: averaged).
   const Vec3 accel_inertial = sensor_to_inertial * accel_m_s2;

@@ -19,6 +19,8 @@ void describe(schema::Section& s, RestDetectorConfig& c) {
 RestDetector::RestDetector(const RestDetectorConfig& config) : config_(config) {
   if (!(config.window_s > 0.0)) throw std::invalid_argument("rest.window_s must be > 0");
   mean_time_constant_s_ = 0.25 * config.window_s;
+  gyro_threshold_sq_ = config.gyro_threshold_rad_s * config.gyro_threshold_rad_s;
+  accel_deviation_sq_ = config.accel_deviation_m_s2 * config.accel_deviation_m_s2;
 }
 
 // rt-safe
@@ -35,10 +37,11 @@ void RestDetector::update(const ImuSi& x, double dt_s) noexcept {
   }
   const double alpha = dt_s / (mean_time_constant_s_ + dt_s);
   state_.accel_mean_m_s2 += alpha * (x.accel_m_s2 - state_.accel_mean_m_s2);
-  const bool still = x.gyro_rad_s.norm() < config_.gyro_threshold_rad_s &&
-                     (x.accel_m_s2 - state_.accel_mean_m_s2).norm() < config_.accel_deviation_m_s2 &&
-                     std::abs(x.accel_m_s2.norm() - config_.gravity_m_s2) <
-                         config_.gravity_tolerance_m_s2;
+  // Squared comparisons (thresholds are positive): one square root per sample, not three.
+  const bool still =
+      x.gyro_rad_s.squaredNorm() < gyro_threshold_sq_ &&
+      (x.accel_m_s2 - state_.accel_mean_m_s2).squaredNorm() < accel_deviation_sq_ &&
+      std::abs(x.accel_m_s2.norm() - config_.gravity_m_s2) < config_.gravity_tolerance_m_s2;
   state_.still_time_s = still ? state_.still_time_s + dt_s : 0.0;
   state_.resting = state_.still_time_s >= config_.window_s;
 }

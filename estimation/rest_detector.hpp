@@ -9,8 +9,9 @@
 namespace hesa::estimation {
 
 struct RestDetectorConfig {
-  double gyro_threshold_rad_s = 0.10;   ///< |ω| above this is motion (bias not yet removed)
-  double accel_deviation_m_s2 = 1.0;    ///< |a − running mean| above this is motion (MPU noise at 500 Hz: 3σ ≈ 0.6)
+  double gyro_threshold_rad_s = 0.10;  ///< |ω| above this is motion (bias not yet removed)
+  double accel_deviation_m_s2 =
+      1.0;  ///< |a − running mean| above this is motion (MPU noise at 500 Hz: 3σ ≈ 0.6)
   double gravity_tolerance_m_s2 = 1.0;  ///< |‖a‖ − g| above this is motion
   double window_s = 1.0;                ///< every sample of this window must be still
   double gravity_m_s2 = 9.80665;
@@ -37,6 +38,8 @@ class RestDetector {
  private:
   RestDetectorConfig config_;
   double mean_time_constant_s_ = 0.0;
+  double gyro_threshold_sq_ = 0.0;   ///< (rad/s)²
+  double accel_deviation_sq_ = 0.0;  ///< (m/s²)²
   RestDetectorState state_;
 };
 

@@ -1,11 +1,10 @@
 #include "estimation/thermal_model.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
 
 namespace hesa::estimation {
 
@@ -42,20 +41,26 @@ void describe(schema::Section& s, ThermalModelConfig& c) {
     for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
       for (std::size_t k = 0; k < 4; ++k) {
         const std::string key = std::string(kChannelNames[ch]) + "_c" + std::to_string(k + 1);
-        cs.real(key, cc.channels[ch].c[k], -1e3, 1e3,
-                std::string("coefficient C") + std::to_string(k + 1) + ", " +
-                    coefficient_unit(ch, k),
-                0.0);
+        cs.real(
+            key, cc.channels[ch].c[k], -1e3, 1e3,
+            std::string("coefficient C") + std::to_string(k + 1) + ", " + coefficient_unit(ch, k),
+            0.0);
       }
     }
   }
 }
 
 ThermalModel::ThermalModel(const ThermalModelConfig& config) : config_(config) {
-  for (const auto& chip : config_.chips) {
-    if (!(chip.temperature_min_c < chip.temperature_max_c)) {
-      throw std::invalid_argument(
-          "thermal.chipN.temperature_min_c must be below temperature_max_c");
+  for (std::size_t chip = 0; chip < kChipCount; ++chip) {
+    const auto& cc = config_.chips[chip];
+    if (!(cc.temperature_min_c < cc.temperature_max_c)) {
+      throw std::invalid_argument("thermal.chip" + std::to_string(chip + 1) +
+                                  ".temperature_min_c must be below temperature_max_c");
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
+        coefficients_[chip][k][static_cast<Eigen::Index>(ch)] = cc.channels[ch].c[k];
+      }
     }
   }
 }
@@ -73,12 +78,16 @@ double ThermalModel::offset(std::size_t chip, std::size_t channel,
 
 // rt-safe
 void ThermalModel::compensate(std::size_t chip, ImuSi& r) const noexcept {
-  if (!config_.enabled) return;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto e = static_cast<Eigen::Index>(i);
-    r.accel_m_s2[e] -= offset(chip, i, r.temperature_c);
-    r.gyro_rad_s[e] -= offset(chip, 3 + i, r.temperature_c);
-  }
+  // offset() of every channel, with the temperature clamped once and the six polynomials
+  // evaluated side by side (the same Horner steps, so the same values).
+  if (!config_.enabled || chip >= kChipCount || !std::isfinite(r.temperature_c)) return;
+  const auto& cc = config_.chips[chip];
+  const double t = std::clamp(r.temperature_c, cc.temperature_min_c, cc.temperature_max_c) -
+                   config_.reference_temperature_c;
+  const auto& k = coefficients_[chip];
+  const Channels offsets = ((k[0] * t + k[1]) * t + k[2]) * t + k[3];
+  r.accel_m_s2 -= offsets.head<3>().matrix();
+  r.gyro_rad_s -= offsets.tail<3>().matrix();
 }
 
 ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,

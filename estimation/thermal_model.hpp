@@ -12,6 +12,7 @@
 // calibration (StaticBiasCalibrator) measures the rest.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <span>
@@ -30,7 +31,9 @@ inline constexpr std::array<const char*, kChannelCount> kChannelNames = {
 /// Coefficients of one channel: c[0] = C1 (per °C³) … c[3] = C4, SI units of the channel.
 struct ThermalPolynomial {
   std::array<double, 4> c{};
-  double evaluate(double t_c) const noexcept { return ((c[0] * t_c + c[1]) * t_c + c[2]) * t_c + c[3]; }
+  double evaluate(double t_c) const noexcept {
+    return ((c[0] * t_c + c[1]) * t_c + c[2]) * t_c + c[3];
+  }
 };
 
 struct ChipThermalCoefficients {
@@ -60,7 +63,11 @@ class ThermalModel {
   const ThermalModelConfig& config() const noexcept { return config_; }
 
  private:
+  /// Coefficient k (C1 … C4) of the six channels of one chip, so compensate() evaluates the six
+  /// polynomials together (the same Horner steps as ThermalPolynomial::evaluate).
+  using Channels = Eigen::Array<double, static_cast<int>(kChannelCount), 1>;
   ThermalModelConfig config_;
+  std::array<std::array<Channels, 4>, kChipCount> coefficients_{};
 };
 
 /// One static sample of one chip, thermally ramping (SI, chip's own axes).
@@ -73,7 +80,7 @@ struct ThermalPoint {
 struct ThermalChannelFit {
   double rms_residual = 0.0;  ///< SI unit of the channel, after subtracting the fitted poly
   double max_abs_residual = 0.0;
-  double raw_std = 0.0;       ///< standard deviation before compensation (for comparison)
+  double raw_std = 0.0;  ///< standard deviation before compensation (for comparison)
 };
 
 struct ChipThermalFit {

@@ -43,7 +43,7 @@ void BM_DeviceUpdateDualChipRaw(benchmark::State& st) {
   }
   benchmark::DoNotOptimize(est.state().sensor_to_world.coeffs());
 }
-BENCHMARK(BM_DeviceUpdateDualChipRaw)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DeviceUpdateDualChipRaw)->Repetitions(10)->ReportAggregatesOnly(true);
 
 void BM_BodyTickUpdateBothHips(benchmark::State& st) {
   BodyEstimator body(BodyEstimatorConfig{}, {}, {true, true, true});
@@ -69,7 +69,7 @@ void BM_BodyTickUpdateBothHips(benchmark::State& st) {
   }
   benchmark::DoNotOptimize(body.state().hips[0].angles.flexion_rad);
 }
-BENCHMARK(BM_BodyTickUpdateBothHips)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_BodyTickUpdateBothHips)->Repetitions(10)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace hesa::estimation
@@ -88,7 +88,7 @@ void BM_OrientationFilterAlone(benchmark::State& st) {
   }
   benchmark::DoNotOptimize(f.state().sensor_to_world.coeffs());
 }
-BENCHMARK(BM_OrientationFilterAlone)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_OrientationFilterAlone)->Repetitions(10)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace hesa::estimation
