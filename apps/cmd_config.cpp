@@ -24,6 +24,7 @@ int run_check(const ConfigOptions& o) {
   describe(root, *config);
   try {
     const config::LoadReport r = config::load_file(o.file, root);
+    load_calibration_files(*config, o.file);
     std::printf("%s: ok (%zu keys; %zu safety keys)\n", o.file.c_str(), r.keys, r.safety_keys);
     return kExitOk;
   } catch (const config::ConfigError& e) {

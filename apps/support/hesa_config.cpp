@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "apps/support/calibration_file.hpp"
 #include "config/loader.hpp"
 
 namespace hesa {
@@ -48,6 +49,10 @@ void describe(schema::Section& s, ImuDeviceConfig& c) {
                "7-bit i2c address of chip 1 (MPU6050: 0x68 = 104 with AD0 low; source: i2c)", 0x68);
   s.integer_of("i2c_chip2_address", c.i2c_chip2_address, {0x68, 0x69},
                "7-bit i2c address of chip 2 (0x69 = 105 with AD0 high; source: i2c)", 0x69);
+  s.string("calibration_file", c.calibration_file,
+           "temperature calibration of this device written by `hesa calibrate --thermal`, "
+           "relative to this file's folder (none: no temperature compensation)",
+           std::string(kNoCalibrationFile));
 }
 
 void describe(schema::Section& s, DevicesConfig& c) {
@@ -121,13 +126,14 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
   controller::describe_estimation(
-      root.section("estimation", "yIMU estimation: calibration, fusion, filters, orientation, "
-                                 "alignment, hip angles",
+      root.section("estimation",
+                   "yIMU estimation: calibration, fusion, filters, orientation, "
+                   "alignment, hip angles",
                    &c.estimation_present),
       c.cycle);
-  estimation::describe(root.section("gait", "gait phase estimation and walking logic",
-                                    &c.gait_present),
-                       c.cycle.gait);
+  estimation::describe(
+      root.section("gait", "gait phase estimation and walking logic", &c.gait_present),
+      c.cycle.gait);
   controller::describe(root.section("assist", "the hip-assist strategy", &c.assist_present),
                        c.cycle.assist);
 }
@@ -137,7 +143,19 @@ HesaConfig load_hesa_config(const std::string& path) {
   schema::Section root;
   describe(root, c);
   config::load_file(path, root);
+  load_calibration_files(c, path);
   return c;
+}
+
+void load_calibration_files(HesaConfig& c, const std::string& path) {
+  for (std::size_t d = 0; d < kDeviceCount; ++d) {
+    const ImuDeviceConfig& dev = c.devices.device[d];
+    if (!dev.present || dev.calibration_file == kNoCalibrationFile) continue;
+    const std::string key = "devices." + std::string(kDeviceNames[d]) + ".calibration_file";
+    c.cycle.calibration[d].thermal =
+        load_thermal_calibration(resolve_relative_to(path, dev.calibration_file),
+                                 static_cast<DeviceId>(d), dev.chips, key + " in " + path);
+  }
 }
 
 }  // namespace hesa

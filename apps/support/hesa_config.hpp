@@ -33,6 +33,9 @@ struct ControlConfig {
 enum class ImuSource : std::size_t { kSimulated = 0, kSerial = 1, kI2c = 2 };
 inline constexpr std::array<const char*, 3> kImuSourceNames = {"simulated", "serial", "i2c"};
 
+/// devices.<name>.calibration_file's value for "no calibration file".
+inline constexpr const char* kNoCalibrationFile = "none";
+
 struct ImuDeviceConfig {
   bool present = false;               ///< the file has this device
   std::size_t source_index = 0;       ///< index into kImuSourceNames; read it with source()
@@ -47,6 +50,10 @@ struct ImuDeviceConfig {
   std::string i2c_bus = "/dev/i2c-1";
   std::int64_t i2c_chip1_address = 0x68;
   std::int64_t i2c_chip2_address = 0x69;
+  /// Temperature calibration written by `hesa calibrate --thermal`, relative to the device
+  /// file's folder; kNoCalibrationFile (the default) for none. load_hesa_config() reads it into
+  /// cycle.calibration[device].thermal.
+  std::string calibration_file = kNoCalibrationFile;
 
   ImuSource source() const noexcept { return static_cast<ImuSource>(source_index); }
 };
@@ -129,8 +136,13 @@ struct HesaConfig {
 /// Adds every section of the device file to `root`, bound to `config`.
 void describe(schema::Section& root, HesaConfig& config);
 
-/// Loads a device file (config/loader.hpp's strict rules) into a fresh HesaConfig. Throws
-/// hesa::config::ConfigError.
+/// Loads a device file (config/loader.hpp's strict rules) into a fresh HesaConfig, and each
+/// present device's calibration_file (apps/support/calibration_file.hpp) into
+/// cycle.calibration. Throws hesa::config::ConfigError.
 HesaConfig load_hesa_config(const std::string& path);
+
+/// The calibration-file part of load_hesa_config() on a config already loaded from `path`
+/// (`hesa config check` validates the files too). Throws hesa::config::ConfigError.
+void load_calibration_files(HesaConfig& config, const std::string& path);
 
 }  // namespace hesa

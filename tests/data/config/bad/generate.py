@@ -210,6 +210,12 @@ add_value("direction_zero.yaml", "direction", "0",
           after="left_hip")
 add_value("empty_string.yaml", "can_interface", '""',
           "actuators.can_interface: empty string; allowed: a non-empty string")
+t, n = insert_after("chip2_rotation_xyz_deg", 'calibration_file: ""', after="torso")
+add("calibration_file_empty.yaml", t, n,
+    "devices.torso.calibration_file: empty string; allowed: a non-empty string")
+t, n = insert_after("chip2_rotation_xyz_deg", "calibration_file: [a.yaml, b.yaml]",
+                    after="thigh_left")
+add("calibration_file_sequence.yaml", t, n, "devices.thigh_left.calibration_file: expected a")
 add_value("triple_too_short.yaml", "chip2_rotation_xyz_deg", "[180, 0]",
           "devices.torso.chip2_rotation_xyz_deg: expected 3 values [x, y, z], found 2",
           after="torso")

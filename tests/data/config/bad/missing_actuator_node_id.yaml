@@ -18,6 +18,7 @@ devices:
     accel_range_g: 4            # +/- 4 g full scale
     gyro_range_dps: 500         # +/- 500 deg/s full scale
     chip2_rotation_xyz_deg: [180, 0, 0]  # chip 2 turned 180 deg about chip 1's x axis
+    # calibration_file: calib/torso.yaml # from `hesa calibrate --thermal` (relative to this file)
   thigh_left:
     source: simulated
     chips: 2

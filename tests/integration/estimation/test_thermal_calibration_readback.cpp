@@ -1,0 +1,277 @@
+// Issue 3: "the controller applies [the thermal calibration] from each chip's own temperature
+// sensor". devices.<name>.calibration_file names the CALIB.yaml of `hesa calibrate --thermal`
+// (relative to the device file); load_hesa_config() reads it strictly and the DeviceEstimator
+// subtracts the polynomial each sample at the chip's temperature.
+//
+// End to end: the generator's static_thermal_ramp (20 min on a table, warming 22 -> ~46 degC,
+// seed 7) -> raw log -> run_thermal_calibration -> CALIB.yaml; a device file naming it; a
+// second, different log of the same devices (same seed: same biases and slopes) warming on a
+// table 24 -> ~38 degC is replayed through the DeviceEstimator exactly as the controller builds
+// it (load_hesa_config -> make_cycle_config), with and without the calibration file. Standing
+// calibration over the first 10 s, as in the controller. Bias error at the end of the warm-up
+// (mean of the last 60 s, fused device axes): the gyro against 0 (the table does not turn), and
+// the temperature's share of gyro and accel: the difference to the same log (same seed: same
+// noise and drift) at constant temperature.
+// Then the refusals: missing file, device not in the file, a missing or surplus coefficient,
+// a chip missing or surplus.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "apps/support/hesa_config.hpp"
+#include "apps/support/setup.hpp"
+#include "apps/support/thermal_calibration.hpp"
+#include "common/units.hpp"
+#include "config/config_error.hpp"
+#include "drivers/log/raw_log.hpp"
+#include "estimation/device_estimator.hpp"
+#include "sim/generator.hpp"
+#include "sim/scenario.hpp"
+
+namespace hesa {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint64_t kSeed = 7;
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / "hesa_estim_thermal_readback";
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+/// Torso samples of a generated scenario, written as raw-log v1.
+void write_generated_log(const std::string& scenario_text, const fs::path& path) {
+  sim::GeneratorConfig config;
+  config.rate_hz = 200.0;
+  std::vector<DeviceSample> samples;
+  sim::GenerateCallbacks cb;
+  cb.on_sample = [&](const DeviceSample& s) {
+    if (s.device == DeviceId::kTorso) samples.push_back(s);
+  };
+  sim::generate(sim::parse_scenario(scenario_text, path.string()), config, kSeed, cb);
+  log::RawLogWriterConfig wc;
+  wc.units = SampleUnits::kRaw;
+  wc.accel_range_g = static_cast<int>(config.sensors.accel_range_g);
+  wc.gyro_range_dps = static_cast<int>(config.sensors.gyro_range_dps);
+  log::write_raw_log(path.string(), wc, samples);
+}
+
+/// config/hesa.yaml with `extra` inserted under the torso device (and the torso's chip count).
+std::string device_file_with(const std::string& extra, int torso_chips = 2) {
+  std::string text = read_text(std::string(HESA_SOURCE_DIR) + "/config/hesa.yaml");
+  const std::string anchor = "  torso:\n";
+  const auto at = text.find(anchor);
+  EXPECT_NE(at, std::string::npos);
+  text.insert(at + anchor.size(), extra);
+  if (torso_chips == 1) {
+    const auto chips = text.find("    chips: 2", at);
+    text.replace(chips, 12, "    chips: 1");
+  }
+  return text;
+}
+
+/// Means of the fused, compensated measurement over the last 60 s of a log (device axes).
+struct TailMeans {
+  Vec3 gyro_rad_s = Vec3::Zero();
+  Vec3 accel_m_s2 = Vec3::Zero();
+};
+
+TailMeans replay_tail_means(const fs::path& device_file, const fs::path& log_path) {
+  const HesaConfig file = load_hesa_config(device_file.string());
+  const controller::CycleConfig cycle =
+      make_cycle_config(file, SampleUnits::kRaw, RecordedRanges{4, 500});
+  const std::size_t d = index(DeviceId::kTorso);
+  auto est = std::make_unique<estimation::DeviceEstimator>(cycle.estimation.devices[d],
+                                                           cycle.calibration[d]);
+  log::RawLogReader reader;
+  reader.open(log_path.string());
+  DeviceSample s;
+  bool calibrated = false;
+  std::int64_t t0 = -1, last = 0;
+  std::vector<std::pair<std::int64_t, estimation::ImuSi>> samples;
+  est->begin_calibration();
+  while (reader.next(s)) {
+    if (t0 < 0) t0 = s.stamp_ns;
+    EXPECT_TRUE(est->update(s, SampleUnits::kRaw));
+    EXPECT_FALSE(est->state().flags.test(estimation::DeviceFlag::kNoTemperature));
+    if (!calibrated && ns_to_s(s.stamp_ns - t0) >= 10.0) {
+      EXPECT_TRUE(est->finish_calibration());
+      calibrated = true;
+    }
+    samples.emplace_back(s.stamp_ns, est->state().measurement);
+    last = s.stamp_ns;
+  }
+  EXPECT_TRUE(calibrated);
+  TailMeans m;
+  double n = 0;
+  for (const auto& [t, x] : samples) {
+    if (t < last - 60'000'000'000LL) continue;
+    m.gyro_rad_s += x.gyro_rad_s;
+    m.accel_m_s2 += x.accel_m_s2;
+    n += 1;
+  }
+  m.gyro_rad_s /= n;
+  m.accel_m_s2 /= n;
+  return m;
+}
+
+/// A static log of the torso on a table for 10 min, ambient 24 degC, warming by `warm_up_c`.
+std::string static_log_scenario(double warm_up_c) {
+  return "name static_warming\noption warm_up_c=" + std::to_string(warm_up_c) +
+         " warm_up_time_constant_s=150 ambient_c=24 mounting_error_max_deg=0\n"
+         "stand duration_s=600 sway=0\n";
+}
+
+TEST(ThermalCalibrationReadback, FittedFileReducesTheBiasErrorOfAWarmingDevice) {
+  const fs::path dir = temp_dir();
+  const fs::path ramp = dir / "ramp.csv", calib = dir / "calib.yaml";
+  const fs::path warm = dir / "warm.csv", cold = dir / "cold.csv";
+  write_generated_log(*sim::preset_text("static_thermal_ramp"), ramp);
+  app::ThermalCalibrationOptions o;
+  o.input = ramp.string();
+  o.output = calib.string();
+  const auto fit = app::run_thermal_calibration(o);
+  ASSERT_EQ(fit.devices.size(), 1u);
+  std::printf("%s", app::thermal_report(fit).c_str());
+
+  // The same seed and scenario length give the same noise and drift realisations, so the
+  // difference between the warming log and one at constant temperature is the temperature's
+  // effect alone (what the calibration is for), free of the Markov drift of the hour.
+  write_generated_log(static_log_scenario(15.0), warm);
+  write_generated_log(static_log_scenario(0.0), cold);
+  write_text(dir / "with.yaml", device_file_with("    calibration_file: calib.yaml\n"));
+  write_text(dir / "without.yaml", device_file_with(""));
+
+  // The relative path resolves next to the device file, and the coefficients arrive.
+  const HesaConfig with_file = load_hesa_config((dir / "with.yaml").string());
+  const auto& thermal = with_file.cycle.calibration[index(DeviceId::kTorso)].thermal;
+  EXPECT_TRUE(thermal.enabled);
+  EXPECT_EQ(thermal.chips[1].channels[3].c[2],
+            fit.devices[0].fits[1].coefficients.channels[3].c[2]);
+  EXPECT_FALSE(with_file.cycle.calibration[index(DeviceId::kThighLeft)].thermal.enabled);
+
+  struct Errors {
+    double gyro_bias_rad_s;     ///< |mean gyro| of the warm log (truth: 0)
+    double gyro_thermal_rad_s;  ///< |warm - constant-temperature|, gyro
+    double accel_thermal_m_s2;  ///< |warm - constant-temperature|, accel
+  };
+  auto errors = [&](const char* config) {
+    const TailMeans w = replay_tail_means(dir / config, warm);
+    const TailMeans c = replay_tail_means(dir / config, cold);
+    const Vec3 a = 1e3 * (w.accel_m_s2 - c.accel_m_s2);
+    std::printf("%s: temperature's share of the accel, x y z: %.1f %.1f %.1f mm/s^2\n", config,
+                a.x(), a.y(), a.z());
+    return Errors{w.gyro_rad_s.norm(), (w.gyro_rad_s - c.gyro_rad_s).norm(),
+                  (w.accel_m_s2 - c.accel_m_s2).norm()};
+  };
+  const Errors without = errors("without.yaml");
+  const Errors with = errors("with.yaml");
+  std::printf(
+      "after warming 24 -> 38 degC (mean of the last 60 s), without / with the calibration:\n"
+      "  gyro bias %.3f / %.3f mrad/s; temperature's share: gyro %.3f / %.3f mrad/s, "
+      "accel %.2f / %.2f mm/s^2\n",
+      1e3 * without.gyro_bias_rad_s, 1e3 * with.gyro_bias_rad_s, 1e3 * without.gyro_thermal_rad_s,
+      1e3 * with.gyro_thermal_rad_s, 1e3 * without.accel_thermal_m_s2,
+      1e3 * with.accel_thermal_m_s2);
+  // The uncompensated log must drift (the generator's Table 2.2 slopes over 14 degC) ...
+  EXPECT_GT(without.gyro_thermal_rad_s, 5e-3);
+  EXPECT_GT(without.accel_thermal_m_s2, 20e-3);
+  // ... and the calibration must remove most of the gyro's.
+  EXPECT_LT(with.gyro_bias_rad_s, 0.2 * without.gyro_bias_rad_s);
+  EXPECT_LT(with.gyro_thermal_rad_s, 0.2 * without.gyro_thermal_rad_s);
+  // The accelerometer's only partly (measured, seed 7: 42.5 -> 34.4 mm/s^2; y -20.2 -> -0.9,
+  // z -37.1 -> -32.9): the per-chip accel fits of the 20-min ramp are far from the generator's
+  // linear slopes on z (cubics of strong curvature; chip 2 z fitted at -6.9 mm/s^2/degC where
+  // the model has about +0.5): not explained yet, see BENCHMARKS.md. Pinned as "reduced".
+  EXPECT_LT(with.accel_thermal_m_s2, without.accel_thermal_m_s2);
+}
+
+/// A calibration file of the torso (or `device`), two chips, from the emitter.
+std::string calibration_text(const char* device = "torso", std::size_t chips = 2) {
+  estimation::ThermalModelConfig c;
+  c.enabled = true;
+  for (auto& chip : c.chips) {
+    chip.temperature_min_c = 20.0;
+    chip.temperature_max_c = 45.0;
+    chip.channels[3].c = {1e-7, -2e-6, 3e-4, 1e-3};
+  }
+  return std::string(device) + ":\n" + estimation::emit_thermal_yaml(c, nullptr, chips, "  ");
+}
+
+/// The message of the refusal of a device file pointing at `calib_text` (or at no file).
+std::string refusal(const std::string& calib_text, int torso_chips = 2, bool write_calib = true) {
+  const fs::path dir = temp_dir() / "bad";
+  fs::create_directories(dir);
+  fs::remove(dir / "c.yaml");
+  if (write_calib) write_text(dir / "c.yaml", calib_text);
+  write_text(dir / "hesa.yaml", device_file_with("    calibration_file: c.yaml\n", torso_chips));
+  try {
+    load_hesa_config((dir / "hesa.yaml").string());
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ThermalCalibrationReadback, AGoodFileLoadsAndEveryDefectIsRefusedWithWhatToDo) {
+  EXPECT_EQ(refusal(calibration_text()), "(accepted)");
+  EXPECT_EQ(refusal(calibration_text("torso", 1), 1), "(accepted)");
+
+  std::string m = refusal("", 2, false);
+  EXPECT_NE(m.find("c.yaml"), std::string::npos) << m;
+  EXPECT_NE(m.find("hesa calibrate --thermal"), std::string::npos) << m;
+  EXPECT_NE(m.find("devices.torso.calibration_file"), std::string::npos) << m;
+
+  m = refusal(calibration_text("thigh_right"));
+  EXPECT_NE(m.find("no calibration for device 'torso'"), std::string::npos) << m;
+  EXPECT_NE(m.find("it calibrates: thigh_right"), std::string::npos) << m;
+
+  m = refusal(calibration_text("pelvis"));
+  EXPECT_NE(m.find("pelvis: unknown key"), std::string::npos) << m;
+
+  std::string text = calibration_text();
+  const auto c4 = text.find("      gyro_z_c4:");
+  text.erase(c4, text.find('\n', c4) - c4 + 1);  // chip1's gyro_z_c4 gone: a cubic of 3 terms
+  m = refusal(text);
+  EXPECT_NE(m.find("torso.thermal.chip1.gyro_z_c4"), std::string::npos) << m;
+  EXPECT_NE(m.find("missing required key"), std::string::npos) << m;
+
+  text = calibration_text();
+  text.insert(text.find("      gyro_z_c4:"), "      gyro_z_c5: 0\n");  // a quartic term
+  m = refusal(text);
+  EXPECT_NE(m.find("gyro_z_c5: unknown key"), std::string::npos) << m;
+
+  m = refusal(calibration_text("torso", 1));
+  EXPECT_NE(m.find("torso.thermal.chip2: missing"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 2 chips"), std::string::npos) << m;
+
+  m = refusal(calibration_text("torso", 2), 1);
+  EXPECT_NE(m.find("has 1 chip"), std::string::npos) << m;
+
+  text = calibration_text();
+  text.replace(text.find("chip2:"), 6, "chip3:");
+  m = refusal(text);
+  EXPECT_NE(m.find("chip3: unknown key"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace hesa
