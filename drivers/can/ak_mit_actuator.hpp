@@ -5,6 +5,7 @@
 #pragma once
 
 #include "drivers/can/actuator.hpp"
+#include "drivers/can/actuator_bookkeeping.hpp"
 #include "drivers/can/actuator_config.hpp"
 #include "drivers/can/ak_mit_codec.hpp"
 #include "drivers/can/bus.hpp"
@@ -22,7 +23,7 @@ class AkMitActuator final : public Actuator {
   void command_torque(double joint_torque_nm, std::int64_t now_ns) noexcept override;
   FrameOwner handle_frame(const CanFrame& frame, std::int64_t now_ns) noexcept override;
   ActuatorFeedback feedback(std::int64_t now_ns) noexcept override;
-  const ActuatorStatus& status() const noexcept override { return status_; }
+  const ActuatorStatus& status() const noexcept override { return book_.status(); }
   std::string diagnostic() const override;
   const char* protocol() const noexcept override { return "ak_mit"; }
   std::uint32_t node_id() const noexcept override { return motor_id_; }
@@ -32,10 +33,8 @@ class AkMitActuator final : public Actuator {
   bool set_zero(std::int64_t now_ns) noexcept;
 
  private:
-  void send(const CanFrame& f, std::int64_t now_ns) noexcept;
   void check_timeout(std::int64_t now_ns) noexcept;
 
-  CanBus& bus_;
   AkMitDriveConfig drive_;
   AkMitRanges ranges_;
   Transmission transmission_;
@@ -45,14 +44,10 @@ class AkMitActuator final : public Actuator {
   std::int64_t startup_timeout_ns_;
   std::int64_t feedback_timeout_ns_;
   std::int64_t start_ns_ = 0;
-  std::int64_t last_command_ns_ = -1;  ///< tx time of the command not yet answered
-  std::int64_t last_now_ns_ = 0;
-  ActuatorStatus status_;
+  ActuatorBookkeeping book_;
   MitReply reply_{};
   bool have_reply_ = false;
   bool fresh_ = false;
-  std::uint32_t rejected_since_feedback_ = 0;
-  const char* reason_ = "";  ///< why the state was entered (diagnostic)
 };
 
 }  // namespace hesa::can

@@ -1,6 +1,5 @@
 #include "drivers/can/cia402_actuator.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -35,8 +34,7 @@ void CanopenMaster::tick(std::int64_t now_ns) noexcept {
 Cia402Actuator::Cia402Actuator(CanBus& bus, const Cia402DriveConfig& drive,
                                const TransmissionConfig& transmission,
                                const ActuatorLimits& limits)
-    : bus_(bus),
-      drive_(drive),
+    : drive_(drive),
       transmission_(transmission),
       limits_(limits),
       node_(static_cast<std::uint8_t>(drive.node_id)),
@@ -45,7 +43,8 @@ Cia402Actuator::Cia402Actuator(CanBus& bus, const Cia402DriveConfig& drive,
       feedback_timeout_ns_(s_to_ns(limits.feedback_timeout_s)),
       heartbeat_timeout_ns_(drive.heartbeat_period_ms * drive.heartbeat_consumer_factor *
                             1'000'000),
-      rad_per_count_(2.0 * kPi / static_cast<double>(drive.position_counts_per_rev)) {
+      rad_per_count_(2.0 * kPi / static_cast<double>(drive.position_counts_per_rev)),
+      book_(bus) {
   if (!co::valid_node(static_cast<std::uint32_t>(drive.node_id))) {
     throw std::invalid_argument("CiA 402 node_id " + std::to_string(drive.node_id) +
                                 " outside 1..127 (can.actuators.*.cia402.node_id)");
@@ -54,29 +53,15 @@ Cia402Actuator::Cia402Actuator(CanBus& bus, const Cia402DriveConfig& drive,
     throw std::invalid_argument("CiA 402 host_node_id equals the drive's node_id " +
                                 std::to_string(drive.node_id));
   }
-  if (!(limits.torque_max_nm > 0.0) || !(transmission.gear_ratio > 0.0) ||
-      drive.position_counts_per_rev <= 0) {
+  if (!limits_and_ratio_positive(limits, transmission) || drive.position_counts_per_rev <= 0) {
     throw std::invalid_argument(
         "Cia402Actuator: torque_max_nm, gear_ratio and position_counts_per_rev must be > 0");
   }
 }
 
-void Cia402Actuator::send(const CanFrame& f, std::int64_t now_ns) noexcept {
-  const TxResult r = bus_.send(f);
-  status_.last_sent = f;
-  status_.last_tx_ns = now_ns;
-  if (r == TxResult::kOk) {
-    ++status_.tx_frames;
-  } else {
-    ++status_.tx_failures;
-  }
-}
-
 void Cia402Actuator::enable(std::int64_t now_ns) noexcept {
-  last_now_ns_ = now_ns;
-  status_.state = ActuatorState::kStarting;
-  status_.drive_fault = false;
-  status_.error_code = 0;
+  book_.note_time(now_ns);
+  book_.start("start-up in progress");
   have_abort_ = false;
   have_emcy_ = false;
   have_status_ = have_motion_ = false;
@@ -86,7 +71,6 @@ void Cia402Actuator::enable(std::int64_t now_ns) noexcept {
   drive_state_ = ds::DriveState::kUnknown;
   previous_controlword_ = 0;
   start_ns_ = now_ns;
-  reason_ = "start-up in progress";
 
   // The SDO sequence (see the header).
   std::size_t n = 0;
@@ -112,25 +96,24 @@ void Cia402Actuator::enable(std::int64_t now_ns) noexcept {
   step_count_ = n;
   step_ = 0;
   phase_ = Phase::kSdo;
-  send(co::encode_nmt(co::NmtCommand::kEnterPreOperational, node_), now_ns);
+  book_.send(co::encode_nmt(co::NmtCommand::kEnterPreOperational, node_), now_ns);
   send_step(now_ns);
 }
 
 void Cia402Actuator::send_step(std::int64_t now_ns) noexcept {
   step_sent_ns_ = now_ns;
-  send(co::encode_sdo_request(node_, steps_[step_]), now_ns);
+  book_.send(co::encode_sdo_request(node_, steps_[step_]), now_ns);
 }
 
 void Cia402Actuator::send_command(std::uint16_t cw, std::int16_t torque_pm,
                                   std::int64_t now_ns) noexcept {
-  send(ds::encode_command_pdo(node_, {cw, torque_pm}), now_ns);
+  book_.send(ds::encode_command_pdo(node_, {cw, torque_pm}), now_ns);
   previous_controlword_ = cw;
-  if (last_command_ns_ < 0) last_command_ns_ = now_ns;
+  book_.command_sent(now_ns);
 }
 
 void Cia402Actuator::fail(ActuatorState state, const char* reason, std::int64_t now_ns) noexcept {
-  status_.state = state;
-  reason_ = reason;
+  book_.enter(state, reason);
   if (phase_ == Phase::kEnabling || phase_ == Phase::kRunning) {
     send_command(ds::kCwDisableVoltage, 0, now_ns);  // zero torque, power stage off (S13)
   }
@@ -138,18 +121,16 @@ void Cia402Actuator::fail(ActuatorState state, const char* reason, std::int64_t 
 }
 
 void Cia402Actuator::disable(std::int64_t now_ns) noexcept {
-  last_now_ns_ = now_ns;
+  book_.note_time(now_ns);
   if (phase_ == Phase::kEnabling || phase_ == Phase::kRunning) {
     send_command(ds::kCwDisableVoltage, 0, now_ns);
   }
   phase_ = Phase::kIdle;
-  status_.state = ActuatorState::kDisabled;
-  status_.last_motor_torque_command_nm = 0.0;
-  reason_ = "disabled by the host";
+  book_.disabled();
 }
 
 void Cia402Actuator::check_timeouts(std::int64_t now_ns) noexcept {
-  const ActuatorState s = status_.state;
+  const ActuatorState s = book_.state();
   if (s == ActuatorState::kDisabled || s == ActuatorState::kNoResponse ||
       s == ActuatorState::kStartFailed) {
     return;
@@ -172,15 +153,16 @@ void Cia402Actuator::check_timeouts(std::int64_t now_ns) noexcept {
       return;
     }
   }
-  if (phase_ == Phase::kRunning && now_ns - status_.last_rx_ns > feedback_timeout_ns_) {
+  if (phase_ == Phase::kRunning && now_ns - book_.status().last_rx_ns > feedback_timeout_ns_) {
     fail(ActuatorState::kNoResponse, "TPDOs stopped for longer than the feedback timeout", now_ns);
   }
 }
 
 void Cia402Actuator::command_torque(double joint_torque_nm, std::int64_t now_ns) noexcept {
-  last_now_ns_ = now_ns;
+  book_.note_time(now_ns);
   check_timeouts(now_ns);
-  switch (status_.state) {
+  ActuatorStatus& st = book_.status();
+  switch (st.state) {
     case ActuatorState::kDisabled:
     case ActuatorState::kStartFailed:
       return;
@@ -189,50 +171,33 @@ void Cia402Actuator::command_torque(double joint_torque_nm, std::int64_t now_ns)
       if (phase_ == Phase::kEnabling || phase_ == Phase::kRunning) {
         send_command(ds::kCwDisableVoltage, 0, now_ns);
       }
-      status_.last_motor_torque_command_nm = 0.0;
+      st.last_motor_torque_command_nm = 0.0;
       return;
     case ActuatorState::kStarting:
       if (phase_ == Phase::kEnabling) {
         send_command(ds::enable_step(drive_state_, previous_controlword_), 0, now_ns);
       }
-      status_.last_motor_torque_command_nm = 0.0;
+      st.last_motor_torque_command_nm = 0.0;
       return;
     case ActuatorState::kEnabled: break;
   }
-  double joint = joint_torque_nm;
-  if (!std::isfinite(joint)) {
-    ++status_.non_finite_commands;
-    joint = 0.0;
-  } else if (std::fabs(joint) > limits_.torque_max_nm) {
-    ++status_.clamped_commands;
-    joint = std::copysign(limits_.torque_max_nm, joint);
-  }
-  const double motor_nm = transmission_.motor_torque_nm(joint);
+  const double motor_nm = transmission_.motor_torque_nm(
+      book_.bound_joint_torque(joint_torque_nm, limits_.torque_max_nm));
   bool clamped = false;
   const std::int16_t pm = ds::torque_to_permille(motor_nm, rated_torque_nm_, max_permille_, &clamped);
-  if (clamped) ++status_.clamped_commands;
-  status_.last_motor_torque_command_nm = ds::permille_to_torque(pm, rated_torque_nm_);
+  if (clamped) ++st.clamped_commands;
+  st.last_motor_torque_command_nm = ds::permille_to_torque(pm, rated_torque_nm_);
   send_command(ds::enable_step(drive_state_, previous_controlword_), pm, now_ns);
-}
-
-FrameOwner Cia402Actuator::reject(const CanFrame& f, Reject why) noexcept {
-  status_.frames.add(why);
-  status_.last_rejected = f;
-  status_.last_reject = why;
-  ++rejected_since_feedback_;
-  return FrameOwner::kRejected;
 }
 
 FrameOwner Cia402Actuator::on_sdo(const CanFrame& f, std::int64_t now_ns) noexcept {
   Sdo r;
   const Reject why = co::decode_sdo_response(f, node_, r);
-  if (why != Reject::kNone) return reject(f, why);
-  if (phase_ != Phase::kSdo) return reject(f, Reject::kUnexpected);
+  if (why != Reject::kNone) return book_.reject(f, why);
+  if (phase_ != Phase::kSdo) return book_.reject(f, Reject::kUnexpected);
   const Sdo& q = steps_[step_];
-  if (r.index != q.index || r.subindex != q.subindex) return reject(f, Reject::kUnexpected);
-  status_.frames.add(Reject::kNone);
-  status_.last_accepted = f;
-  status_.last_rx_ns = now_ns;
+  if (r.index != q.index || r.subindex != q.subindex) return book_.reject(f, Reject::kUnexpected);
+  book_.accept(f, now_ns);
   if (r.kind == SdoKind::kAbort) {
     last_abort_ = r;
     have_abort_ = true;
@@ -271,44 +236,46 @@ FrameOwner Cia402Actuator::on_sdo(const CanFrame& f, std::int64_t now_ns) noexce
   if (step_ < step_count_) {
     send_step(now_ns);
   } else {
-    send(co::encode_nmt(co::NmtCommand::kStart, node_), now_ns);
+    book_.send(co::encode_nmt(co::NmtCommand::kStart, node_), now_ns);
     phase_ = Phase::kEnabling;
     start_ns_ = now_ns;  // the controlword sequence gets its own startup_timeout_s
-    reason_ = "controlword sequence in progress";
+    book_.set_reason("controlword sequence in progress");
   }
   return FrameOwner::kAccepted;
 }
 
 FrameOwner Cia402Actuator::handle_frame(const CanFrame& f, std::int64_t now_ns) noexcept {
-  last_now_ns_ = now_ns;
+  book_.note_time(now_ns);
   if (f.extended || f.error) return FrameOwner::kNotMine;
   const std::uint32_t id = f.id;
   if (id == co::sdo_response_id(node_)) return on_sdo(f, now_ns);
   if (id == co::emcy_id(node_)) {
     co::Emergency e;
     const Reject why = co::decode_emcy(f, node_, e);
-    if (why != Reject::kNone) return reject(f, why);
-    status_.frames.add(Reject::kNone);
-    status_.last_accepted = f;
+    if (why != Reject::kNone) return book_.reject(f, why);
+    book_.accept(f);
     if (e.error_code != 0) {  // S30: latch with the drive's code; a later reset does not clear
       last_emcy_ = e;
       have_emcy_ = true;
-      status_.drive_fault = true;
-      status_.error_code = e.error_code;
-      if (status_.state != ActuatorState::kDisabled) fail(ActuatorState::kFault, "EMCY from the drive", now_ns);
+      ActuatorStatus& st = book_.status();
+      st.drive_fault = true;
+      st.error_code = e.error_code;
+      if (st.state != ActuatorState::kDisabled) {
+        fail(ActuatorState::kFault, "EMCY from the drive", now_ns);
+      }
     }
     return FrameOwner::kAccepted;
   }
   if (id == co::heartbeat_id(node_)) {
     co::NmtState s{};
     const Reject why = co::decode_heartbeat(f, node_, s);
-    if (why != Reject::kNone) return reject(f, why);
-    status_.frames.add(Reject::kNone);
+    if (why != Reject::kNone) return book_.reject(f, why);
+    book_.count_accepted();
     nmt_state_ = s;
     heard_heartbeat_ = true;
     last_heartbeat_ns_ = now_ns;
     if (phase_ == Phase::kRunning && s != co::NmtState::kOperational &&
-        status_.state == ActuatorState::kEnabled) {
+        book_.state() == ActuatorState::kEnabled) {
       fail(ActuatorState::kFault, "the drive left NMT operational (its heartbeat says so)", now_ns);
     }
     return FrameOwner::kAccepted;
@@ -316,40 +283,33 @@ FrameOwner Cia402Actuator::handle_frame(const CanFrame& f, std::int64_t now_ns) 
   if (id == co::tpdo_id(0, node_)) {
     ds::StatusPdo p;
     const Reject why = ds::decode_status_pdo(f, node_, p);
-    if (why != Reject::kNone) return reject(f, why);
+    if (why != Reject::kNone) return book_.reject(f, why);
     const ds::DriveState state = ds::decode_statusword(p.statusword);
-    if (state == ds::DriveState::kUnknown) return reject(f, Reject::kOutOfRange);
-    status_.frames.add(Reject::kNone);
-    status_.last_accepted = f;
-    status_.last_rx_ns = now_ns;
-    if (last_command_ns_ >= 0) {
-      status_.round_trip_ns = now_ns - last_command_ns_;
-      last_command_ns_ = -1;
-    }
+    if (state == ds::DriveState::kUnknown) return book_.reject(f, Reject::kOutOfRange);
+    book_.accept_reply(f, now_ns);
     status_pdo_ = p;
     have_status_ = true;
     fresh_status_ = true;
     drive_state_ = state;
     if (state == ds::DriveState::kFault || state == ds::DriveState::kFaultReactionActive) {
-      if (phase_ == Phase::kRunning || status_.state == ActuatorState::kEnabled) {
-        status_.drive_fault = true;
-        if (status_.state != ActuatorState::kFault) {
+      if (phase_ == Phase::kRunning || book_.state() == ActuatorState::kEnabled) {
+        book_.status().drive_fault = true;
+        if (book_.state() != ActuatorState::kFault) {
           fail(ActuatorState::kFault, "statusword shows fault", now_ns);
         }
       }
     } else if (phase_ == Phase::kEnabling && state == ds::DriveState::kOperationEnabled &&
-               status_.state == ActuatorState::kStarting) {
+               book_.state() == ActuatorState::kStarting) {
       phase_ = Phase::kRunning;
-      status_.state = ActuatorState::kEnabled;
-      reason_ = "";
+      book_.enter(ActuatorState::kEnabled, "");
     }
     return FrameOwner::kAccepted;
   }
   if (id == co::tpdo_id(1, node_)) {
     ds::MotionPdo p;
     const Reject why = ds::decode_motion_pdo(f, node_, p);
-    if (why != Reject::kNone) return reject(f, why);
-    status_.frames.add(Reject::kNone);
+    if (why != Reject::kNone) return book_.reject(f, why);
+    book_.count_accepted();
     motion_pdo_ = p;
     have_motion_ = true;
     fresh_motion_ = true;
@@ -360,17 +320,18 @@ FrameOwner Cia402Actuator::handle_frame(const CanFrame& f, std::int64_t now_ns) 
   if ((id & 0x7Fu) == node_ && id >= 0x080 && id < 0x780 && id != co::sdo_request_id(node_) &&
       id != co::rpdo_id(0, node_) && (id & ~0x7Fu) != 0x200 && (id & ~0x7Fu) != 0x300 &&
       (id & ~0x7Fu) != 0x400 && (id & ~0x7Fu) != 0x500) {
-    return reject(f, Reject::kUnexpected);
+    return book_.reject(f, Reject::kUnexpected);
   }
   return FrameOwner::kNotMine;
 }
 
 ActuatorFeedback Cia402Actuator::feedback(std::int64_t now_ns) noexcept {
-  last_now_ns_ = now_ns;
+  book_.note_time(now_ns);
+  const std::int64_t status_rx_ns = book_.status().last_rx_ns;
   ActuatorFeedback fb;
   fb.present = true;
   fb.fresh = fresh_status_ && fresh_motion_;
-  fb.stamp_ns = status_.last_rx_ns > motion_rx_ns_ ? motion_rx_ns_ : status_.last_rx_ns;
+  fb.stamp_ns = status_rx_ns > motion_rx_ns_ ? motion_rx_ns_ : status_rx_ns;
   if (have_motion_) {
     fb.position_rad =
         transmission_.joint_angle_rad(static_cast<double>(motion_pdo_.position_counts) * rad_per_count_);
@@ -382,13 +343,9 @@ ActuatorFeedback Cia402Actuator::feedback(std::int64_t now_ns) noexcept {
         ds::permille_to_torque(status_pdo_.torque_actual_permille, rated_torque_nm_));
   }
   fb.temperature_c = 0.0;  // CiA 402 defines no temperature object (see docs/can.md)
-  fb.enabled = status_.state == ActuatorState::kEnabled &&
-               drive_state_ == ds::DriveState::kOperationEnabled;
-  fb.drive_fault = status_.drive_fault;
-  fb.error_code = status_.error_code;
-  fb.rejected_frames = rejected_since_feedback_;
+  book_.finish_feedback(fb, book_.state() == ActuatorState::kEnabled &&
+                               drive_state_ == ds::DriveState::kOperationEnabled);
   if (fb.fresh) fresh_status_ = fresh_motion_ = false;
-  rejected_since_feedback_ = 0;
   return fb;
 }
 
@@ -398,12 +355,9 @@ std::string Cia402Actuator::diagnostic() const {
                 "CiA 402 node %u (cia402, SDO 0x%03X/0x%03X, TPDO1 0x%03X, heartbeat 0x%03X): ",
                 static_cast<unsigned>(node_), co::sdo_request_id(node_), co::sdo_response_id(node_),
                 co::tpdo_id(0, node_), co::heartbeat_id(node_));
-  std::string s = buf;
-  if (reason_[0] != '\0') {
-    s += reason_;
-    s += "; ";
-  }
-  if (phase_ == Phase::kSdo || (status_.state != ActuatorState::kEnabled && step_ < step_count_ &&
+  const std::string head = buf;
+  std::string s;
+  if (phase_ == Phase::kSdo || (book_.state() != ActuatorState::kEnabled && step_ < step_count_ &&
                                 step_count_ > 0 && phase_ == Phase::kIdle)) {
     const Sdo& q = steps_[step_ < step_count_ ? step_ : 0];
     std::snprintf(buf, sizeof buf, "start-up step %zu of %zu: SDO %s 0x%04X:%02X; ", step_ + 1,
@@ -429,7 +383,7 @@ std::string Cia402Actuator::diagnostic() const {
   }
   s += heard_heartbeat_ ? std::string("NMT ") + co::nmt_state_name(nmt_state_).data() + "; "
                         : std::string("no heartbeat heard; ");
-  return s + describe_status(status_, last_now_ns_);
+  return book_.diagnostic(head.c_str(), s);
 }
 
 }  // namespace hesa::can

@@ -14,6 +14,7 @@
 #include <array>
 
 #include "drivers/can/actuator.hpp"
+#include "drivers/can/actuator_bookkeeping.hpp"
 #include "drivers/can/actuator_config.hpp"
 #include "drivers/can/bus.hpp"
 #include "drivers/can/canopen.hpp"
@@ -51,7 +52,7 @@ class Cia402Actuator final : public Actuator {
   void command_torque(double joint_torque_nm, std::int64_t now_ns) noexcept override;
   FrameOwner handle_frame(const CanFrame& frame, std::int64_t now_ns) noexcept override;
   ActuatorFeedback feedback(std::int64_t now_ns) noexcept override;
-  const ActuatorStatus& status() const noexcept override { return status_; }
+  const ActuatorStatus& status() const noexcept override { return book_.status(); }
   std::string diagnostic() const override;
   const char* protocol() const noexcept override { return "cia402"; }
   std::uint32_t node_id() const noexcept override { return node_; }
@@ -65,15 +66,12 @@ class Cia402Actuator final : public Actuator {
   enum class Phase : std::uint8_t { kIdle, kSdo, kEnabling, kRunning };
   static constexpr std::size_t kMaxSteps = 48;
 
-  void send(const CanFrame& f, std::int64_t now_ns) noexcept;
   void send_step(std::int64_t now_ns) noexcept;
   void fail(ActuatorState state, const char* reason, std::int64_t now_ns) noexcept;
   void send_command(std::uint16_t controlword, std::int16_t torque_pm, std::int64_t now_ns) noexcept;
-  FrameOwner reject(const CanFrame& f, Reject why) noexcept;
   FrameOwner on_sdo(const CanFrame& f, std::int64_t now_ns) noexcept;
   void check_timeouts(std::int64_t now_ns) noexcept;
 
-  CanBus& bus_;
   Cia402DriveConfig drive_;
   Transmission transmission_;
   ActuatorLimits limits_;
@@ -93,8 +91,6 @@ class Cia402Actuator final : public Actuator {
   std::int64_t step_sent_ns_ = 0;
   std::int64_t start_ns_ = 0;
   std::int64_t last_heartbeat_ns_ = -1;
-  std::int64_t last_command_ns_ = -1;
-  std::int64_t last_now_ns_ = 0;
   std::uint16_t previous_controlword_ = 0;
   double rated_torque_nm_ = 0.0;
   std::uint16_t max_permille_ = 0;
@@ -109,13 +105,11 @@ class Cia402Actuator final : public Actuator {
   bool fresh_status_ = false;
   bool fresh_motion_ = false;
   std::int64_t motion_rx_ns_ = 0;
-  std::uint32_t rejected_since_feedback_ = 0;
   canopen::Emergency last_emcy_{};
   bool have_emcy_ = false;
   canopen::Sdo last_abort_{};
   bool have_abort_ = false;
-  ActuatorStatus status_;
-  const char* reason_ = "";
+  ActuatorBookkeeping book_;
 };
 
 }  // namespace hesa::can
