@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "common/units.hpp"
 #include "drivers/log/mapped_file.hpp"
 
 namespace hesa::log {
@@ -605,28 +604,6 @@ void write_raw_log(const std::string& path, const RawLogWriterConfig& config,
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Units
-
-RawScale raw_scale(int accel_range_g, int gyro_range_dps) {
-  return RawScale{static_cast<double>(accel_range_g) / 32768.0 * kStandardGravity_m_s2,
-                  deg_to_rad(static_cast<double>(gyro_range_dps) / 32768.0)};
-}
-
-double raw_temperature_to_c(double raw) noexcept { return raw / 340.0 + 36.53; }
-
-DeviceSample raw_to_si(const DeviceSample& raw, const RawScale& scale) noexcept {
-  DeviceSample si = raw;
-  auto convert = [&](ChipReading& c) {
-    for (double& a : c.accel) a *= scale.accel_m_s2_per_lsb;
-    for (double& g : c.gyro) g *= scale.gyro_rad_s_per_lsb;
-    c.temperature = raw_temperature_to_c(c.temperature);
-  };
-  convert(si.chip1);
-  if (si.has_chip2) convert(si.chip2);
-  return si;
 }
 
 }  // namespace hesa::log

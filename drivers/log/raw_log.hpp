@@ -155,14 +155,4 @@ class RawLogWriter {
 void write_raw_log(const std::string& path, const RawLogWriterConfig& config,
                    const std::vector<DeviceSample>& samples);
 
-/// Scale of raw register values (MPU-6050 register map rev 4.2).
-struct RawScale {
-  double accel_m_s2_per_lsb = 0.0;
-  double gyro_rad_s_per_lsb = 0.0;
-};
-RawScale raw_scale(int accel_range_g, int gyro_range_dps);
-double raw_temperature_to_c(double raw) noexcept;
-/// A raw-units sample in SI units (m/s², rad/s, °C); both chips, each in its own axes.
-DeviceSample raw_to_si(const DeviceSample& raw, const RawScale& scale) noexcept;
-
 }  // namespace hesa::log

@@ -1,1 +1,1 @@
-hesa_bench(bench_log_formats SOURCES bench_log_formats.cpp DEPS hesa::drivers)
+hesa_bench(bench_log_formats SOURCES bench_log_formats.cpp DEPS hesa::drivers hesa::estimation)

@@ -15,6 +15,7 @@
 
 #include "drivers/log/imu_csv.hpp"
 #include "drivers/log/raw_log.hpp"
+#include "estimation/mpu6050_converter.hpp"
 #include "tests/support/data_dir.hpp"
 
 namespace {
@@ -41,7 +42,7 @@ std::string make_raw_log(double duration_s, SampleUnits units) {
     return static_cast<int>((lcg >> 33) % static_cast<std::uint64_t>(2 * amplitude + 1)) -
            amplitude;
   };
-  const RawScale scale = raw_scale(4, 500);
+  const hesa::estimation::Mpu6050Converter to_si{{4.0, 500.0}};
   DeviceSample s;
   s.has_chip2 = true;
   for (std::int64_t k = 0; k < rows_per_device; ++k) {
@@ -59,9 +60,12 @@ std::string make_raw_log(double duration_s, SampleUnits units) {
                   std::round(sign * (4000 * swing + noise(30)))};
         c.temperature = static_cast<double>(-1500 + noise(20));
         if (units == SampleUnits::kSi) {
-          for (double& a : c.accel) a *= scale.accel_m_s2_per_lsb;
-          for (double& g : c.gyro) g *= scale.gyro_rad_s_per_lsb;
-          c.temperature = raw_temperature_to_c(c.temperature);
+          const hesa::estimation::ImuSi si = to_si.convert(c, SampleUnits::kRaw).si;
+          for (int i = 0; i < 3; ++i) {
+            c.accel[static_cast<std::size_t>(i)] = si.accel_m_s2[i];
+            c.gyro[static_cast<std::size_t>(i)] = si.gyro_rad_s[i];
+          }
+          c.temperature = si.temperature_c;
         }
       };
       fill(s.chip1, 1);

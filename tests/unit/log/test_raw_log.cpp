@@ -11,7 +11,6 @@
 #include <random>
 #include <sstream>
 
-#include "common/units.hpp"
 #include "drivers/log/raw_log.hpp"
 
 namespace hesa::log {
@@ -282,23 +281,6 @@ TEST(RawLogWriter, RefusesWhatItCannotWriteExactly) {
   DeviceSample t;
   t.chip1.gyro[1] = std::numeric_limits<double>::infinity();
   EXPECT_THROW(wsi.write(t), std::invalid_argument);
-}
-
-TEST(RawScale, RegisterMapScales) {
-  const RawScale s = raw_scale(4, 500);
-  EXPECT_DOUBLE_EQ(8192.0 * s.accel_m_s2_per_lsb, kStandardGravity_m_s2);  // 1 g at ±4 g
-  EXPECT_DOUBLE_EQ(65.536 * s.gyro_rad_s_per_lsb, deg_to_rad(1.0));        // 1 °/s at ±500 °/s
-  EXPECT_DOUBLE_EQ(raw_temperature_to_c(0.0), 36.53);
-  EXPECT_DOUBLE_EQ(raw_temperature_to_c(-340.0), 35.53);
-  DeviceSample raw;
-  raw.has_chip2 = true;
-  raw.chip1.accel = {0, 8192, -8192};
-  raw.chip2.gyro = {65.536, 0, 0};
-  const DeviceSample si = raw_to_si(raw, s);
-  EXPECT_DOUBLE_EQ(si.chip1.accel[1], kStandardGravity_m_s2);
-  EXPECT_DOUBLE_EQ(si.chip1.accel[2], -kStandardGravity_m_s2);
-  EXPECT_DOUBLE_EQ(si.chip2.gyro[0], deg_to_rad(1.0));
-  EXPECT_DOUBLE_EQ(si.chip2.temperature, 36.53);
 }
 
 }  // namespace
