@@ -1,8 +1,10 @@
 #include "drivers/log/raw_log.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -136,7 +138,9 @@ namespace {
 
 // Fast path of a raw-units row without extra columns: digits, '-' and ',' only, every cell in
 // range. It accepts a subset of what the strict parser below accepts, with the same values;
-// any other row (and every error) goes to the strict parser, which gives the message.
+// any other row (and every error) goes to the strict parser, which gives the message. A row it
+// accepts holds only digits, '-', ',' and a device name, and is far shorter than
+// LineSource::kMaxLineBytes: it passes LineSource::check_line, so the caller skips that check.
 class FastRawRow {
  public:
   explicit FastRawRow(std::string_view line) noexcept
@@ -161,10 +165,42 @@ class FastRawRow {
     v = negative ? -x : x;
     return true;
   }
+  // An int16 register cell: at most 5 digits, optionally negative, then ',' or (last) the end.
+  // With 8 bytes left in the line the digits are found and converted 8 bytes at a time (no
+  // branch per digit); the accepted cells and their values are integer()'s.
   bool register_value(double& out, bool last) noexcept {
-    std::int64_t v = 0;
-    if (!integer(v, 5, true, last) || v < -32768 || v > 32767) return false;
-    out = static_cast<double>(v);
+    const char* q = p_;
+    const bool negative = q != end_ && *q == '-';
+    q += negative ? 1 : 0;
+    if (end_ - q < 8) {
+      std::int64_t v = 0;
+      if (!integer(v, 5, true, last) || v < -32768 || v > 32767) return false;
+      out = static_cast<double>(v);
+      return true;
+    }
+    std::uint64_t w;
+    std::memcpy(&w, q, 8);  // byte i = q[i] (little endian, checked below)
+    // Per byte: a non-zero byte where q[i] is not '0'..'9'. High nibble must be 3 and low
+    // nibble + 6 must not carry; a carry out of a byte ≥ 0xfa only disturbs later bytes, and
+    // that byte is already a non-digit.
+    const std::uint64_t high = (w & 0xf0f0f0f0f0f0f0f0ull) ^ 0x3030303030303030ull;
+    const std::uint64_t low = ((w + 0x0606060606060606ull) & 0xf0f0f0f0f0f0f0f0ull) ^
+                              0x3030303030303030ull;
+    const std::uint64_t non_digit = high | low;
+    if (non_digit == 0) return false;  // 8 digits or more: not an int16
+    const int len = std::countr_zero(non_digit) >> 3;
+    if (len == 0 || len > 5) return false;
+    if (last ? q + len != end_ : q[len] != ',') return false;
+    // The len digits, most significant first, shifted into the top bytes (leading zeros).
+    // Then pairs, quadruples, the eight: each step multiplies adjacent groups by 10^k and adds.
+    std::uint64_t d = (w - 0x3030303030303030ull) << (8 * (8 - len));
+    d = ((d & 0x0f0f0f0f0f0f0f0full) * 2561) >> 8;
+    d = ((d & 0x00ff00ff00ff00ffull) * 6553601) >> 16;
+    d = ((d & 0x0000ffff0000ffffull) * 42949672960001ull) >> 32;
+    const auto v = static_cast<std::int64_t>(d);
+    if (negative ? v > 32768 : v > 32767) return false;
+    p_ = q + len + (last ? 0 : 1);
+    out = static_cast<double>(negative ? -v : v);
     return true;
   }
   bool chip(ChipReading& c, bool last) noexcept {
@@ -196,24 +232,23 @@ class FastRawRow {
   const char* end_;
 };
 
+static_assert(std::endian::native == std::endian::little,
+              "FastRawRow::register_value reads 8 cells' bytes as a little-endian word");
+
 }  // namespace
 
 bool RawLogReader::next(DeviceSample& s) {
+  const bool fast_rows = header_.units == SampleUnits::kRaw && header_.extra_columns.empty();
   std::string_view line;
-  do {
-    if (!source_->next(line)) return false;
-  } while (!line.empty() && line.front() == '#');
-  if (line.empty()) {
-    source_->fail_line("empty line; expected a data row (remove blank lines)");
-  }
-  if (header_.units == SampleUnits::kRaw && header_.extra_columns.empty()) {
-    FastRawRow fast(line);
-    std::int64_t t_ns = 0, seq = 0;
-    DeviceId id{};
-    if (fast.integer(t_ns, 18, true, false)) {
-      if (!have_row_ && !first_t_ns_) first_t_ns_ = t_ns;
-      if ((!have_row_ || t_ns >= last_t_ns_) && fast.device(id) &&
-          fast.integer(seq, 5, false, false) && seq <= 65535 && fast.chip(s.chip1, false)) {
+  for (;;) {
+    if (!source_->next_unchecked(line)) return false;
+    if (fast_rows && !line.empty() && line.front() != '#') {
+      FastRawRow fast(line);
+      std::int64_t t_ns = 0, seq = 0;
+      DeviceId id{};
+      if (fast.integer(t_ns, 18, true, false) && (!have_row_ || t_ns >= last_t_ns_) &&
+          fast.device(id) && fast.integer(seq, 5, false, false) && seq <= 65535 &&
+          fast.chip(s.chip1, false)) {
         bool ok = false;
         if (fast.at_empty_cell()) {
           ok = fast.empty_chip2();
@@ -226,6 +261,7 @@ bool RawLogReader::next(DeviceSample& s) {
           s.has_chip2 = true;
         }
         if (ok) {
+          if (!have_row_ && !first_t_ns_) first_t_ns_ = t_ns;
           s.stamp_ns = t_ns;
           s.device = id;
           s.seq = static_cast<std::uint16_t>(seq);
@@ -234,9 +270,14 @@ bool RawLogReader::next(DeviceSample& s) {
           return true;
         }
       }
+      // Not a plain row: the strict parser below refuses it with the precise message (or
+      // reads it, when it is a form the fast path does not take), after the line checks.
     }
-    // Not a plain row: the strict parser below refuses it with the precise message (or reads
-    // it, when it is a form the fast path does not take).
+    source_->check_line(line);
+    if (line.empty() || line.front() != '#') break;  // comments are skipped
+  }
+  if (line.empty()) {
+    source_->fail_line("empty line; expected a data row (remove blank lines)");
   }
   detail::CsvRow row(line, *source_, columns_);
 
@@ -346,15 +387,17 @@ struct ChunkRead {
   std::exception_ptr error;  ///< a FormatError with chunk-relative line numbers
 };
 
+/// Reads `chunk`; reserves room for the rows of `reserve_bytes` of text (the first chunk
+/// reserves for the whole file, so that the others are appended to it without a copy).
 void read_chunk(const RawLogReader& parent, std::string_view chunk, std::optional<DeviceId> device,
-                ChunkRead& out) {
+                std::size_t reserve_bytes, ChunkRead& out) {
   RawLogReader reader;
   reader.open_chunk(parent, chunk);
   // Reserve from the first rows' length (reserved pages are only committed when written).
   const std::string_view head = chunk.substr(0, std::size_t{1} << 16);
   const auto head_lines = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n'));
   if (head_lines > 0) {
-    out.samples.reserve(chunk.size() / std::max<std::size_t>(1, head.size() / head_lines) + 1024);
+    out.samples.reserve(reserve_bytes / std::max<std::size_t>(1, head.size() / head_lines) + 1024);
   }
   try {
     DeviceSample s;
@@ -398,9 +441,9 @@ RawLog read_chunks(RawLogReader& reader, std::string_view text, const std::strin
   {
     std::vector<std::jthread> pool;
     for (std::size_t c = 1; c < chunks.size(); ++c) {
-      pool.emplace_back([&, c] { read_chunk(reader, chunks[c], device, parts[c]); });
+      pool.emplace_back([&, c] { read_chunk(reader, chunks[c], device, chunks[c].size(), parts[c]); });
     }
-    read_chunk(reader, chunks[0], device, parts[0]);
+    read_chunk(reader, chunks[0], device, data.size(), parts[0]);
   }  // joined
   // The first error in file order, with file line numbers, as the streaming reader reports it.
   std::size_t line_offset = header_lines;
@@ -438,14 +481,11 @@ RawLog read_chunks(RawLogReader& reader, std::string_view text, const std::strin
     if (part.last_t_ns) previous_t_ns = part.last_t_ns;
     total += part.samples.size();
   }
-  if (parts.size() == 1) {
-    log.samples = std::move(parts[0].samples);
-  } else {
-    log.samples.reserve(total);
-    for (ChunkRead& part : parts) {
-      log.samples.insert(log.samples.end(), part.samples.begin(), part.samples.end());
-      part.samples = {};
-    }
+  log.samples = std::move(parts[0].samples);
+  log.samples.reserve(total);  // no-op unless the first rows' length underestimated the count
+  for (std::size_t c = 1; c < parts.size(); ++c) {
+    log.samples.insert(log.samples.end(), parts[c].samples.begin(), parts[c].samples.end());
+    parts[c].samples = {};
   }
   return log;
 }

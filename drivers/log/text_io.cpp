@@ -80,7 +80,7 @@ void LineSource::fail_line(std::string message) const {
   throw FormatError(source_, line_number_, 0, "", std::move(message));
 }
 
-bool LineSource::check_and_return(std::string_view raw, std::string_view& line) {
+void LineSource::check_line(std::string_view raw) const {
   if (raw.size() > kMaxLineBytes) {
     fail_line("line longer than " + std::to_string(kMaxLineBytes) +
               " bytes; expected one CSV row per line (binary file?)");
@@ -95,11 +95,15 @@ bool LineSource::check_and_return(std::string_view raw, std::string_view& line) 
   if (std::memchr(raw.data(), '\0', raw.size()) != nullptr) {
     fail_line("NUL byte in line; expected UTF-8 text (binary file?)");
   }
-  line = raw;
-  return true;
 }
 
 bool LineSource::next(std::string_view& line) {
+  if (!next_unchecked(line)) return false;
+  check_line(line);
+  return true;
+}
+
+bool LineSource::next_unchecked(std::string_view& line) {
   if (memory_mode_) {
     if (memory_.empty()) return false;
     ++line_number_;
@@ -115,7 +119,8 @@ bool LineSource::next(std::string_view& line) {
     std::string_view raw = memory_.substr(0, len);
     memory_.remove_prefix(len + 1);
     bytes_read_ += len + 1;
-    return check_and_return(raw, line);
+    line = raw;
+    return true;
   }
   if (file_ == nullptr) return false;
   std::size_t scanned = begin_;
@@ -127,7 +132,8 @@ bool LineSource::next(std::string_view& line) {
       begin_ += len + 1;
       ++line_number_;
       bytes_read_ += len + 1;
-      return check_and_return(std::string_view(start, len), line);
+      line = std::string_view(start, len);
+      return true;
     }
     const std::size_t pending = end_ - begin_;
     if (pending > kMaxLineBytes) {

@@ -50,6 +50,12 @@ class LineSource {
 
   /// The next line without its `\n`; false at the end of the input.
   bool next(std::string_view& line);
+  /// The same without the checks of the line's bytes (length, '\r', NUL): for a caller whose
+  /// own parser accepts only lines that would pass them, and that calls check_line(line)
+  /// before it looks at any other line (then the errors and their order are next()'s).
+  bool next_unchecked(std::string_view& line);
+  /// next()'s checks of a line next_unchecked() returned (throws FormatError at its line).
+  void check_line(std::string_view line) const;
 
   std::size_t line_number() const noexcept { return line_number_; }
   const std::string& source() const noexcept { return source_; }
@@ -60,7 +66,6 @@ class LineSource {
 
  private:
   bool refill();
-  bool check_and_return(std::string_view raw, std::string_view& line);
 
   std::string source_;
   std::FILE* file_ = nullptr;

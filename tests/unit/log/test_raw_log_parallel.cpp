@@ -261,5 +261,80 @@ TEST(RawLogParallel, UnusualButValidCellsReadAsTheStrictParserReadsThem) {
                       log.samples);
 }
 
+// The register cells' fast path (8 bytes at a time when the line has them, else digit by digit)
+// against the format's rule, -?[0-9]+ within int16: every int16 value in all 14 register cells,
+// and valid and invalid cells in each column with short and long cells after them.
+TEST(RawLogParallel, EveryInt16AndNearMissCellsInEveryRegisterColumn) {
+  const std::string preamble =
+      "# hesa raw-log v1\n# units: raw\n# accel_range_g: 4\n# gyro_range_dps: 500\n"
+      "t_ns,device,seq,a1x,a1y,a1z,g1x,g1y,g1z,temp1,a2x,a2y,a2z,g2x,g2y,g2z,temp2\n";
+  const auto row = [](std::int64_t t, const std::vector<std::string>& cells) {
+    std::string r = std::to_string(t) + ",torso,1";
+    for (const std::string& c : cells) r += "," + c;
+    return r + "\n";
+  };
+  const auto cell_value = [](const DeviceSample& s, std::size_t k) {
+    const ChipReading& c = k < 7 ? s.chip1 : s.chip2;
+    const std::size_t i = k % 7;
+    return i < 3 ? c.accel[i] : i < 6 ? c.gyro[i - 3] : c.temperature;
+  };
+  std::string text = preamble;
+  for (int v = -32768; v <= 32767; ++v) {
+    text += row(v + 40000, std::vector<std::string>(14, std::to_string(v)));
+  }
+  const RawLog all = read_raw_log_from_string(text, "all.csv");
+  ASSERT_EQ(all.samples.size(), 65536u);
+  for (std::size_t r = 0; r < all.samples.size(); ++r) {
+    for (std::size_t k = 0; k < 14; ++k) {
+      ASSERT_EQ(cell_value(all.samples[r], k), static_cast<double>(static_cast<int>(r) - 32768))
+          << "row " << r << " cell " << k;
+    }
+  }
+  expect_same_samples(read_raw_log_parallel_from_string(text, "all.csv", {}, 2, 1).samples,
+                      all.samples);
+
+  const std::vector<std::string> cells = {
+      "0",      "-0",      "7",       "00000",    "000000",  "00000000", "000000000", "32767",
+      "-32768", "32768",   "-32769",  "99999",    "-99999",  "100000",   "012345",    "1a",
+      "a1",     "1-",      "--1",     "+1",       "-",       "",         " 1",        "1 ",
+      "0x1",    "1.0",     "1e3",     "12345678", "-1234567", "3276\x01", "3:",        "/1"};
+  for (const std::string& cell : cells) {
+    bool valid = !cell.empty() && cell != "-";
+    for (std::size_t i = cell[0] == '-' ? 1 : 0; valid && i < cell.size(); ++i) {
+      valid = cell[i] >= '0' && cell[i] <= '9';
+    }
+    double value = 0.0;
+    if (valid) {
+      const long long parsed = std::stoll(cell);
+      valid = parsed >= -32768 && parsed <= 32767;
+      value = static_cast<double>(parsed);
+    }
+    for (const char* filler : {"1", "-32768"}) {
+      for (std::size_t k = 0; k < 14; ++k) {
+        std::vector<std::string> cs(14, filler);
+        cs[k] = cell;
+        const std::string one = preamble + row(5, cs);
+        SCOPED_TRACE("cell '" + cell + "' in register column " + std::to_string(k) +
+                     ", others " + filler);
+        if (valid) {
+          const RawLog log = read_raw_log_from_string(one, "one.csv");
+          ASSERT_EQ(log.samples.size(), 1u);
+          EXPECT_EQ(cell_value(log.samples[0], k), value);
+          EXPECT_EQ(cell_value(log.samples[0], (k + 1) % 14), std::stod(filler));
+        } else {
+          try {
+            (void)read_raw_log_from_string(one, "one.csv");
+            ADD_FAILURE() << "accepted";
+          } catch (const FormatError& e) {
+            EXPECT_EQ(e.line(), 6u);
+            // An empty a2x makes the row a single-chip row: refused at the first filled cell.
+            EXPECT_EQ(e.column(), cell.empty() && k == 7 ? 12 : 4 + k) << e.what();
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hesa::log
