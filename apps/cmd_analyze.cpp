@@ -5,13 +5,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -288,6 +291,12 @@ void write_plot_data(const fs::path& dir, const Result& r) {
   }
 }
 
+std::string slurp_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error(p.string() + ": cannot read");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 bool gnuplot_available() {
   const char* path = std::getenv("PATH");
   std::stringstream ss(path ? path : "");
@@ -353,11 +362,36 @@ void make_plots(const fs::path& dir, const Result& r) {
   plot_group("drift_gyro.png", "drift", "moving average - line (deg/s)", true, false,
              "set xlabel 'time (s)'\n", "using 1:2 with lines");
   gp.close();
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp 2> plots.log";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    throw std::runtime_error("gnuplot failed (exit " + std::to_string(rc) + "); see " +
-                             (dir / "plots.log").string() + " and " + (dir / "plots.gp").string());
+  // Two gnuplot processes side by side (the drift plots draw most lines: the last one alone
+  // takes about as long as all the others); plots.gp holds the whole script, as one run of it
+  // makes the same plots. Each plot section starts with "reset" and sets everything it uses.
+  const std::string script = slurp_text(dir / "plots.gp");
+  const std::size_t split = script.rfind("reset\n");
+  const std::array<std::string, 2> parts = {script.substr(0, split), script.substr(split)};
+  { std::ofstream(dir / "plots.log", std::ios::trunc); }
+  std::signal(SIGPIPE, SIG_IGN);  // a gnuplot that stops reading fails its write, not hesa
+  std::array<int, 2> rc{};
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      pool.emplace_back([&, i] {
+        const std::string cmd = "cd '" + dir.string() + "' && gnuplot 2>> plots.log";
+        std::FILE* pipe = ::popen(cmd.c_str(), "w");
+        if (pipe == nullptr) {
+          rc[i] = -1;
+          return;
+        }
+        const bool written = std::fwrite(parts[i].data(), 1, parts[i].size(), pipe) == parts[i].size();
+        rc[i] = ::pclose(pipe);
+        if (!written && rc[i] == 0) rc[i] = -1;
+      });
+    }
+  }  // joined
+  for (int code : rc) {
+    if (code != 0) {
+      throw std::runtime_error("gnuplot failed (exit " + std::to_string(code) + "); see " +
+                               (dir / "plots.log").string() + " and " + (dir / "plots.gp").string());
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -40,21 +41,33 @@ NoiseDistribution noise_distribution(const std::vector<double>& y,
   const double sigma = std::sqrt(out.variance);
   const double lo = mean - config.half_width_sigmas * sigma;
   const double width = 2.0 * config.half_width_sigmas * sigma / static_cast<double>(config.bins);
-  std::vector<double> counts(config.bins, 0.0);
-  std::size_t below = 0;
+  // Integer counts (exact, as the double counts were) in four interleaved tables: successive
+  // samples that fall in the same bin do not wait for each other's increment.
+  std::vector<std::uint64_t> tables(4 * config.bins, 0);
+  std::size_t below = 0, above = 0;
   const double bins_d = static_cast<double>(config.bins);
-  for (double v : y) {
+  const auto bin = [&](double v, std::uint64_t* table) {
     // The bin is floor(q); for finite q, floor(q) < 0 ⇔ q < 0 and floor(q) ≥ bins ⇔ q ≥ bins
     // (bins is an integer), and for 0 ≤ q < bins the truncating cast is the floor.
     const double q = (v - lo) / width;
     if (q < 0.0) {
       ++below;
-      ++out.outside;
     } else if (q >= bins_d) {
-      ++out.outside;
+      ++above;
     } else {
-      counts[static_cast<std::size_t>(q)] += 1.0;
+      ++table[static_cast<std::size_t>(q)];
     }
+  };
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (std::size_t j = 0; j < 4; ++j) bin(y[i + j], tables.data() + j * config.bins);
+  }
+  for (; i < n; ++i) bin(y[i], tables.data());
+  out.outside = below + above;
+  std::vector<double> counts(config.bins);
+  for (std::size_t b = 0; b < config.bins; ++b) {
+    counts[b] = static_cast<double>(tables[b] + tables[config.bins + b] +
+                                    tables[2 * config.bins + b] + tables[3 * config.bins + b]);
   }
   out.bin_centre.resize(config.bins);
   out.density.resize(config.bins);
