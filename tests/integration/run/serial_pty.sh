@@ -7,8 +7,8 @@
 #  - the run completes and records: raw.csv holds all three devices with the emulators' values
 #    (at rest: chip 1 a_y = +8192 = 1 g at 4 g, chip 2 opposed), samples pass the CRC;
 #  - health before the kill: every device connected, samples rising, no CRC error, not stale;
-#  - after the kill: thigh_left's health turns stale with the age above S12's 20 ms, and S12
-#    latches imu_stale for thigh_left (events.csv); the mode stays fault to the end (S14);
+#  - after the kill: thigh_left's health turns stale with the age above S12's limit (0.2 s in
+#    this test's config, see below), and S12 latches imu_stale for thigh_left, first of all (events.csv); the mode stays fault to the end (S14);
 #  - hesa replay of the recording (raw.csv + ticks.csv: ~2 samples per device per tick) reproduces
 #    the run's mode, faults and torque columns exactly (S33 on a real-tty recording).
 set -euo pipefail
@@ -30,6 +30,13 @@ for d in ("torso", "thigh_left", "thigh_right"):
     old = "  %s:\n    source: simulated" % d
     assert old in s, "config/hesa.yaml no longer has a simulated " + d
     s = s.replace(old, "  %s:\n    source: serial\n    serial_port: %s/%s\n    serial_baud_rate_bps: 1000000" % (d, tmp, d), 1)
+# S12 at 0.2 s here instead of the default 20 ms: a scheduling stall of this shared test machine
+# (seen: a 21.5 ms gap on the torso tty under ctest -j2) must not latch S12 before the kill. S12
+# at its default is tested by the supervisor's unit tests and the sim campaign; this test is about
+# the real-tty path reaching it.
+old_t = "  stream_timeout_s: 0.02 "
+assert old_t in s, "config/hesa.yaml no longer has safety.stream_timeout_s: 0.02"
+s = s.replace(old_t, "  stream_timeout_s: 0.2  ", 1)
 a, t = s.index("\nactuators:"), s.index("\ntelemetry:")
 s = s[:a] + "\n" + s[t:]
 open(tmp + "/serial.yaml", "w").write(s)
@@ -82,7 +89,7 @@ awk -F, -v kill_tick="$kill_tick" '
     pre[$3]++
     if ($4 != 1 || $9 != 0 || $11 != 0 || $6 <= last[$3]) { printf "FAIL: before the kill: %s\n", $0; bad++ }
   }
-  $3 == "thigh_left" && $1 > kill_tick && $11 == 1 && $10 > 20 { stale++ }
+  $3 == "thigh_left" && $1 > kill_tick && $11 == 1 && $10 > 200 { stale++ }
   $3 != "thigh_left" && $1 > 500 && $9 != 0 { printf "FAIL: CRC errors: %s\n", $0; bad++ }
   { last[$3] = $6 }
   END {
@@ -95,7 +102,8 @@ grep "thigh_left" "$tmp/health.csv" | awk -F, -v k="$kill_tick" '$1 > k' | head 
 
 echo "== S12"
 grep ",fault,imu_stale," "$tmp/rec/events.csv" || { echo "FAIL: no imu_stale fault"; exit 1; }
-grep ",fault,imu_stale,.*,thigh_left," "$tmp/rec/events.csv" >/dev/null || { echo "FAIL: imu_stale not for thigh_left"; exit 1; }
+grep ",fault,imu_stale," "$tmp/rec/events.csv" | head -1 | grep -q ",thigh_left," ||
+  { echo "FAIL: the first imu_stale is not thigh_left's"; exit 1; }
 fault_ns=$(grep ",fault,imu_stale," "$tmp/rec/events.csv" | head -1 | cut -d, -f2)
 # S12 latches, S14: no automatic restart: every tick from the fault on is in mode fault.
 awk -F, -v f="$fault_ns" '/^[0-9]/ && $1 >= f { n++; if ($2 != "fault") bad++ }
