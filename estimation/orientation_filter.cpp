@@ -61,6 +61,25 @@ constexpr RealKey kKeys[] = {
 
 constexpr std::uint32_t bit(OrientationFlag f) noexcept { return static_cast<std::uint32_t>(f); }
 
+/// Below this |‖q‖² − 1| a quaternion is renormalised by the series instead of sqrt + division.
+constexpr double kSeriesNormLimit = 1e-6;
+
+/// Scales q to unit norm and returns ‖q‖ − 1 (the S24 norm error, signed). A product of unit
+/// quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
+/// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
+/// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
+/// instructions on the update's critical path. q = 0 stays 0 (norm error −1).
+inline double renormalise(Quat& q) noexcept {
+  const double e = q.squaredNorm() - 1.0;
+  if (std::abs(e) < kSeriesNormLimit) {
+    q.coeffs() *= 1.0 - e * (0.5 - 0.375 * e);
+    return e * (0.5 - 0.125 * e);
+  }
+  const double n = std::sqrt(e + 1.0);
+  if (n > 0.0) q.coeffs() /= n;
+  return n - 1.0;
+}
+
 }  // namespace
 
 void describe(schema::Section& section, OrientationFilterConfig& config) {
@@ -89,6 +108,9 @@ void validate(const OrientationFilterConfig& config) {
 OrientationFilter::OrientationFilter(const OrientationFilterConfig& config) : config_(config) {
   validate(config_);
   accel_trust_inverse_span_ = 1.0 / (config_.accel_trust_zero_m_s2 - config_.accel_trust_full_m_s2);
+  rest_gyro_threshold_sq_ = config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s;
+  rest_accel_threshold_sq_ = config_.rest_accel_threshold_m_s2 * config_.rest_accel_threshold_m_s2;
+  rest_gyro_bias_max_sq_ = config_.rest_gyro_bias_max_rad_s * config_.rest_gyro_bias_max_rad_s;
   prepare_coefficients(config_.nominal_time_step_s);
 }
 
@@ -190,15 +212,11 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     rest_accel += rest_alpha_ * (accel_m_s2 - rest_accel);
     gyro_dev_sq += rest_alpha_ * ((gyro_rad_s - rest_gyro).squaredNorm() - gyro_dev_sq);
     accel_dev_sq += rest_alpha_ * ((accel_m_s2 - rest_accel).squaredNorm() - accel_dev_sq);
-    const double gyro_threshold_sq =
-        config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s;
-    const bool still =
-        (gyro_rad_s - rest_gyro).squaredNorm() < gyro_threshold_sq &&
-        gyro_dev_sq < config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s &&
-        accel_dev_sq < config_.rest_accel_threshold_m_s2 * config_.rest_accel_threshold_m_s2 &&
-        rest_gyro.squaredNorm() <
-            config_.rest_gyro_bias_max_rad_s * config_.rest_gyro_bias_max_rad_s &&
-        (flags & bit(OrientationFlag::kGyroSaturated)) == 0;
+    const bool still = (gyro_rad_s - rest_gyro).squaredNorm() < rest_gyro_threshold_sq_ &&
+                       gyro_dev_sq < rest_gyro_threshold_sq_ &&
+                       accel_dev_sq < rest_accel_threshold_sq_ &&
+                       rest_gyro.squaredNorm() < rest_gyro_bias_max_sq_ &&
+                       (flags & bit(OrientationFlag::kGyroSaturated)) == 0;
     rest_elapsed_s = still ? rest_elapsed_s + dt_s : 0.0;
   }
   const bool at_rest = rest_elapsed_s >= config_.rest_min_time_s;
@@ -215,8 +233,9 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     double sin_h_over_h;
     double cos_h;
     if (h2 < 0.0025) {
-      sin_h_over_h = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0));
-      cos_h = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0));
+      // (By the reciprocals: a division by a constant stays a division, ~15 cycles each.)
+      sin_h_over_h = 1.0 - h2 * (1.0 / 6.0) * (1.0 - h2 * (1.0 / 20.0) * (1.0 - h2 * (1.0 / 42.0)));
+      cos_h = 1.0 - h2 * 0.5 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0)));
     } else {
       const double h = std::sqrt(h2);
       sin_h_over_h = std::sin(h) / h;
@@ -226,11 +245,9 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     const Quat step(cos_h, v.x(), v.y(), v.z());
     sensor_to_inertial = sensor_to_inertial * step;
   }
-  // One norm for the S24 check and the renormalisation (what normalize() would compute again).
-  const double inertial_norm = sensor_to_inertial.norm();
-  const double norm_error = std::abs(inertial_norm - 1.0);
+  // One norm for the S24 check and the renormalisation.
+  const double norm_error = std::abs(renormalise(sensor_to_inertial));
   if (norm_error > config_.norm_error_limit) flags |= bit(OrientationFlag::kNormError);
-  if (inertial_norm > 0.0) sensor_to_inertial.coeffs() /= inertial_norm;
 
   // 3. The specific force in the inertial frame, low-passed (initially: averaged).
   const Vec3 accel_inertial = sensor_to_inertial * accel_m_s2;
@@ -255,7 +272,8 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     memory1 = (1.0 - c.b0) * lowpass;
     memory2 = (c.b2 - c.a2) * lowpass;
   } else if (weight > 0.0) {  // weight 0: the filter holds (a biquad fed its own output would not)
-    const Vec3 input = weight * accel_inertial + (1.0 - weight) * lowpass;
+    const Vec3 input =
+        weight == 1.0 ? accel_inertial : weight * accel_inertial + (1.0 - weight) * lowpass;
     const Vec3 output = c.b0 * input + memory1;
     memory1 = c.b1 * input - c.a1 * output + memory2;
     memory2 = c.b2 * input - c.a2 * output;
@@ -267,27 +285,36 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   Quat inertial_to_world = s.inertial_to_world;
   const double lowpass_norm = lowpass.norm();
   if (lowpass_norm > 1e-6) {
-    const Vec3 v = (inertial_to_world * lowpass) / lowpass_norm;
-    const double w2 = 0.5 * (1.0 + v.z());
-    Quat correction;
-    if (w2 > 1e-12) {
-      const double w = std::sqrt(w2);
-      const double h = 0.5 / w;
-      correction = Quat(w, h * v.y(), -h * v.x(), 0.0);
-    } else {
-      correction = Quat(0.0, 1.0, 0.0, 0.0);  // upside down: half turn about x
+    // u = the low-pass seen in the world, |u| = L. The smallest rotation taking u onto +z is
+    // (L + u_z, u × z) = (L + u_z, u_y, −u_x, 0) normalised; its norm² is 2L(L + u_z). Scaled
+    // by 1/(2L) instead, its norm² is (L + u_z)/(2L) = 1 − θ²/4 + … for a correction of θ: the
+    // product with q_IW is then unit to within the per-sample correction's θ²/4, and the one
+    // renormalise() below (series for a small θ, exact otherwise) makes it unit. This saves the
+    // sqrt and the division of normalising the correction first.
+    const Vec3 u = inertial_to_world * lowpass;
+    const double cw = lowpass_norm + u.z();
+    const Quat q = inertial_to_world;
+    if (cw > 2e-12 * lowpass_norm) {  // the sqrt((1 + v_z)/2) > 1e-6 of the normalised form
+      const double k = 0.5 / lowpass_norm;
+      const double w = k * cw, x = k * u.y(), y = -k * u.x();  // its z is 0
+      inertial_to_world =
+          Quat(w * q.w() - x * q.x() - y * q.y(), w * q.x() + x * q.w() + y * q.z(),
+               w * q.y() - x * q.z() + y * q.w(), w * q.z() + x * q.y() - y * q.x());
+    } else {  // upside down: half turn about x, (0, 1, 0, 0) ⊗ q
+      inertial_to_world = Quat(-q.x(), q.w(), -q.z(), q.y());
     }
-    inertial_to_world = correction * inertial_to_world;
-    inertial_to_world.normalize();
   }
-  Quat sensor_to_world = inertial_to_world * sensor_to_inertial;
-  sensor_to_world.normalize();
+  // Also when not corrected: a restored state may hold a non-unit one.
+  renormalise(inertial_to_world);
+  // Both factors are unit (to rounding), so their product is: it needs no renormalisation.
+  const Quat sensor_to_world = inertial_to_world * sensor_to_inertial;
 
   // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
-  const double state_sum = sensor_to_world.coeffs().sum() + sensor_to_inertial.coeffs().sum() +
-                           inertial_to_world.coeffs().sum() + bias.sum() + lowpass.sum() +
-                           memory1.sum() + memory2.sum() + rest_gyro.sum() + rest_accel.sum() +
-                           gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
+  // (Summed element-wise first: the quaternions' four lanes in two SSE additions each.)
+  const double state_sum =
+      (sensor_to_world.coeffs() + sensor_to_inertial.coeffs() + inertial_to_world.coeffs()).sum() +
+      (bias + lowpass + memory1 + memory2 + rest_gyro + rest_accel).sum() + gyro_dev_sq +
+      accel_dev_sq + deviation_lowpass_m_s2;
   const bool finite = std::isfinite(state_sum);
   if (!finite) {
     s.flags = flags | bit(OrientationFlag::kStateNonFinite);

@@ -152,6 +152,9 @@ class OrientationFilter {
 
   OrientationFilterConfig config_;
   double accel_trust_inverse_span_ = 0.0;
+  double rest_gyro_threshold_sq_ = 0.0;   ///< rest_gyro_threshold_rad_s², (rad/s)²
+  double rest_accel_threshold_sq_ = 0.0;  ///< rest_accel_threshold_m_s2², (m/s²)²
+  double rest_gyro_bias_max_sq_ = 0.0;    ///< rest_gyro_bias_max_rad_s², (rad/s)²
   // Coefficient cache, a pure function of coefficient_dt_s_ (so not part of the state).
   double coefficient_dt_s_ = 0.0;
   Biquad accel_lowpass_;
