@@ -154,9 +154,9 @@ class FastRawRow {
     const char* digits = q;
     std::int64_t x = 0;
     while (q != end_ && static_cast<unsigned>(*q - '0') < 10u) {
+      if (q - digits >= max_digits) return false;  // before the product: no overflow
       x = x * 10 + (*q - '0');
       ++q;
-      if (q - digits > max_digits) return false;
     }
     if (q == digits) return false;
     if (last ? q != end_ : (q == end_ || *q != ',')) return false;
