@@ -8,14 +8,8 @@
 # tick clock), no sample lost, no CRC error, not stale (S12's 20 ms), and the newest sample's
 # age within one period plus 0.5 ms of 0 (the simulated wearer stamps a tick's samples at the
 # end of its step, so the age is slightly negative: -2.0 .. -2.3 ms at 500 Hz).
-set -euo pipefail
-: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
-if [ -z "${HESA_IN_NETNS:-}" ]; then
-  exec unshare -n env HESA_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-cd "$HESA_SOURCE_DIR"
-tmp=$(mktemp -d)
+# shellcheck source=netns_prelude.sh
+source "$(dirname "$0")/netns_prelude.sh"  # strict mode, unshare -n (only lo), cd, $tmp
 trap 'rm -rf "$tmp"' EXIT
 "$HESA" monitor --domain 157 --csv "$tmp/state.csv" --health-csv "$tmp/health.csv" --duration 60 \
   --wait 5 --quiet >/dev/null 2>"$tmp/mon.err" &

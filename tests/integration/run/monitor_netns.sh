@@ -3,14 +3,8 @@
 # domain 151, default SHM + 127.0.0.1 transport, both inside a fresh network namespace that has
 # only `lo`: >= 99.9 % of the state samples published after the monitor matched arrive, in order,
 # up to the run's last tick; the namespace's non-lo tx counters do not move.
-set -euo pipefail
-: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
-if [ -z "${HESA_IN_NETNS:-}" ]; then
-  exec unshare -n env HESA_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-cd "$HESA_SOURCE_DIR"
-tmp=$(mktemp -d)
+# shellcheck source=netns_prelude.sh
+source "$(dirname "$0")/netns_prelude.sh"  # strict mode, unshare -n (only lo), cd, $tmp
 trap 'rm -rf "$tmp"' EXIT
 ifaces=$(ip -o link show | awk -F": " '{ print $2 }' | tr '\n' ' ')
 echo "interfaces in the namespace: $ifaces"

@@ -11,14 +11,8 @@
 #    this test's config, see below), and S12 latches imu_stale for thigh_left, first of all (events.csv); the mode stays fault to the end (S14);
 #  - hesa replay of the recording (raw.csv + ticks.csv: ~2 samples per device per tick) reproduces
 #    the run's mode, faults and torque columns exactly (S33 on a real-tty recording).
-set -euo pipefail
-: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
-if [ -z "${HESA_IN_NETNS:-}" ]; then
-  exec unshare -n env HESA_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-cd "$HESA_SOURCE_DIR"
-tmp=$(mktemp -d)
+# shellcheck source=netns_prelude.sh
+source "$(dirname "$0")/netns_prelude.sh"  # strict mode, unshare -n (only lo), cd, $tmp
 pids=()
 # (an emulator blocked writing into a pty nobody reads ignores SIGTERM: SIGKILL)
 trap 'for p in "${pids[@]}"; do kill -9 $p 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$tmp"' EXIT

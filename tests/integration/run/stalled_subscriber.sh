@@ -17,14 +17,8 @@
 # down cleanly; the live reliable monitor received every tick from its first one to the run's
 # last (when that run dropped nothing). The two runs' timing statistics are printed side by side,
 # not asserted (shared VM).
-set -euo pipefail
-: "${HESA:?}" "${HESA_SOURCE_DIR:?}"
-if [ -z "${HESA_IN_NETNS:-}" ]; then
-  exec unshare -n env HESA_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-cd "$HESA_SOURCE_DIR"
-tmp=$(mktemp -d)
+# shellcheck source=netns_prelude.sh
+source "$(dirname "$0")/netns_prelude.sh"  # strict mode, unshare -n (only lo), cd, $tmp
 mon=""
 run=""
 trap '[ -n "$mon" ] && { kill -CONT $mon; kill $mon; } 2>/dev/null; [ -n "$run" ] && kill $run 2>/dev/null; rm -rf "$tmp"' EXIT
