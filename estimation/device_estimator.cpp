@@ -34,22 +34,37 @@ DeviceEstimator::DeviceEstimator(const DeviceEstimatorConfig& config,
                    StaticBiasCalibrator(config.static_bias)} {
   if (!(config.max_dt_s > 0.0)) throw std::invalid_argument("estimation.max_dt_s must be > 0");
   nominal_dt_s_ = 1.0 / config.filters.sample_rate_hz;
+  update_bias_channels();
 }
 
 void DeviceEstimator::set_bias(const std::array<ChipBias, kChipCount>& bias) noexcept {
   calibration_.bias = bias;
   calibration_.bias_valid = true;
+  update_bias_channels();
+}
+
+void DeviceEstimator::update_bias_channels() noexcept {
+  for (std::size_t c = 0; c < kChipCount; ++c) {
+    ImuSi b;
+    b.accel_m_s2 = calibration_.bias[c].accel_m_s2;
+    b.gyro_rad_s = calibration_.bias[c].gyro_rad_s;
+    bias_channels_[c] = to_channels(b);
+  }
 }
 
 // rt-safe
 bool DeviceEstimator::chip_dead(std::size_t chip, const ChipReading& raw,
                                 SampleUnits units) noexcept {
-  bool all_zero = raw.accel == std::array<double, 3>{} && raw.gyro == std::array<double, 3>{};
+  // Packed comparisons of the six motion channels (== on doubles: a NaN is never identical).
+  using Array3 = Eigen::Array3d;
+  const Eigen::Map<const Array3> a(raw.accel.data()), g(raw.gyro.data());
+  bool all_zero = (a == 0.0).all() && (g == 0.0).all();
   if (units == SampleUnits::kRaw) all_zero = all_zero && raw.temperature == 0.0;
-  const ChipReading& prev = state_.previous_raw[chip];
-  const bool identical = raw.accel == prev.accel && raw.gyro == prev.gyro;
+  ChipReading& prev = state_.previous_raw[chip];
+  const bool identical = (a == Eigen::Map<const Array3>(prev.accel.data())).all() &&
+                         (g == Eigen::Map<const Array3>(prev.gyro.data())).all();
   state_.identical_count[chip] = identical ? state_.identical_count[chip] + 1 : 0;
-  state_.previous_raw[chip] = raw;
+  prev = raw;
   return all_zero || state_.identical_count[chip] + 1 >= config_.dead_chip_samples;
 }
 
@@ -75,13 +90,13 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
     }
   }
 
-  // Conversion and chip health.
-  std::array<ConvertedChip, kChipCount> chips{};
+  // Conversion and chip health (the six channels of a chip as one array from here to fusion).
+  std::array<ConvertedChannels, kChipCount> chips;
   std::array<bool, kChipCount> use{};
   const std::size_t chip_count = sample.has_chip2 ? 2 : 1;
   for (std::size_t c = 0; c < chip_count; ++c) {
     const ChipReading& raw = c == 0 ? sample.chip1 : sample.chip2;
-    chips[c] = converter_.convert(raw, units);
+    chips[c] = converter_.convert_channels(raw, units);
     const bool dead = chip_dead(c, raw, units);
     if (dead) flags.set(c == 0 ? DeviceFlag::kChip1Dead : DeviceFlag::kChip2Dead);
     use[c] = chips[c].finite && !dead;
@@ -100,7 +115,7 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
   for (std::size_t c = 0; c < chip_count; ++c) {
     if (!use[c]) continue;
     if (chips[c].temperature_valid) {
-      thermal_.compensate(c, chips[c].si);
+      thermal_.compensate(c, chips[c].temperature_c, chips[c].si);
     } else if (calibration_.thermal.enabled) {
       flags.set(DeviceFlag::kNoTemperature);
     }
@@ -109,22 +124,20 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
   if (state_.calibrating) {
     if (resting_before) {
       for (std::size_t c = 0; c < chip_count; ++c) {
-        if (use[c]) calibrators_[c].add(chips[c].si, dt);
+        if (use[c]) calibrators_[c].add(to_imu_si(chips[c].si, chips[c].temperature_c), dt);
       }
     } else {
       for (auto& cal : calibrators_) cal.discard_pose();
     }
   }
   if (calibration_.bias_valid) {
-    for (std::size_t c = 0; c < chip_count; ++c) {
-      chips[c].si.accel_m_s2 -= calibration_.bias[c].accel_m_s2;
-      chips[c].si.gyro_rad_s -= calibration_.bias[c].gyro_rad_s;
-    }
+    for (std::size_t c = 0; c < chip_count; ++c) chips[c].si -= bias_channels_[c];
   }
 
   // Fusion.
   const FusionOutput fused =
-      fusion_.fuse(chips[0].si, use[0], sample.has_chip2 ? &chips[1].si : nullptr, use[1]);
+      fusion_.fuse(chips[0].si, chips[0].temperature_c, use[0],
+                   sample.has_chip2 ? &chips[1].si : nullptr, chips[1].temperature_c, use[1]);
   state_.accel_disagreement_m_s2 = fused.accel_disagreement_m_s2;
   state_.gyro_disagreement_rad_s = fused.gyro_disagreement_rad_s;
   state_.source = fused.source;

@@ -117,9 +117,11 @@ class DeviceEstimator {
 
  private:
   bool chip_dead(std::size_t chip, const ChipReading& raw, SampleUnits units) noexcept;
+  void update_bias_channels() noexcept;  ///< bias_channels_ from calibration_.bias
 
   DeviceEstimatorConfig config_;
   DeviceCalibration calibration_;
+  std::array<ImuChannels, kChipCount> bias_channels_;  ///< calibration_.bias as channel arrays
   Mpu6050Converter converter_;
   ThermalModel thermal_;
   DualChipFusion fusion_;

@@ -48,32 +48,13 @@ DualChipFusion::DualChipFusion(const DualChipFusionConfig& c)
     permutation = permutation && ones == 1;
   }
   signed_permutation_ = permutation;
-}
-
-// rt-safe
-FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
-                                  bool use2) const noexcept {
-  FusionOutput out;
-  const bool have2 = c2 != nullptr && use2;
-  if (use1 && have2) {
-    const Vec3 a2 = to_chip1(c2->accel_m_s2);
-    const Vec3 g2 = to_chip1(c2->gyro_rad_s);
-    out.fused.accel_m_s2 = 0.5 * (c1.accel_m_s2 + a2);
-    out.fused.gyro_rad_s = 0.5 * (c1.gyro_rad_s + g2);
-    out.fused.temperature_c = 0.5 * (c1.temperature_c + c2->temperature_c);
-    out.accel_disagreement_m_s2 = (c1.accel_m_s2 - a2).norm();
-    out.gyro_disagreement_rad_s = (c1.gyro_rad_s - g2).norm();
-    out.source = FusionSource::kBoth;
-  } else if (use1) {
-    out.fused = c1;
-    out.source = FusionSource::kChip1Only;
-  } else if (have2) {
-    out.fused.accel_m_s2 = to_chip1(c2->accel_m_s2);
-    out.fused.gyro_rad_s = to_chip1(c2->gyro_rad_s);
-    out.fused.temperature_c = c2->temperature_c;
-    out.source = FusionSource::kChip2Only;
+  diagonal_ = permutation && axis_ == std::array<Eigen::Index, 3>{0, 1, 2};
+  if (diagonal_) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      sign6_[static_cast<Eigen::Index>(i)] = sign_[i];
+      sign6_[static_cast<Eigen::Index>(i + 3)] = sign_[i];
+    }
   }
-  return out;
 }
 
 }  // namespace hesa::estimation

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "common/schema.hpp"
 #include "estimation/imu_types.hpp"
@@ -41,21 +42,70 @@ class DualChipFusion {
   /// rt-safe. chip2 == nullptr for a single-chip device. A chip marked unusable (use1/use2
   /// false: non-finite, dead or stuck) is left out and the other passes through.
   FusionOutput fuse(const ImuSi& chip1, bool use1, const ImuSi* chip2, bool use2) const noexcept;
+  /// rt-safe. The same on the channel arrays (temperatures given apart); inline: it runs for
+  /// every device sample on the control thread.
+  FusionOutput fuse(const ImuChannels& chip1, double temperature1_c, bool use1,
+                    const ImuChannels* chip2, double temperature2_c, bool use2) const noexcept;
 
   const Mat3& chip2_to_chip1() const noexcept { return chip2_to_chip1_; }
 
  private:
   /// M·v, by index and sign when M is a signed permutation (every right-angle mounting, the
   /// default 180° about x included), else the full product.
-  Vec3 to_chip1(const Vec3& v) const noexcept {
-    if (!signed_permutation_) return chip2_to_chip1_ * v;
-    return Vec3(sign_[0] * v[axis_[0]], sign_[1] * v[axis_[1]], sign_[2] * v[axis_[2]]);
+  ImuChannels to_chip1(const ImuChannels& v) const noexcept {
+    if (diagonal_) return v * sign6_;  // the default 180° about x: (1, −1, −1) twice, packed
+    ImuChannels out;
+    if (signed_permutation_) {
+      for (Eigen::Index i = 0; i < 3; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        out[i] = sign_[k] * v[axis_[k]];
+        out[i + 3] = sign_[k] * v[axis_[k] + 3];
+      }
+      return out;
+    }
+    out.head<3>() = (chip2_to_chip1_ * v.head<3>().matrix()).array();
+    out.tail<3>() = (chip2_to_chip1_ * v.tail<3>().matrix()).array();
+    return out;
   }
 
   Mat3 chip2_to_chip1_ = Mat3::Identity();
   bool signed_permutation_ = false;
   std::array<Eigen::Index, 3> axis_{0, 1, 2};
   std::array<double, 3> sign_{1.0, 1.0, 1.0};
+  bool diagonal_ = false;  ///< a signed permutation that keeps every axis (signs only)
+  ImuChannels sign6_ = ImuChannels::Ones();
 };
+
+// rt-safe
+inline FusionOutput DualChipFusion::fuse(const ImuChannels& c1, double t1, bool use1,
+                                         const ImuChannels* c2, double t2,
+                                         bool use2) const noexcept {
+  FusionOutput out;
+  const bool have2 = c2 != nullptr && use2;
+  if (use1 && have2) {
+    const ImuChannels m2 = to_chip1(*c2);
+    out.fused = to_imu_si(0.5 * (c1 + m2), 0.5 * (t1 + t2));
+    const ImuChannels d = (c1 - m2).square();
+    out.accel_disagreement_m_s2 = std::sqrt(d[0] + d[1] + d[2]);
+    out.gyro_disagreement_rad_s = std::sqrt(d[3] + d[4] + d[5]);
+    out.source = FusionSource::kBoth;
+  } else if (use1) {
+    out.fused = to_imu_si(c1, t1);
+    out.source = FusionSource::kChip1Only;
+  } else if (have2) {
+    out.fused = to_imu_si(to_chip1(*c2), t2);
+    out.source = FusionSource::kChip2Only;
+  }
+  return out;
+}
+
+// rt-safe
+inline FusionOutput DualChipFusion::fuse(const ImuSi& c1, bool use1, const ImuSi* c2,
+                                         bool use2) const noexcept {
+  const ImuChannels x1 = to_channels(c1);
+  if (c2 == nullptr) return fuse(x1, c1.temperature_c, use1, nullptr, 0.0, use2);
+  const ImuChannels x2 = to_channels(*c2);
+  return fuse(x1, c1.temperature_c, use1, &x2, c2->temperature_c, use2);
+}
 
 }  // namespace hesa::estimation

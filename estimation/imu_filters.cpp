@@ -24,20 +24,4 @@ ImuFilters::ImuFilters(const ImuFiltersConfig& c) : config_(c) {
   if (c.gyro_lowpass_enabled) gyro_.c = design_lowpass(c.gyro_cutoff_hz, c.sample_rate_hz);
 }
 
-// rt-safe
-void ImuFilters::update(ImuSi& x) noexcept {
-  if (!primed_) {
-    accel_.prime(x.accel_m_s2);
-    gyro_.prime(x.gyro_rad_s);
-    primed_ = true;
-  }
-  if (config_.accel_lowpass_enabled) x.accel_m_s2 = accel_.step(x.accel_m_s2);
-  if (config_.gyro_lowpass_enabled) x.gyro_rad_s = gyro_.step(x.gyro_rad_s);
-  if (config_.gyro_threshold_enabled) {
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      if (std::abs(x.gyro_rad_s[i]) < config_.gyro_threshold_rad_s) x.gyro_rad_s[i] = 0.0;
-    }
-  }
-}
-
 }  // namespace hesa::estimation

@@ -7,6 +7,8 @@
 // sample rate.
 #pragma once
 
+#include <cmath>
+
 #include <array>
 
 #include "common/schema.hpp"
@@ -32,6 +34,7 @@ class ImuFilters {
   /// Designs the sections (throws std::invalid_argument for a cut-off at or above Nyquist).
   explicit ImuFilters(const ImuFiltersConfig& config);
   /// rt-safe. Filters x in place. The first call primes the filters with x (no start transient).
+  /// Inline: it runs for every device sample on the control thread.
   void update(ImuSi& x) noexcept;
   void reset() noexcept { primed_ = false; }
 
@@ -60,5 +63,21 @@ class ImuFilters {
   AxisBiquads gyro_{};
   bool primed_ = false;
 };
+
+// rt-safe
+inline void ImuFilters::update(ImuSi& x) noexcept {
+  if (!primed_) {
+    accel_.prime(x.accel_m_s2);
+    gyro_.prime(x.gyro_rad_s);
+    primed_ = true;
+  }
+  if (config_.accel_lowpass_enabled) x.accel_m_s2 = accel_.step(x.accel_m_s2);
+  if (config_.gyro_lowpass_enabled) x.gyro_rad_s = gyro_.step(x.gyro_rad_s);
+  if (config_.gyro_threshold_enabled) {
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      if (std::abs(x.gyro_rad_s[i]) < config_.gyro_threshold_rad_s) x.gyro_rad_s[i] = 0.0;
+    }
+  }
+}
 
 }  // namespace hesa::estimation

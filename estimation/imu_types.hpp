@@ -22,4 +22,28 @@ inline constexpr SaturationMask kGyroSaturationBits = 0x38;
 /// true when every component of v is finite.
 inline bool all_finite(const Vec3& v) noexcept { return v.allFinite(); }
 
+/// The six motion channels of one reading side by side — accel x, y, z (m/s²), gyro x, y, z
+/// (rad/s) — so that the per-channel steps of the per-device pipeline (conversion, thermal and
+/// bias compensation, fusion) run as packed instructions: three SSE2 operations for six values.
+using ImuChannels = Eigen::Array<double, 6, 1>;
+
+inline ImuChannels to_channels(const ImuSi& s) noexcept {
+  ImuChannels c;
+  c.head<3>() = s.accel_m_s2.array();
+  c.tail<3>() = s.gyro_rad_s.array();
+  return c;
+}
+
+inline ImuSi to_imu_si(const ImuChannels& c, double temperature_c) noexcept {
+  ImuSi s;
+  s.accel_m_s2 = c.head<3>().matrix();
+  s.gyro_rad_s = c.tail<3>().matrix();
+  s.temperature_c = temperature_c;
+  return s;
+}
+
+/// True when all six values are finite. x − x is exactly 0 for a finite x and NaN for ±Inf or
+/// NaN (the build has no -ffast-math), so one packed sum tests all six without a branch each.
+inline bool all_finite(const ImuChannels& c) noexcept { return (c - c).sum() == 0.0; }
+
 }  // namespace hesa::estimation

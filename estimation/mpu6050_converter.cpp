@@ -37,40 +37,7 @@ Mpu6050Converter::Mpu6050Converter(const Mpu6050ConverterConfig& config) {
   validate(config);
   accel_scale_ = config.accel_range_g * kStandardGravity_m_s2 / 32768.0;
   gyro_scale_ = config.gyro_range_dps * kRadPerDeg / 32768.0;
-}
-
-// rt-safe
-ConvertedChip Mpu6050Converter::convert(const ChipReading& r, SampleUnits units) const noexcept {
-  ConvertedChip out;
-  bool finite = true;
-  out.temperature_valid = std::isfinite(r.temperature);
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    finite = finite && std::isfinite(r.accel[k]) && std::isfinite(r.gyro[k]);
-  }
-  out.finite = finite;
-  if (units == SampleUnits::kSi) {
-    for (int i = 0; i < 3; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      out.si.accel_m_s2[i] = r.accel[k];
-      out.si.gyro_rad_s[i] = r.gyro[k];
-    }
-    out.si.temperature_c = r.temperature;
-    return out;
-  }
-  SaturationMask sat = 0;
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const double a = r.accel[k];
-    const double g = r.gyro[k];
-    if (a >= kRawMax || a <= kRawMin) sat = static_cast<SaturationMask>(sat | (1u << i));
-    if (g >= kRawMax || g <= kRawMin) sat = static_cast<SaturationMask>(sat | (1u << (3 + i)));
-    out.si.accel_m_s2[i] = a * accel_scale_;
-    out.si.gyro_rad_s[i] = g * gyro_scale_;
-  }
-  out.si.temperature_c = r.temperature / 340.0 + 36.53;
-  out.saturated = sat;
-  return out;
+  scale_ << accel_scale_, accel_scale_, accel_scale_, gyro_scale_, gyro_scale_, gyro_scale_;
 }
 
 }  // namespace hesa::estimation

@@ -2,6 +2,8 @@
 // saturation detection. Stateless: a Config and a pure convert().
 #pragma once
 
+#include <cmath>
+
 #include "common/imu_sample.hpp"
 #include "common/schema.hpp"
 #include "estimation/imu_types.hpp"
@@ -29,6 +31,15 @@ struct ConvertedChip {
   bool temperature_valid = true;   ///< the temperature was finite (si logs may leave it empty)
 };
 
+/// ConvertedChip with the six motion channels as one array (the per-device pipeline's form).
+struct ConvertedChannels {
+  ImuChannels si;                  ///< chip's own axes
+  double temperature_c = 0.0;
+  SaturationMask saturated = 0;
+  bool finite = true;
+  bool temperature_valid = true;
+};
+
 class Mpu6050Converter {
  public:
   /// Validates the config (throws std::invalid_argument); computes the scale factors.
@@ -38,6 +49,9 @@ class Mpu6050Converter {
   /// saturation where a raw value is ≥ 32767 or ≤ −32768. kSi: passthrough, saturation unknown
   /// (reported as not saturated).
   ConvertedChip convert(const ChipReading& reading, SampleUnits units) const noexcept;
+  /// rt-safe. The same conversion with the channels as one array; inline: it runs for both
+  /// chips of every device sample on the control thread.
+  ConvertedChannels convert_channels(const ChipReading& reading, SampleUnits units) const noexcept;
 
   double accel_m_s2_per_lsb() const noexcept { return accel_scale_; }
   double gyro_rad_s_per_lsb() const noexcept { return gyro_scale_; }
@@ -51,6 +65,47 @@ class Mpu6050Converter {
  private:
   double accel_scale_ = 0.0;
   double gyro_scale_ = 0.0;
+  ImuChannels scale_ = ImuChannels::Zero();  ///< accel_scale_ ×3, gyro_scale_ ×3
 };
+
+// rt-safe
+inline ConvertedChannels Mpu6050Converter::convert_channels(const ChipReading& r,
+                                                            SampleUnits units) const noexcept {
+  ConvertedChannels out;
+  ImuChannels x;
+  x << r.accel[0], r.accel[1], r.accel[2], r.gyro[0], r.gyro[1], r.gyro[2];
+  out.finite = all_finite(x);
+  out.temperature_valid = std::isfinite(r.temperature);
+  if (units == SampleUnits::kSi) {
+    out.si = x;
+    out.temperature_c = r.temperature;
+    return out;
+  }
+  out.si = x * scale_;
+  out.temperature_c = r.temperature / 340.0 + 36.53;
+  // Every |x| below 32767 (the common case) means no channel is at full scale; otherwise they
+  // are tested one by one. (A NaN is not at full scale; maxCoeff may then return it, and the
+  // test below fails, so the loop decides.)
+  if (!(x.abs().maxCoeff() < kRawMax)) {
+    unsigned sat = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (x[i] >= kRawMax || x[i] <= kRawMin) sat |= 1u << i;
+    }
+    out.saturated = static_cast<SaturationMask>(sat);
+  }
+  return out;
+}
+
+// rt-safe
+inline ConvertedChip Mpu6050Converter::convert(const ChipReading& r,
+                                               SampleUnits units) const noexcept {
+  const ConvertedChannels c = convert_channels(r, units);
+  ConvertedChip out;
+  out.si = to_imu_si(c.si, c.temperature_c);
+  out.saturated = c.saturated;
+  out.finite = c.finite;
+  out.temperature_valid = c.temperature_valid;
+  return out;
+}
 
 }  // namespace hesa::estimation

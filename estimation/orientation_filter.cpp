@@ -64,21 +64,22 @@ constexpr std::uint32_t bit(OrientationFlag f) noexcept { return static_cast<std
 /// Below this |‖q‖² − 1| a quaternion is renormalised by the series instead of sqrt + division.
 constexpr double kSeriesNormLimit = 1e-6;
 
-/// Scales q to unit norm and returns ‖q‖ − 1 (the S24 norm error, signed). A product of unit
-/// quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
+/// The factor that scales q to unit norm, and ‖q‖ − 1 (the S24 norm error, signed). A product
+/// of unit quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
 /// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
 /// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
-/// instructions on the update's critical path. q = 0 stays 0 (norm error −1).
-inline double renormalise(Quat& q) noexcept {
+/// instructions on the update's critical path. q = 0 gives factor 1 (it stays 0, norm error −1).
+struct NormFactor {
+  double factor;
+  double norm_error;
+};
+inline NormFactor unit_factor(const Quat& q) noexcept {
   const double e = q.squaredNorm() - 1.0;
-  if (std::abs(e) < kSeriesNormLimit) {
-    q.coeffs() *= 1.0 - e * (0.5 - 0.375 * e);
-    return e * (0.5 - 0.125 * e);
-  }
+  if (std::abs(e) < kSeriesNormLimit) return {1.0 - e * (0.5 - 0.375 * e), e * (0.5 - 0.125 * e)};
   const double n = std::sqrt(e + 1.0);
-  if (n > 0.0) q.coeffs() /= n;
-  return n - 1.0;
+  return {n > 0.0 ? 1.0 / n : 1.0, n - 1.0};
 }
+
 
 }  // namespace
 
@@ -233,9 +234,13 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     double sin_h_over_h;
     double cos_h;
     if (h2 < 0.0025) {
+      // sin(h)/h = 1 − h²/6 + h⁴/120 − h⁶/5040, cos h = 1 − h²/2 + h⁴/24 − h⁶/720, evaluated as
+      // (a + b·h²) + h⁴·(c + d·h²) (Estrin): the two halves run in parallel, so the chain from
+      // the gyro to the quaternion is about half as long as the nested (Horner) form's.
       // (By the reciprocals: a division by a constant stays a division, ~15 cycles each.)
-      sin_h_over_h = 1.0 - h2 * (1.0 / 6.0) * (1.0 - h2 * (1.0 / 20.0) * (1.0 - h2 * (1.0 / 42.0)));
-      cos_h = 1.0 - h2 * 0.5 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0)));
+      const double h4 = h2 * h2;
+      sin_h_over_h = (1.0 - h2 * (1.0 / 6.0)) + h4 * ((1.0 / 120.0) - h2 * (1.0 / 5040.0));
+      cos_h = (1.0 - h2 * 0.5) + h4 * ((1.0 / 24.0) - h2 * (1.0 / 720.0));
     } else {
       const double h = std::sqrt(h2);
       sin_h_over_h = std::sin(h) / h;
@@ -246,11 +251,24 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     sensor_to_inertial = sensor_to_inertial * step;
   }
   // One norm for the S24 check and the renormalisation.
-  const double norm_error = std::abs(renormalise(sensor_to_inertial));
+  const NormFactor si_norm = unit_factor(sensor_to_inertial);
+  const double norm_error = std::abs(si_norm.norm_error);
   if (norm_error > config_.norm_error_limit) flags |= bit(OrientationFlag::kNormError);
+  // The specific force is rotated by the product before its renormalisation when the norm error
+  // is in the series range (|‖q‖ − 1| < 5e-7, in practice ~1e-16: the state is renormalised
+  // every sample), which changes it by at most that relative amount and takes the
+  // renormalisation off the chain gyro → quaternion → specific force → tilt correction.
+  const Quat integrated = sensor_to_inertial;
+  sensor_to_inertial.coeffs() *= si_norm.factor;
 
   // 3. The specific force in the inertial frame, low-passed (initially: averaged).
-  const Vec3 accel_inertial = sensor_to_inertial * accel_m_s2;
+  // (A branch, not a select: a predicted branch does not wait for the norm.)
+  Vec3 accel_inertial;
+  if (norm_error < 0.5 * kSeriesNormLimit) {
+    accel_inertial = integrated * accel_m_s2;
+  } else {
+    accel_inertial = sensor_to_inertial * accel_m_s2;
+  }
   Vec3 lowpass = s.accel_lowpass_in_inertial_m_s2;
   Vec3 memory1 = s.accel_filter_memory1;
   Vec3 memory2 = s.accel_filter_memory2;
@@ -289,7 +307,7 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
     // (L + u_z, u × z) = (L + u_z, u_y, −u_x, 0) normalised; its norm² is 2L(L + u_z). Scaled
     // by 1/(2L) instead, its norm² is (L + u_z)/(2L) = 1 − θ²/4 + … for a correction of θ: the
     // product with q_IW is then unit to within the per-sample correction's θ²/4, and the one
-    // renormalise() below (series for a small θ, exact otherwise) makes it unit. This saves the
+    // unit_factor() below (series for a small θ, exact otherwise) makes it unit. This saves the
     // sqrt and the division of normalising the correction first.
     const Vec3 u = inertial_to_world * lowpass;
     const double cw = lowpass_norm + u.z();
@@ -304,10 +322,14 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
       inertial_to_world = Quat(-q.x(), q.w(), -q.z(), q.y());
     }
   }
-  // Also when not corrected: a restored state may hold a non-unit one.
-  renormalise(inertial_to_world);
-  // Both factors are unit (to rounding), so their product is: it needs no renormalisation.
-  const Quat sensor_to_world = inertial_to_world * sensor_to_inertial;
+  // Also when not corrected: a restored state may hold a non-unit one. The output is the product
+  // with the corrected quaternion scaled afterwards (the factor is found in parallel with the
+  // product, not before it); both factors are then unit to rounding, so the product is.
+  const double iw_factor = unit_factor(inertial_to_world).factor;
+  const Quat corrected = inertial_to_world;
+  inertial_to_world.coeffs() *= iw_factor;
+  Quat sensor_to_world = corrected * sensor_to_inertial;
+  sensor_to_world.coeffs() *= iw_factor;
 
   // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
   // (Summed element-wise first: the quaternions' four lanes in two SSE additions each.)

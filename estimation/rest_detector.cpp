@@ -23,27 +23,4 @@ RestDetector::RestDetector(const RestDetectorConfig& config) : config_(config) {
   accel_deviation_sq_ = config.accel_deviation_m_s2 * config.accel_deviation_m_s2;
 }
 
-// rt-safe
-void RestDetector::update(const ImuSi& x, double dt_s) noexcept {
-  if (!x.accel_m_s2.allFinite() || !x.gyro_rad_s.allFinite() || !std::isfinite(dt_s) ||
-      dt_s <= 0.0) {
-    state_.still_time_s = 0.0;
-    state_.resting = false;
-    return;
-  }
-  if (!state_.initialised) {
-    state_.accel_mean_m_s2 = x.accel_m_s2;
-    state_.initialised = true;
-  }
-  const double alpha = dt_s / (mean_time_constant_s_ + dt_s);
-  state_.accel_mean_m_s2 += alpha * (x.accel_m_s2 - state_.accel_mean_m_s2);
-  // Squared comparisons (thresholds are positive): one square root per sample, not three.
-  const bool still =
-      x.gyro_rad_s.squaredNorm() < gyro_threshold_sq_ &&
-      (x.accel_m_s2 - state_.accel_mean_m_s2).squaredNorm() < accel_deviation_sq_ &&
-      std::abs(x.accel_m_s2.norm() - config_.gravity_m_s2) < config_.gravity_tolerance_m_s2;
-  state_.still_time_s = still ? state_.still_time_s + dt_s : 0.0;
-  state_.resting = state_.still_time_s >= config_.window_s;
-}
-
 }  // namespace hesa::estimation

@@ -3,6 +3,8 @@
 // refused while this says "moving".
 #pragma once
 
+#include <cmath>
+
 #include "common/schema.hpp"
 #include "estimation/imu_types.hpp"
 
@@ -30,6 +32,7 @@ class RestDetector {
  public:
   explicit RestDetector(const RestDetectorConfig& config);
   /// rt-safe. A non-finite sample or dt counts as motion.
+  /// Inline: it runs for every device sample on the control thread.
   void update(const ImuSi& sample, double dt_s) noexcept;
   const RestDetectorState& state() const noexcept { return state_; }
   void set_state(const RestDetectorState& s) noexcept { state_ = s; }
@@ -42,5 +45,28 @@ class RestDetector {
   double accel_deviation_sq_ = 0.0;  ///< (m/s²)²
   RestDetectorState state_;
 };
+
+// rt-safe
+inline void RestDetector::update(const ImuSi& x, double dt_s) noexcept {
+  if (!x.accel_m_s2.allFinite() || !x.gyro_rad_s.allFinite() || !std::isfinite(dt_s) ||
+      dt_s <= 0.0) {
+    state_.still_time_s = 0.0;
+    state_.resting = false;
+    return;
+  }
+  if (!state_.initialised) {
+    state_.accel_mean_m_s2 = x.accel_m_s2;
+    state_.initialised = true;
+  }
+  const double alpha = dt_s / (mean_time_constant_s_ + dt_s);
+  state_.accel_mean_m_s2 += alpha * (x.accel_m_s2 - state_.accel_mean_m_s2);
+  // Squared comparisons (thresholds are positive): one square root per sample, not three.
+  const bool still =
+      x.gyro_rad_s.squaredNorm() < gyro_threshold_sq_ &&
+      (x.accel_m_s2 - state_.accel_mean_m_s2).squaredNorm() < accel_deviation_sq_ &&
+      std::abs(x.accel_m_s2.norm() - config_.gravity_m_s2) < config_.gravity_tolerance_m_s2;
+  state_.still_time_s = still ? state_.still_time_s + dt_s : 0.0;
+  state_.resting = state_.still_time_s >= config_.window_s;
+}
 
 }  // namespace hesa::estimation

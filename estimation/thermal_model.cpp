@@ -76,20 +76,6 @@ double ThermalModel::offset(std::size_t chip, std::size_t channel,
   return cc.channels[channel].evaluate(t);
 }
 
-// rt-safe
-void ThermalModel::compensate(std::size_t chip, ImuSi& r) const noexcept {
-  // offset() of every channel, with the temperature clamped once and the six polynomials
-  // evaluated side by side (the same Horner steps, so the same values).
-  if (!config_.enabled || chip >= kChipCount || !std::isfinite(r.temperature_c)) return;
-  const auto& cc = config_.chips[chip];
-  const double t = std::clamp(r.temperature_c, cc.temperature_min_c, cc.temperature_max_c) -
-                   config_.reference_temperature_c;
-  const auto& k = coefficients_[chip];
-  const Channels offsets = ((k[0] * t + k[1]) * t + k[2]) * t + k[3];
-  r.accel_m_s2 -= offsets.head<3>().matrix();
-  r.gyro_rad_s -= offsets.tail<3>().matrix();
-}
-
 ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
                                 double reference_temperature_c, double min_span_c) {
   if (points.size() < 100) {

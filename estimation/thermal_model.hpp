@@ -13,6 +13,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstddef>
 #include <span>
@@ -58,6 +60,9 @@ class ThermalModel {
 
   /// rt-safe. Subtracts the modelled offset of chip `chip` (0 or 1) at its temperature.
   void compensate(std::size_t chip, ImuSi& reading) const noexcept;
+  /// rt-safe. The same on the six channels of chip `chip` at temperature_c; inline: it runs for
+  /// both chips of every device sample on the control thread.
+  void compensate(std::size_t chip, double temperature_c, ImuChannels& channels) const noexcept;
   /// rt-safe. The modelled offset of one channel.
   double offset(std::size_t chip, std::size_t channel, double temperature_c) const noexcept;
   const ThermalModelConfig& config() const noexcept { return config_; }
@@ -65,10 +70,31 @@ class ThermalModel {
  private:
   /// Coefficient k (C1 … C4) of the six channels of one chip, so compensate() evaluates the six
   /// polynomials together (the same Horner steps as ThermalPolynomial::evaluate).
-  using Channels = Eigen::Array<double, static_cast<int>(kChannelCount), 1>;
+  using Channels = ImuChannels;
+  static_assert(Channels::RowsAtCompileTime == static_cast<int>(kChannelCount));
   ThermalModelConfig config_;
   std::array<std::array<Channels, 4>, kChipCount> coefficients_{};
 };
+
+// rt-safe
+inline void ThermalModel::compensate(std::size_t chip, double temperature_c,
+                                     ImuChannels& x) const noexcept {
+  // offset() of every channel, with the temperature clamped once and the six polynomials
+  // evaluated side by side (the same Horner steps, so the same values).
+  if (!config_.enabled || chip >= kChipCount || !std::isfinite(temperature_c)) return;
+  const auto& cc = config_.chips[chip];
+  const double t = std::clamp(temperature_c, cc.temperature_min_c, cc.temperature_max_c) -
+                   config_.reference_temperature_c;
+  const auto& k = coefficients_[chip];
+  x -= ((k[0] * t + k[1]) * t + k[2]) * t + k[3];
+}
+
+// rt-safe
+inline void ThermalModel::compensate(std::size_t chip, ImuSi& r) const noexcept {
+  ImuChannels x = to_channels(r);
+  compensate(chip, r.temperature_c, x);
+  r = to_imu_si(x, r.temperature_c);
+}
 
 /// One static sample of one chip, thermally ramping (SI, chip's own axes).
 struct ThermalPoint {

@@ -29,16 +29,15 @@ void BM_DeviceUpdateDualChipRaw(benchmark::State& st) {
   cal.thermal.enabled = true;  // thermal polynomial evaluated on both chips
   cal.bias_valid = true;
   DeviceEstimator est(DeviceEstimatorConfig{}, cal);
-  const auto log = make_log(4096);
+  auto log = make_log(4096);
   std::size_t i = 0;
-  std::int64_t offset = 0;
   for (auto _ : st) {
-    DeviceSample s = log[i];
-    s.stamp_ns += offset;
-    benchmark::DoNotOptimize(est.update(s, SampleUnits::kRaw));
+    benchmark::DoNotOptimize(est.update(log[i], SampleUnits::kRaw));
     if (++i == log.size()) {
+      // Time runs on: the next pass over the log is 4096 samples later (once per 4096
+      // updates, so the loop measures the update rather than a copy of each sample).
       i = 0;
-      offset += 4096LL * 5'000'000LL;
+      for (auto& s : log) s.stamp_ns += 4096LL * 5'000'000LL;
     }
   }
   benchmark::DoNotOptimize(est.state().sensor_to_world.coeffs());
