@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "common/series_trig.hpp"
 #include "common/units.hpp"
 
 namespace hesa::controller {
@@ -37,9 +38,10 @@ inline double burst_shape(double phase, double onset, double peak, double offset
 /// normalised so that its maximum magnitude over the cycle is `peak` when r₂ = 0.
 inline double phase_oscillator_shape(double phase, double shift, double second_ratio,
                                      double second_shift) noexcept {
-  const double first = std::sin(2.0 * kPi * (phase - shift));
+  // sin_cycles(x) = sin 2πx by a series (common/series_trig.hpp), not a libm call per tick.
+  const double first = sin_cycles(phase - shift);
   if (second_ratio == 0.0) return first;  // the default: no second sine to evaluate
-  return first + second_ratio * std::sin(4.0 * kPi * (phase - second_shift));
+  return first + second_ratio * sin_cycles(2.0 * (phase - second_shift));
 }
 
 }  // namespace hesa::controller

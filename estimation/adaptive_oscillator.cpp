@@ -3,13 +3,49 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/series_trig.hpp"
 #include "common/units.hpp"
 
 namespace hesa::estimation {
 
 namespace {
 /// Largest phase step (rad per tick) whose sine and cosine are taken from the series.
-constexpr double kMaxRotationStep = 0.25;
+constexpr double kMaxRotationStep = kSmallAngleMaxRad;
+
+/// Rotates (sin φ, cos φ) by `step` rad, |step| ≤ kMaxRotationStep (sin/cos of the step from
+/// the series, common/series_trig.hpp).
+inline void rotate_by_step(double step, double& sin_phase, double& cos_phase) noexcept {
+  double sin_step;
+  double cos_step;
+  sin_cos_small_angle(step, sin_step, cos_step);
+  const double sp = sin_phase;
+  const double cp = cos_phase;
+  sin_phase = sp * cos_step + cp * sin_step;
+  cos_phase = cp * cos_step - sp * sin_step;
+}
+
+/// The slow path of a phase step: the phase wrapped (one step moves it by far less than a turn,
+/// so one subtraction or addition suffices, exact as fmod is; fmod stays for anything larger),
+/// or the step was too large to rotate by. Returns the phase in [0, 2π) and sets its sin/cos
+/// exactly, so that the rounding of the rotations never accumulates over more than one turn.
+/// Out of line: the libm calls would otherwise make the compiler keep the whole update loop's
+/// values on the stack.
+[[gnu::noinline]] double wrap_exactly(double phase, double& sin_phase,
+                                      double& cos_phase) noexcept {
+  constexpr double kTwoPi = 2.0 * kPi;
+  if (phase >= kTwoPi) {
+    phase -= kTwoPi;
+  } else if (phase < 0.0) {
+    phase += kTwoPi;
+  }
+  if (!(phase >= 0.0 && phase < kTwoPi)) {
+    phase = std::fmod(phase, kTwoPi);
+    if (phase < 0.0) phase += kTwoPi;
+  }
+  sin_phase = std::sin(phase);
+  cos_phase = std::cos(phase);
+  return phase;
+}
 }  // namespace
 
 void describe(schema::Section& s, AdaptiveOscillatorConfig& c) {
@@ -50,12 +86,15 @@ void AdaptiveOscillator::set_state(const AdaptiveOscillatorState& s) noexcept {
 
 void AdaptiveOscillator::refresh() noexcept {
   double estimate = state_.offset_rad;
+  double amplitude_sum = 0.0;
   for (std::size_t i = 0; i < n_; ++i) {
     sin_phase_[i] = std::sin(state_.phase_rad[i]);
     cos_phase_[i] = std::cos(state_.phase_rad[i]);
     estimate += state_.amplitude_rad[i] * sin_phase_[i];
+    amplitude_sum += std::abs(state_.amplitude_rad[i]);
   }
   state_.estimate_rad = estimate;
+  amplitude_sum_ = amplitude_sum;
 }
 
 double AdaptiveOscillator::fundamental_phase() const noexcept {
@@ -84,67 +123,37 @@ void AdaptiveOscillator::seed(double centre_rad, double amplitude_rad) noexcept 
 void AdaptiveOscillator::update(double q, double dt_s) noexcept {
   if (!std::isfinite(q) || !(dt_s > 0.0)) return;
   auto& s = state_;
-  double sum_a = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) sum_a += std::abs(s.amplitude_rad[i]);
-  sum_a = std::max(sum_a, 1e-3);
   const double e = q - s.estimate_rad;
   s.error_rad = e;
-  const double coupling = e / sum_a;
+  const double coupling = e / std::max(amplitude_sum_, 1e-3);
   const double omega_step = config_.frequency_gain * coupling * cos_phase_[0];
+  const double phase_coupling = config_.phase_gain * coupling;
+  const double amplitude_step = dt_s * config_.amplitude_gain * e;
   constexpr double kTwoPi = 2.0 * kPi;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const double harmonic = static_cast<double>(i + 1);
-    const double phase_rate =
-        harmonic * s.omega_rad_s + config_.phase_gain * coupling * cos_phase_[i];
-    s.amplitude_rad[i] += dt_s * config_.amplitude_gain * e * sin_phase_[i];
-    // Wrap to [0, 2π): one step moves the phase by far less than a turn, so one subtraction
-    // or addition suffices (exact, as fmod is); fmod stays for anything larger.
+  // a_0 first, so that θ̂ is summed in the same pass, in the order a_0 + a_1 sin φ_1 + …
+  s.offset_rad += amplitude_step;
+  double estimate = s.offset_rad;
+  double harmonic = 1.0;
+  double amplitude_sum = 0.0;  // Σ|a_i| of the new amplitudes, for the next tick's coupling
+  for (std::size_t i = 0; i < n_; ++i, harmonic += 1.0) {
+    const double phase_rate = harmonic * s.omega_rad_s + phase_coupling * cos_phase_[i];
+    s.amplitude_rad[i] += amplitude_step * sin_phase_[i];
     const double step = dt_s * phase_rate;
     double phase = s.phase_rad[i] + step;
-    bool exact = false;
-    if (phase >= kTwoPi) {
-      phase -= kTwoPi;
-      exact = true;
-    } else if (phase < 0.0) {
-      phase += kTwoPi;
-      exact = true;
-    }
-    if (!(phase >= 0.0 && phase < kTwoPi)) {
-      phase = std::fmod(phase, kTwoPi);
-      if (phase < 0.0) phase += kTwoPi;
+    if (std::abs(step) <= kMaxRotationStep && phase >= 0.0 && phase < kTwoPi) {
+      // sin/cos of the new phase: the old ones rotated by the (small) step (rotate_by_step)
+      // instead of two libm calls per harmonic and tick.
+      rotate_by_step(step, sin_phase_[i], cos_phase_[i]);
+    } else {
+      phase = wrap_exactly(phase, sin_phase_[i], cos_phase_[i]);
     }
     s.phase_rad[i] = phase;
-    // sin/cos of the new phase: the old ones rotated by the (small) step, whose sine and cosine
-    // are Taylor series to the 11th / 12th power (truncation < 1e-17 for |step| ≤ 0.25), instead of
-    // two libm calls per harmonic and tick. Recomputed exactly at every turn of the phase (so
-    // the rounding of the rotations never accumulates over more than one turn) and for a large
-    // step.
-    if (exact || !(std::abs(step) <= kMaxRotationStep)) {
-      sin_phase_[i] = std::sin(phase);
-      cos_phase_[i] = std::cos(phase);
-    } else {
-      const double d2 = step * step;
-      const double sin_step =
-          step * (1.0 + d2 * (-1.0 / 6.0 +
-                              d2 * (1.0 / 120.0 +
-                                    d2 * (-1.0 / 5040.0 +
-                                          d2 * (1.0 / 362880.0 + d2 * (-1.0 / 39916800.0))))));
-      const double cos_step =
-          1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 +
-                                   d2 * (-1.0 / 720.0 +
-                                         d2 * (1.0 / 40320.0 +
-                                               d2 * (-1.0 / 3628800.0 + d2 / 479001600.0)))));
-      const double sp = sin_phase_[i];
-      const double cp = cos_phase_[i];
-      sin_phase_[i] = sp * cos_step + cp * sin_step;
-      cos_phase_[i] = cp * cos_step - sp * sin_step;
-    }
+    estimate += s.amplitude_rad[i] * sin_phase_[i];
+    amplitude_sum += std::abs(s.amplitude_rad[i]);
   }
-  s.offset_rad += dt_s * config_.amplitude_gain * e;
+  amplitude_sum_ = amplitude_sum;
   s.omega_rad_s = std::clamp(s.omega_rad_s + dt_s * omega_step, min_omega_rad_s_,
                              max_omega_rad_s_);
-  double estimate = s.offset_rad;
-  for (std::size_t i = 0; i < n_; ++i) estimate += s.amplitude_rad[i] * sin_phase_[i];
   s.estimate_rad = estimate;
 }
 

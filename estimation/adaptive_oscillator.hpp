@@ -63,6 +63,7 @@ class AdaptiveOscillator {
   AdaptiveOscillatorState state_;
   std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
   std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
+  double amplitude_sum_ = 0.0;  ///< Σ|a_i| of state_ (the coupling's normalisation)
 };
 
 }  // namespace hesa::estimation

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/series_trig.hpp"
 #include "common/units.hpp"
 
 namespace hesa::estimation {
@@ -20,11 +21,21 @@ void describe(schema::Section& s, GaitPhaseConfig& c) {
 }
 
 namespace {
+/// x − ⌊x⌋, in [0, 1). The phase arithmetic here stays within [−1, 2), where ⌊x⌋ is −1, 0 or 1:
+/// found by comparisons rather than the long std::floor sequence GCC emits for x86-64 without
+/// SSE4.1; the same result (up to the sign of a zero result).
 double wrap01(double x) noexcept {
-  x -= std::floor(x);
+  if (x >= 1.0 && x < 2.0) {
+    x -= 1.0;
+  } else if (x < 0.0 && x >= -1.0) {
+    x += 1.0;
+  } else if (!(x >= 0.0 && x < 1.0)) {
+    x -= std::floor(x);
+  }
   return x >= 1.0 ? 0.0 : x;
 }
 double wrap_half(double x) noexcept { return x - std::round(x); }
+constexpr double kTurnsPerRad = 1.0 / (2.0 * kPi);
 /// Largest lag of the portrait's stride progress behind the time since the stride began, as a
 /// fraction of the running stride period, before the phase is no longer trusted.
 constexpr double kMaxProgressLag = 0.25;
@@ -69,19 +80,33 @@ void GaitPhaseEstimator::renormalise(const StrideStats& st) noexcept {
 
 double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) noexcept {
   if (!state_.normalised) return 0.0;
-  const double x = q - state_.centre_rad;
-  const double y = -state_.scale_s * (v - state_.centre_rad_s);
-  const double turns = std::atan2(y, x) / (2.0 * kPi);
-  state_.portrait_turns += wrap_half(turns - state_.portrait_prev);
-  state_.portrait_prev = turns;
+  double x = q - state_.centre_rad;
+  double y = -state_.scale_s * (v - state_.centre_rad_s);
+  if (x == 0.0 && y == 0.0) x = 1.0;  // the centre itself: angle 0, as atan2(0, 0) gives
+  // The portrait angle's advance since the last tick: the angle from the last normalised point
+  // to this one, atan2(cross, dot) (the same as the difference of the two points' atan2 angles
+  // wrapped to ±½ turn). Over one tick the point turns by a few hundredths of a radian, where
+  // atan(r), r = cross / dot, is a short series (atan_small, common/series_trig.hpp: exact to
+  // rounding); only a large turn (near the centre, or at a renormalisation) pays for the libm
+  // atan2. Rounding: cross and dot are formed from the two points (≈ 1e-17 absolute), as
+  // accurate as the difference of two atan2 angles (≈ 1 ulp of π each).
+  const double px = state_.portrait_prev_x;
+  const double py = state_.portrait_prev_y;
+  const double cross = px * y - py * x;
+  const double dot = px * x + py * y;
+  const double advance_rad = dot > 0.0 && std::abs(cross) <= kAtanSmallMax * dot
+                                ? atan_small(cross / dot)
+                                : std::atan2(cross, dot);
+  state_.portrait_turns += advance_rad * kTurnsPerRad;
+  state_.portrait_prev_x = x;
+  state_.portrait_prev_y = y;
   const double d = std::clamp(state_.portrait_turns - state_.stride_start_turns, 0.0, 0.999999);
-  const auto bin = static_cast<std::size_t>(d * static_cast<double>(kPhaseTableBins));
-  if (state_.bin_entry_s[bin] < 0.0) state_.bin_entry_s[bin] = time_s;
-  // Linearise through the learned map.
+  // Linearise through the learned map (d < 1, so pos < kPhaseTableBins).
   const double pos = d * static_cast<double>(kPhaseTableBins);
-  const auto i = std::min(static_cast<std::size_t>(pos), kPhaseTableBins - 1);
-  const double frac = pos - static_cast<double>(i);
-  return state_.table[i] + frac * (state_.table[i + 1] - state_.table[i]);
+  const auto bin = static_cast<std::size_t>(pos);
+  if (state_.bin_entry_s[bin] < 0.0) state_.bin_entry_s[bin] = time_s;
+  const double frac = pos - static_cast<double>(bin);
+  return state_.table[bin] + frac * (state_.table[bin + 1] - state_.table[bin]);
 }
 
 void GaitPhaseEstimator::finish_stride(const StrideStats& stats, bool plausible,
@@ -175,6 +200,9 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
     renormalise(es.current);
   }
 
+  // Time since the stride began over the running stride period (both uses below).
+  const bool timed = es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0;
+  const double time_fraction = timed ? (t - state_.stride_start_s) / es.stride_period_s : 0.0;
   double progress = 0.0;
   if (method_ == PhaseMethod::kPhasePortrait) {
     progress = portrait_progress(q, v, t);
@@ -182,11 +210,10 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
       progress = std::max(progress, state_.progress);  // monotone within the stride
     }
     state_.progress = progress;
-    if (es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0) {
-      const double tau = (t - state_.stride_start_s) / es.stride_period_s;
+    if (timed) {
       const double w = std::clamp(
-          (kTimingBlendEnd - tau) / (kTimingBlendEnd - kTimingBlendStart), 0.0, 1.0);
-      progress = w * std::min(tau, 0.999999) + (1.0 - w) * progress;
+          (kTimingBlendEnd - time_fraction) / (kTimingBlendEnd - kTimingBlendStart), 0.0, 1.0);
+      progress = w * std::min(time_fraction, 0.999999) + (1.0 - w) * progress;
     }
     if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) == 0) {
       progress = std::max(progress, state_.output_progress);
@@ -200,7 +227,7 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
     progress = wrap01(oscillator_.fundamental_phase() - state_.oscillator_offset);
   }
 
-  GaitPhaseOutput out;
+  GaitPhaseOutput& out = output_;  // filled in place: every field is set below
   out.events = ev;
   out.walking = es.walking;
   out.frequency_hz = es.stride_period_s > 0.0 ? 1.0 / es.stride_period_s : 0.0;
@@ -212,13 +239,11 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   // portrait freezes) the time since the stride began runs ahead of the portrait's progress,
   // and the phase is no longer trusted — long before the walking timeout ends the stride. A
   // frozen phase would hold a constant assist torque on a standing wearer.
-  bool progressing = true;
-  if (es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0) {
-    const double time_fraction = (t - state_.stride_start_s) / es.stride_period_s;
-    progressing = time_fraction <= config_.events.period_ratio_max &&
-                  time_fraction - state_.progress <= kMaxProgressLag;
-  }
+  const bool progressing = !timed || (time_fraction <= config_.events.period_ratio_max &&
+                                      time_fraction - state_.progress <= kMaxProgressLag);
   out.valid = es.walking && ready && progressing;
+  out.phase = 0.0;
+  out.confidence = 0.0;
   if (out.valid) {
     out.phase = wrap01(config_.max_flexion_phase + progress);
     const double strides = static_cast<double>(es.plausible_strides);
@@ -233,7 +258,6 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   }
   state_.last_phase = out.phase;
   state_.last_valid = out.valid;
-  output_ = out;
   return output_;
 }
 

@@ -58,7 +58,8 @@ struct GaitPhaseState {
   double centre_rad_s = 0.0;
   double scale_s = 0.0;  ///< k = angle range / velocity range
   double portrait_turns = 0.0;     ///< unwrapped portrait angle, in turns
-  double portrait_prev = 0.0;      ///< last wrapped portrait angle, in turns
+  double portrait_prev_x = 1.0;    ///< last normalised portrait point (angle 0 before the first)
+  double portrait_prev_y = 0.0;
   double stride_start_turns = 0.0;
   double stride_start_s = -1.0;
   double progress = 0.0;           ///< monotone stride progress since maximum flexion, [0, 1)

@@ -1,0 +1,84 @@
+// Trigonometry on the control tick without libm calls, where the argument is known to be small
+// or a cycle fraction: truncated Taylor series whose truncation error is far below the rounding
+// of a double (each bound is stated and tested against libm in tests/unit/gait/
+// test_series_trig.cpp). A libm sin / atan2 costs 80–150 instructions per call; these cost
+// 10–35. rt-safe, header-only.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "common/units.hpp"
+
+namespace hesa {
+
+/// c[0] + x·(c[1] + x·(c[2] + …)) (Horner), unrolled by the compiler for constant c.
+template <std::size_t N>
+constexpr double horner(double x, const std::array<double, N>& c) noexcept {
+  double r = c[N - 1];
+  for (std::size_t i = N - 1; i-- > 0;) r = r * x + c[i];
+  return r;
+}
+
+/// Largest |angle| (rad) that sin_cos_small_angle() accepts.
+inline constexpr double kSmallAngleMaxRad = 0.25;
+
+/// sin and cos of |a| ≤ kSmallAngleMaxRad: Taylor series to a^11 / a^12, truncation
+/// < |a|^13/13! < 3e-18 (sin) and |a|^14/14! < 1e-19 (cos).
+inline void sin_cos_small_angle(double a, double& sin_a, double& cos_a) noexcept {
+  const double a2 = a * a;
+  sin_a = a * horner(a2, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0,
+                                    -1.0 / 39916800.0});
+  cos_a = horner(a2, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0,
+                                -1.0 / 3628800.0, 1.0 / 479001600.0});
+}
+
+/// Largest |r| that atan_small() accepts.
+inline constexpr double kAtanSmallMax = 0.125;
+
+/// atan(r) for |r| ≤ kAtanSmallMax: the odd series to r^17, relative truncation
+/// < r^18/19 < 3e-18.
+inline double atan_small(double r) noexcept {
+  return r * horner(r * r, std::array{1.0, -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0,
+                                      -1.0 / 11.0, 1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0});
+}
+
+/// sin(2π·x) for a cycle fraction x (any finite x; fastest for |x| < 1.5). The reduction works
+/// in cycles and is exact (subtracting an integer or ½ from x, Sterbenz), so the only rounding
+/// is that of 2π·x' with |x'| ≤ ⅛ and of the series: absolute error < 3e-16, as small as
+/// std::sin(2π·x) (whose argument 2π·x is itself rounded, by up to 4.4e-16 at |x| ≈ 1).
+inline double sin_cycles(double x) noexcept {
+  // To [−½, ½].
+  if (x >= 0.5 && x < 1.5) {
+    x -= 1.0;
+  } else if (x < -0.5 && x >= -1.5) {
+    x += 1.0;
+  } else if (!(x >= -0.5 && x < 0.5)) {
+    x -= std::round(x);
+  }
+  // To [−¼, ¼]: sin 2π(½ − x) = sin 2πx.
+  if (x > 0.25) {
+    x = 0.5 - x;
+  } else if (x < -0.25) {
+    x = -0.5 - x;
+  }
+  constexpr double kTwoPi = 2.0 * kPi;
+  const double magnitude = std::abs(x);
+  if (magnitude <= 0.125) {
+    // |θ| ≤ π/4: sin to θ^15, truncation < (π/4)^17/17! < 5e-17.
+    const double t = kTwoPi * x;
+    return t * horner(t * t, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0,
+                                        1.0 / 362880.0, -1.0 / 39916800.0, 1.0 / 6227020800.0,
+                                        -1.0 / 1307674368000.0});
+  }
+  // ⅛ < |x| ≤ ¼: sin 2πx = ±cos 2π(¼ − |x|) (¼ − |x| exact), |θ| < π/4: cos to θ^16,
+  // truncation < (π/4)^18/18! < 3e-18.
+  const double t = kTwoPi * (0.25 - magnitude);
+  const double c = horner(t * t, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0,
+                                            -1.0 / 3628800.0, 1.0 / 479001600.0,
+                                            -1.0 / 87178291200.0, 1.0 / 20922789888000.0});
+  return x < 0.0 ? -c : c;
+}
+
+}  // namespace hesa
