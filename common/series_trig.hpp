@@ -34,6 +34,17 @@ inline void sin_cos_small_angle(double a, double& sin_a, double& cos_a) noexcept
                                 -1.0 / 3628800.0, 1.0 / 479001600.0});
 }
 
+/// Largest |angle| (rad) that sin_cos_tiny_angle() accepts.
+inline constexpr double kTinyAngleMaxRad = 0.0625;
+
+/// sin and cos of |a| ≤ kTinyAngleMaxRad, two terms shorter: series to a^9 / a^8, truncation
+/// < |a|^11/11! < 2e-21 (sin) and |a|^10/10! < 3e-19 (cos).
+inline void sin_cos_tiny_angle(double a, double& sin_a, double& cos_a) noexcept {
+  const double a2 = a * a;
+  sin_a = a * horner(a2, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0});
+  cos_a = horner(a2, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0});
+}
+
 /// Largest |r| that atan_small() accepts.
 inline constexpr double kAtanSmallMax = 0.125;
 

@@ -79,6 +79,8 @@ std::string validate(const AssistConfig& c, double safety_ramp_time_s) {
 AssistController::AssistController(const AssistConfig& config, double mass_kg, double dt_s)
     : active_{config, config}, pending_(config), mass_kg_(mass_kg), dt_s_(dt_s) {
   active_delay_ticks_.fill(delay_ticks(config));
+  active_ramp_in_step_.fill(dt_s_ / config.ramp_in_s);
+  active_ramp_out_step_.fill(dt_s_ / config.ramp_out_s);
 }
 
 std::size_t AssistController::delay_ticks(const AssistConfig& c) const noexcept {
@@ -99,6 +101,29 @@ void AssistController::request_parameters(const AssistConfig& next) noexcept {
   pending_ = next;
   state_.pending = {true, true};
 }
+
+namespace {
+/// The bench profiles' torque at bench time `t` (Nm, within the bench limit). Out of line: its
+/// libm calls would otherwise make every strategy's tick save and restore registers.
+[[gnu::noinline]] double bench_torque(const BenchConfig& b, double t) noexcept {
+  double tau = b.offset_nm;
+  switch (static_cast<BenchProfile>(b.profile)) {
+    case BenchProfile::kConstant:
+      tau += b.amplitude_nm;
+      break;
+    case BenchProfile::kSine:
+      tau += b.amplitude_nm * std::sin(2.0 * kPi * b.frequency_hz * t);
+      break;
+    case BenchProfile::kChirp: {
+      const double tt = std::fmod(t, b.chirp_duration_s);
+      const double rate = (b.chirp_end_frequency_hz - b.frequency_hz) / b.chirp_duration_s;
+      tau += b.amplitude_nm * std::sin(2.0 * kPi * (b.frequency_hz * tt + 0.5 * rate * tt * tt));
+      break;
+    }
+  }
+  return std::clamp(tau, -b.torque_max_nm, b.torque_max_nm);
+}
+}  // namespace
 
 AssistController::RawTorque AssistController::raw_torque(
     Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept {
@@ -137,28 +162,9 @@ AssistController::RawTorque AssistController::raw_torque(
       const double tau = k * c.delayed_feedback.gain * delayed_y;
       return {side == Side::kRight ? tau : -tau, true};
     }
-    case StrategyKind::kBench: {
+    case StrategyKind::kBench:
       if (!c.bench_mode) return {0.0, false};
-      const auto& b = c.bench;
-      const double t = state_.bench_time_s;
-      double tau = b.offset_nm;
-      switch (static_cast<BenchProfile>(b.profile)) {
-        case BenchProfile::kConstant:
-          tau += b.amplitude_nm;
-          break;
-        case BenchProfile::kSine:
-          tau += b.amplitude_nm * std::sin(2.0 * kPi * b.frequency_hz * t);
-          break;
-        case BenchProfile::kChirp: {
-          const double tt = std::fmod(t, b.chirp_duration_s);
-          const double rate = (b.chirp_end_frequency_hz - b.frequency_hz) / b.chirp_duration_s;
-          tau += b.amplitude_nm *
-                 std::sin(2.0 * kPi * (b.frequency_hz * tt + 0.5 * rate * tt * tt));
-          break;
-        }
-      }
-      return {std::clamp(tau, -b.torque_max_nm, b.torque_max_nm), true};
-    }
+      return {bench_torque(c.bench, state_.bench_time_s), true};
   }
   return {0.0, false};
 }
@@ -184,39 +190,46 @@ void AssistController::begin_tick(const std::array<LegAssistInput, kSideCount>& 
   state_.bench_time_s = enabled ? state_.bench_time_s + dt_s_ : 0.0;
 }
 
+// The two rare or strategy-specific parts of step_leg() are out of line: their libm calls would
+// otherwise make every tick of every strategy save and restore registers.
+void AssistController::take_pending(std::size_t i) noexcept {
+  active_[i] = pending_;
+  active_delay_ticks_[i] = delay_ticks(pending_);
+  active_ramp_in_step_[i] = dt_s_ / pending_.ramp_in_s;
+  active_ramp_out_step_[i] = dt_s_ / pending_.ramp_out_s;
+  state_.pending[i] = false;
+  state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
+}
+
+double AssistController::delayed_output(std::size_t delay) const noexcept {
+  if (state_.delay_filled <= delay) return 0.0;
+  const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay) %
+                         AssistState::kDelayCapacity;
+  if (!state_.delay_valid[at]) return 0.0;
+  return std::sin(state_.delay_right_rad[at]) - std::sin(state_.delay_left_rad[at]);
+}
+
 double AssistController::step_leg(Side side, const std::array<LegAssistInput, kSideCount>& legs,
                                   bool enabled) noexcept {
   const std::size_t i = index(side);
   // New parameters at this leg's stride boundary, or at once while its gain is zero.
-  if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) {
-    active_[i] = pending_;
-    active_delay_ticks_[i] = delay_ticks(pending_);
-    state_.pending[i] = false;
-    state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
-  }
+  if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) take_pending(i);
   const auto& c = active_[i];
-  const std::size_t delay = active_delay_ticks_[i];
-  double delayed = 0.0;
-  if (static_cast<StrategyKind>(c.strategy) == StrategyKind::kDelayedFeedback &&
-      state_.delay_filled > delay) {
-    const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay) %
-                           AssistState::kDelayCapacity;
-    if (state_.delay_valid[at]) {
-      delayed = std::sin(state_.delay_right_rad[at]) - std::sin(state_.delay_left_rad[at]);
-    }
-  }
+  const double delayed = static_cast<StrategyKind>(c.strategy) == StrategyKind::kDelayedFeedback
+                             ? delayed_output(active_delay_ticks_[i])
+                             : 0.0;
   const RawTorque rt = legs[i].present ? raw_torque(side, legs, delayed) : RawTorque{};
   const double raw = rt.torque;
   const bool active = enabled && rt.available && std::isfinite(raw);
   if (!enabled || !legs[i].present || !std::isfinite(raw)) {
     state_.gain[i] = 0.0;  // withdrawn: re-entry ramps in from zero (S5)
   } else if (active) {
-    state_.gain[i] = std::min(1.0, state_.gain[i] + dt_s_ / c.ramp_in_s);
+    state_.gain[i] = std::min(1.0, state_.gain[i] + active_ramp_in_step_[i]);
   } else {
     // The strategy cannot assist (phase unknown, not walking): its torque is zero at once
     // (the supervisor's rate limit S4 bounds the drop) and the gain ramps out, so that a
     // return of the phase within ramp_out_s resumes smoothly, and from zero after that.
-    state_.gain[i] = std::max(0.0, state_.gain[i] - dt_s_ / c.ramp_out_s);
+    state_.gain[i] = std::max(0.0, state_.gain[i] - active_ramp_out_step_[i]);
   }
   return active ? state_.gain[i] * raw : 0.0;
 }

@@ -144,10 +144,17 @@ class AssistController {
   RawTorque raw_torque(Side side, const std::array<LegAssistInput, kSideCount>& legs,
                        double delayed_y) const noexcept;
   double scale(const AssistConfig& c) const noexcept;
+  /// Leg i takes the pending parameters (at its stride boundary) and ramps in again.
+  [[gnu::noinline]] void take_pending(std::size_t i) noexcept;
+  /// y(t − delay) = sin q_R − sin q_L, 0 while the history is short or was invalid then.
+  [[gnu::noinline]] double delayed_output(std::size_t delay_ticks) const noexcept;
   std::size_t delay_ticks(const AssistConfig& c) const noexcept;
 
   std::array<AssistConfig, kSideCount> active_;
   std::array<std::size_t, kSideCount> active_delay_ticks_{};  ///< delay_ticks(active_[i])
+  /// Gain change per tick of the ramps of active_[i]: dt / ramp_in_s, dt / ramp_out_s.
+  std::array<double, kSideCount> active_ramp_in_step_{};
+  std::array<double, kSideCount> active_ramp_out_step_{};
   AssistConfig pending_;
   double mass_kg_;
   double dt_s_;

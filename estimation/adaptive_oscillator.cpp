@@ -13,11 +13,16 @@ namespace {
 constexpr double kMaxRotationStep = kSmallAngleMaxRad;
 
 /// Rotates (sin φ, cos φ) by `step` rad, |step| ≤ kMaxRotationStep (sin/cos of the step from
-/// the series, common/series_trig.hpp).
+/// the series, common/series_trig.hpp; the shorter one for the usual steps of a few
+/// hundredths of a radian).
 inline void rotate_by_step(double step, double& sin_phase, double& cos_phase) noexcept {
   double sin_step;
   double cos_step;
-  sin_cos_small_angle(step, sin_step, cos_step);
+  if (std::abs(step) <= kTinyAngleMaxRad) {
+    sin_cos_tiny_angle(step, sin_step, cos_step);
+  } else {
+    sin_cos_small_angle(step, sin_step, cos_step);
+  }
   const double sp = sin_phase;
   const double cp = cos_phase;
   sin_phase = sp * cos_step + cp * sin_step;
@@ -122,6 +127,10 @@ void AdaptiveOscillator::seed(double centre_rad, double amplitude_rad) noexcept 
 
 void AdaptiveOscillator::update(double q, double dt_s) noexcept {
   if (!std::isfinite(q) || !(dt_s > 0.0)) return;
+  update_checked(q, dt_s);
+}
+
+void AdaptiveOscillator::update_checked(double q, double dt_s) noexcept {
   auto& s = state_;
   const double e = q - s.estimate_rad;
   s.error_rad = e;

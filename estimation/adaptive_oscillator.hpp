@@ -39,6 +39,8 @@ class AdaptiveOscillator {
   explicit AdaptiveOscillator(const AdaptiveOscillatorConfig& config);
   /// rt-safe.
   void update(double hip_flexion_rad, double dt_s) noexcept;
+  /// rt-safe. update() for a caller that has already checked the angle finite and dt_s > 0.
+  void update_checked(double hip_flexion_rad, double dt_s) noexcept;
   /// rt-safe. θ̂ predicted `ahead_s` into the future.
   double predict(double ahead_s) const noexcept;
   void reset() noexcept;

@@ -72,12 +72,17 @@ double GaitEvents::recent_min_rad() const noexcept {
 }
 
 std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
+  if (!std::isfinite(q) || !std::isfinite(v) || !(dt_s > 0.0)) {
+    state_.time_s += dt_s;
+    reset();
+    return 0;
+  }
+  return update_checked(q, v, dt_s);
+}
+
+std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) noexcept {
   std::uint8_t events = 0;
   state_.time_s += dt_s;
-  if (!std::isfinite(q) || !std::isfinite(v) || !(dt_s > 0.0)) {
-    reset();
-    return events;
-  }
   // Running range window.
   if (!state_.started) {
     state_.slot_max_rad.fill(q);

@@ -76,6 +76,10 @@ class GaitEvents {
   /// rt-safe. Returns this tick's GaitEvent bits.
   std::uint8_t update(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
                       double dt_s) noexcept;
+  /// rt-safe. update() for a caller that has already checked both inputs finite and dt_s > 0
+  /// (the gait phase estimator): skips the checks.
+  std::uint8_t update_checked(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
+                              double dt_s) noexcept;
   /// rt-safe. Forget everything (e.g. the angle stream became invalid).
   void reset() noexcept;
 

@@ -81,8 +81,7 @@ void GaitPhaseEstimator::renormalise(const StrideStats& st) noexcept {
 double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) noexcept {
   if (!state_.normalised) return 0.0;
   double x = q - state_.centre_rad;
-  double y = -state_.scale_s * (v - state_.centre_rad_s);
-  if (x == 0.0 && y == 0.0) x = 1.0;  // the centre itself: angle 0, as atan2(0, 0) gives
+  const double y = -state_.scale_s * (v - state_.centre_rad_s);
   // The portrait angle's advance since the last tick: the angle from the last normalised point
   // to this one, atan2(cross, dot) (the same as the difference of the two points' atan2 angles
   // wrapped to ±½ turn). Over one tick the point turns by a few hundredths of a radian, where
@@ -94,9 +93,13 @@ double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) 
   const double py = state_.portrait_prev_y;
   const double cross = px * y - py * x;
   const double dot = px * x + py * y;
-  const double advance_rad = dot > 0.0 && std::abs(cross) <= kAtanSmallMax * dot
-                                ? atan_small(cross / dot)
-                                : std::atan2(cross, dot);
+  double advance_rad;
+  if (dot > 0.0 && std::abs(cross) <= kAtanSmallMax * dot) {
+    advance_rad = atan_small(cross / dot);
+  } else {
+    if (x == 0.0 && y == 0.0) x = 1.0;  // the centre itself: angle 0, as atan2(0, 0) gives
+    advance_rad = std::atan2(px * y - py * x, px * x + py * y);
+  }
   state_.portrait_turns += advance_rad * kTurnsPerRad;
   state_.portrait_prev_x = x;
   state_.portrait_prev_y = y;
@@ -159,11 +162,11 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   }
   const StrideStats stats_before = events_.state().current;
   const bool was_walking = events_.state().walking;
-  const std::uint8_t ev = events_.update(q, v, dt_s);
+  const std::uint8_t ev = events_.update_checked(q, v, dt_s);  // inputs checked above
   const auto& es = events_.state();
   const double t = es.time_s;
   const bool use_oscillator = method_ == PhaseMethod::kAdaptiveOscillator;
-  if (use_oscillator) oscillator_.update(q, dt_s);
+  if (use_oscillator) oscillator_.update_checked(q, dt_s);
 
   if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
     const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;

@@ -90,7 +90,8 @@ class GaitPhaseEstimator {
   const AdaptiveOscillator& oscillator() const noexcept { return oscillator_; }
 
  private:
-  double portrait_progress(double q, double v, double time_s) noexcept;
+  [[gnu::always_inline]] inline double portrait_progress(double q, double v,
+                                                        double time_s) noexcept;
   void finish_stride(const StrideStats& stats, bool plausible, double time_s) noexcept;
   void renormalise(const StrideStats& stats) noexcept;
 

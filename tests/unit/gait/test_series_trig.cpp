@@ -35,6 +35,23 @@ TEST(GaitSeriesTrig, SinCosSmallAngleWithinRoundingOverItsRange) {
   EXPECT_EQ(c, 1.0);
 }
 
+TEST(GaitSeriesTrig, SinCosTinyAngleWithinRoundingOverItsRange) {
+  double worst_sin = 0.0;
+  double worst_cos = 0.0;
+  constexpr int kSteps = 200000;
+  for (int i = -kSteps; i <= kSteps; ++i) {
+    const double a = kTinyAngleMaxRad * static_cast<double>(i) / kSteps;
+    double s = 0.0;
+    double c = 0.0;
+    sin_cos_tiny_angle(a, s, c);
+    const long double al = a;
+    worst_sin = std::max(worst_sin, static_cast<double>(std::fabs(s - std::sin(al))));
+    worst_cos = std::max(worst_cos, static_cast<double>(std::fabs(c - std::cos(al))));
+  }
+  EXPECT_LE(worst_sin, 1.1e-16);
+  EXPECT_LE(worst_cos, 1.1e-16);
+}
+
 TEST(GaitSeriesTrig, AtanSmallWithinRoundingOverItsRange) {
   double worst_relative = 0.0;
   constexpr int kSteps = 200000;
