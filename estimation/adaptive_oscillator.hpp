@@ -39,6 +39,8 @@ class AdaptiveOscillator {
   explicit AdaptiveOscillator(const AdaptiveOscillatorConfig& config);
   /// rt-safe.
   void update(double hip_flexion_rad, double dt_s) noexcept;
+  /// rt-safe. update() for a caller that has already checked the angle finite and dt_s > 0.
+  void update_checked(double hip_flexion_rad, double dt_s) noexcept;
   /// rt-safe. θ̂ predicted `ahead_s` into the future.
   double predict(double ahead_s) const noexcept;
   void reset() noexcept;
@@ -63,6 +65,7 @@ class AdaptiveOscillator {
   AdaptiveOscillatorState state_;
   std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
   std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
+  double amplitude_sum_ = 0.0;  ///< Σ|a_i| of state_ (the coupling's normalisation)
 };
 
 }  // namespace hesa::estimation
