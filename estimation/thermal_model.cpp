@@ -143,19 +143,42 @@ ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
     const double mean = sum[ch] / n;
     fit.channels[ch].raw_std = std::sqrt(std::max(0.0, sum2[ch] / n - mean * mean));
   }
-  // Residuals (second pass; before zeroing the accelerometer C4).
-  std::array<double, kChannelCount> ss{}, mx{};
-  for (const auto& p : points) {
+  // Residuals (second pass; before zeroing the accelerometer C4), and their means over
+  // kThermalFitBlocks blocks of consecutive points (the last block takes the remainder).
+  const std::size_t block = points.size() / kThermalFitBlocks;
+  std::array<double, kChannelCount> ss{}, mx{}, block_sum{}, block_ss{};
+  std::size_t in_block = 0, blocks = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
     const double t = p.temperature_c - reference_temperature_c;
     for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
       const double r = channel_value(p, ch) - fit.coefficients.channels[ch].evaluate(t);
       ss[ch] += r * r;
       mx[ch] = std::max(mx[ch], std::abs(r));
+      block_sum[ch] += r;
+    }
+    if (++in_block == block && blocks + 1 < kThermalFitBlocks) {
+      for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
+        const double mean_r = block_sum[ch] / static_cast<double>(in_block);
+        block_ss[ch] += mean_r * mean_r;
+        block_sum[ch] = 0.0;
+      }
+      in_block = 0;
+      ++blocks;
     }
   }
+  const double last_block = static_cast<double>(in_block);
+  for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
+    const double mean_r = block_sum[ch] / last_block;
+    block_ss[ch] += mean_r * mean_r;
+  }
+  ++blocks;
   for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
     fit.channels[ch].rms_residual = std::sqrt(ss[ch] / n);
     fit.channels[ch].max_abs_residual = mx[ch];
+    fit.channels[ch].slow_residual_rms = std::sqrt(block_ss[ch] / static_cast<double>(blocks));
+    fit.channels[ch].slow_residual_white =
+        fit.channels[ch].rms_residual / std::sqrt(static_cast<double>(block));
   }
   for (std::size_t ch = 0; ch < 3; ++ch) fit.coefficients.channels[ch].c[3] = 0.0;
   return fit;
@@ -176,13 +199,17 @@ std::string emit_thermal_yaml(const ThermalModelConfig& c,
     const auto& cc = c.chips[chip];
     out += i1 + (chip == 0 ? "chip1:\n" : "chip2:\n");
     if (fits != nullptr) {
-      std::snprintf(buf, sizeof buf, "# %zu samples; residual rms / max after the fit (SI):\n",
-                    (*fits)[chip].sample_count);
+      std::snprintf(buf, sizeof buf,
+                    "# %zu samples; residual rms / max after the fit (SI); slow = rms of its "
+                    "means over %zu blocks (white: noise alone):\n",
+                    (*fits)[chip].sample_count, kThermalFitBlocks);
       out += i2 + buf;
       for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
         const auto& f = (*fits)[chip].channels[ch];
-        std::snprintf(buf, sizeof buf, "#   %-7s rms %.4g  max %.4g  (std before %.4g)\n",
-                      kChannelNames[ch], f.rms_residual, f.max_abs_residual, f.raw_std);
+        std::snprintf(buf, sizeof buf,
+                      "#   %-7s rms %.4g  max %.4g  (std before %.4g)  slow %.3g (white %.3g)\n",
+                      kChannelNames[ch], f.rms_residual, f.max_abs_residual, f.raw_std,
+                      f.slow_residual_rms, f.slow_residual_white);
         out += i2 + buf;
       }
     }

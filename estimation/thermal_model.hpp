@@ -81,7 +81,16 @@ struct ThermalChannelFit {
   double rms_residual = 0.0;  ///< SI unit of the channel, after subtracting the fitted poly
   double max_abs_residual = 0.0;
   double raw_std = 0.0;  ///< standard deviation before compensation (for comparison)
+  /// rms of the residual's means over kThermalFitBlocks consecutive blocks of the points (time
+  /// order), and what white noise of rms_residual alone would give (rms_residual / √block).
+  /// Much above it: the residual is slow (bias drift, or a shape the cubic misses) and, on a
+  /// single ramp where the temperature follows time, the fit has taken part of that slow error
+  /// into the polynomial: its offsets are uncertain by about slow_residual_rms.
+  double slow_residual_rms = 0.0;
+  double slow_residual_white = 0.0;
 };
+
+inline constexpr std::size_t kThermalFitBlocks = 100;
 
 struct ChipThermalFit {
   ChipThermalCoefficients coefficients;
@@ -89,8 +98,9 @@ struct ChipThermalFit {
   std::size_t sample_count = 0;
 };
 
-/// Least squares of eq. 2.4 over `points`. Throws std::invalid_argument (saying what to do) with
-/// fewer than 100 points, a temperature span below min_span_c, or non-finite values.
+/// Least squares of eq. 2.4 over `points` (in time order, for the slow residual). Throws
+/// std::invalid_argument (saying what to do) with fewer than 100 points, a temperature span below
+/// min_span_c, or non-finite values.
 ChipThermalFit fit_chip_thermal(std::span<const ThermalPoint> points,
                                 double reference_temperature_c, double min_span_c = 3.0);
 

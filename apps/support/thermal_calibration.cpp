@@ -109,8 +109,11 @@ ThermalCalibrationResult run_thermal_calibration(const ThermalCalibrationOptions
 }
 
 std::string thermal_report(const ThermalCalibrationResult& result) {
+  // Slow residual above this many times its white-noise value: flagged. For white noise the rms
+  // of 100 block means stays within about +-15 % (1 sigma 7 %) of its expectation.
+  constexpr double kSlowResidualWarnRatio = 3.0;
   std::string s;
-  char buf[256];
+  char buf[320];
   for (const auto& d : result.devices) {
     for (std::size_t c = 0; c < d.chip_count; ++c) {
       const auto& f = d.fits[c];
@@ -120,10 +123,15 @@ std::string thermal_report(const ThermalCalibrationResult& result) {
       s += buf;
       for (std::size_t ch = 0; ch < estimation::kChannelCount; ++ch) {
         const char* unit = ch < 3 ? "m/s^2" : "rad/s";
+        const auto& r = f.channels[ch];
         std::snprintf(buf, sizeof buf,
-                      "  %-7s residual rms %.3g %s, max %.3g %s (std before the fit %.3g)\n",
-                      estimation::kChannelNames[ch], f.channels[ch].rms_residual, unit,
-                      f.channels[ch].max_abs_residual, unit, f.channels[ch].raw_std);
+                      "  %-7s residual rms %.3g %s, max %.3g %s (std before the fit %.3g); "
+                      "slow %.3g (white noise alone %.3g)%s\n",
+                      estimation::kChannelNames[ch], r.rms_residual, unit, r.max_abs_residual, unit,
+                      r.raw_std, r.slow_residual_rms, r.slow_residual_white,
+                      r.slow_residual_rms > kSlowResidualWarnRatio * r.slow_residual_white
+                          ? "  <- slow residual (drift?): offsets uncertain by the order of it"
+                          : "");
         s += buf;
       }
     }

@@ -105,6 +105,16 @@ TEST(CalibrateThermal, StaticRampRecoversTheDriftAndWritesCalibYaml) {
   EXPECT_NE(text.find("      gyro_z_c4: "), std::string::npos);
   const std::string report = thermal_report(r);
   EXPECT_NE(report.find("thigh_right chip 2: 40000 samples"), std::string::npos);
+  // White noise only: the slow residual (means over 100 blocks) is what the noise gives, and the
+  // report flags no channel (the flag is for drift: test_thermal_calibration_readback).
+  for (std::size_t c = 0; c < 2; ++c) {
+    for (const auto& f : r.devices[0].fits[c].channels) {
+      EXPECT_GT(f.slow_residual_rms, 0.7 * f.slow_residual_white);
+      EXPECT_LT(f.slow_residual_rms, 1.3 * f.slow_residual_white);
+    }
+  }
+  EXPECT_NE(report.find("slow "), std::string::npos);
+  EXPECT_EQ(report.find("slow residual (drift?)"), std::string::npos) << report;
   std::printf("%s", report.c_str());
   std::filesystem::remove(in);
   std::filesystem::remove(out);

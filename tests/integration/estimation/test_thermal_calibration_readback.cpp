@@ -210,7 +210,22 @@ TEST(ThermalCalibrationReadback, FittedFileReducesTheBiasErrorOfAWarmingDevice) 
   o.output = calib.string();
   const auto fit = app::run_thermal_calibration(o);
   ASSERT_EQ(fit.devices.size(), 1u);
-  std::printf("%s", app::thermal_report(fit).c_str());
+  const std::string report = app::thermal_report(fit);
+  std::printf("%s", report.c_str());
+  // The report shows the drift: the accel z residual's means over 12-s blocks are ~8x what
+  // white noise gives (22 / 2.8 mm/s^2, chip 1), and z is flagged.
+  EXPECT_GT(fit.devices[0].fits[0].channels[2].slow_residual_rms,
+            3.0 * fit.devices[0].fits[0].channels[2].slow_residual_white);
+  // Flagged in the report: accel z of both chips; no gyro (its drift decorrelates in ~3 s).
+  std::istringstream lines(report);
+  int accel_z_flagged = 0, gyro_flagged = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const bool flagged = line.find("<- slow residual") != std::string::npos;
+    if (line.rfind("  accel_z", 0) == 0) accel_z_flagged += flagged ? 1 : 0;
+    if (line.rfind("  gyro", 0) == 0) gyro_flagged += flagged ? 1 : 0;
+  }
+  EXPECT_EQ(accel_z_flagged, 2) << report;
+  EXPECT_EQ(gyro_flagged, 0) << report;
   o.input = ramp_free.string();
   o.output = calib_free.string();
   const auto fit_free = app::run_thermal_calibration(o);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <stdexcept>
@@ -58,6 +59,38 @@ TEST(ThermalModel, FitRecoversCubicAndReportsResiduals) {
   // Accelerometer C4 is left to the standing calibration.
   EXPECT_EQ(fit.coefficients.channels[0].c[3], 0.0);
   EXPECT_NEAR(fit.coefficients.channels[3].c[3], 0.02, 1e-4);
+}
+
+// The slow residual: white noise gives block means of rms / sqrt(block); a first-order Markov
+// drift (50 s correlation at 200 Hz, as the generator's accel z) does not average out and is
+// reported far above it, while the plain residual rms barely changes.
+TEST(ThermalModel, SlowResidualSeparatesDriftFromWhiteNoise) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double phi = std::exp(-1.0 / (200.0 * 50.0));
+  const double drift_std = 0.03, white_std = 0.15;
+  double drift = 0.0;
+  std::vector<ThermalPoint> pts;
+  for (int k = 0; k < 240000; ++k) {  // 20 min at 200 Hz, 22 -> 46 degC
+    ThermalPoint p;
+    p.temperature_c = 22.0 + 24.0 * k / 240000.0;
+    drift = phi * drift + drift_std * std::sqrt(1.0 - phi * phi) * n01(rng);
+    p.accel_m_s2 = Vec3(white_std * n01(rng) + drift, white_std * n01(rng), 0.0);
+    p.gyro_rad_s = Vec3::Zero();
+    pts.push_back(p);
+  }
+  const auto fit = fit_chip_thermal(pts, 25.0);
+  const auto& drifting = fit.channels[0];
+  const auto& white = fit.channels[1];
+  EXPECT_NEAR(white.slow_residual_white, white_std / std::sqrt(2400.0), 0.02 * white_std / 49.0);
+  EXPECT_GT(white.slow_residual_rms, 0.8 * white.slow_residual_white);
+  EXPECT_LT(white.slow_residual_rms, 1.2 * white.slow_residual_white);
+  // The drift: about its own std less what the cubic absorbed, ~5x the white-noise value.
+  EXPECT_GT(drifting.slow_residual_rms, 3.0 * drifting.slow_residual_white);
+  EXPECT_LT(drifting.slow_residual_rms, drift_std);
+  EXPECT_LT(drifting.rms_residual, 1.05 * std::hypot(white_std, drift_std));
+  // A channel without any noise: both 0 (exact cubic).
+  EXPECT_LT(fit.channels[2].slow_residual_rms, 1e-12);
 }
 
 TEST(ThermalModel, CompensationRemovesTheDriftAndHoldsOutsideTheRange) {
