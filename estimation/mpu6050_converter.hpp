@@ -82,7 +82,7 @@ inline ConvertedChannels Mpu6050Converter::convert_channels(const ChipReading& r
     return out;
   }
   out.si = x * scale_;
-  out.temperature_c = r.temperature / 340.0 + 36.53;
+  out.temperature_c = r.temperature * (1.0 / 340.0) + 36.53;  // (see mpu6050::temperature_c)
   // Every |x| below 32767 (the common case) means no channel is at full scale; otherwise they
   // are tested one by one. (A NaN is not at full scale; maxCoeff may then return it, and the
   // test below fails, so the loop decides.)

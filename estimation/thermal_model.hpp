@@ -33,8 +33,11 @@ inline constexpr std::array<const char*, kChannelCount> kChannelNames = {
 /// Coefficients of one channel: c[0] = C1 (per °C³) … c[3] = C4, SI units of the channel.
 struct ThermalPolynomial {
   std::array<double, 4> c{};
+  /// (C4 + C3·t) + t²·(C2 + C1·t): Estrin's form, the two halves in parallel (a shorter
+  /// dependency chain than Horner's on the control path); ThermalModel::compensate() takes the
+  /// same steps, so both give the same values.
   double evaluate(double t_c) const noexcept {
-    return ((c[0] * t_c + c[1]) * t_c + c[2]) * t_c + c[3];
+    return (c[3] + c[2] * t_c) + (t_c * t_c) * (c[1] + c[0] * t_c);
   }
 };
 
@@ -69,7 +72,7 @@ class ThermalModel {
 
  private:
   /// Coefficient k (C1 … C4) of the six channels of one chip, so compensate() evaluates the six
-  /// polynomials together (the same Horner steps as ThermalPolynomial::evaluate).
+  /// polynomials together (the same steps as ThermalPolynomial::evaluate).
   using Channels = ImuChannels;
   static_assert(Channels::RowsAtCompileTime == static_cast<int>(kChannelCount));
   ThermalModelConfig config_;
@@ -80,13 +83,13 @@ class ThermalModel {
 inline void ThermalModel::compensate(std::size_t chip, double temperature_c,
                                      ImuChannels& x) const noexcept {
   // offset() of every channel, with the temperature clamped once and the six polynomials
-  // evaluated side by side (the same Horner steps, so the same values).
+  // evaluated side by side (the same steps as ThermalPolynomial::evaluate, so the same values).
   if (!config_.enabled || chip >= kChipCount || !std::isfinite(temperature_c)) return;
   const auto& cc = config_.chips[chip];
   const double t = std::clamp(temperature_c, cc.temperature_min_c, cc.temperature_max_c) -
                    config_.reference_temperature_c;
   const auto& k = coefficients_[chip];
-  x -= ((k[0] * t + k[1]) * t + k[2]) * t + k[3];
+  x -= (k[3] + k[2] * t) + (t * t) * (k[1] + k[0] * t);
 }
 
 // rt-safe

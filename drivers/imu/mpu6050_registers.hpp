@@ -52,7 +52,9 @@ constexpr std::optional<std::uint8_t> gyro_fs_sel(int range_dps) noexcept {
 constexpr double accel_lsb_per_g(int range_g) noexcept { return 32768.0 / range_g; }
 /// LSB per °/s = 32768 / range_dps (131.07, 65.5, 32.8, 16.4 in the datasheet's rounding).
 constexpr double gyro_lsb_per_dps(int range_dps) noexcept { return 32768.0 / range_dps; }
-constexpr double temperature_c(double raw) noexcept { return raw / 340.0 + 36.53; }
+/// raw / 340 + 36.53 (datasheet), the division as a multiply by the reciprocal (a division is
+/// ~13 cycles on the control path; the two differ by at most one rounding).
+constexpr double temperature_c(double raw) noexcept { return raw * (1.0 / 340.0) + 36.53; }
 
 /// Gyro output rate / (1 + SMPLRT_DIV): 8 kHz with DLPF_CFG 0 or 7, else 1 kHz.
 constexpr double sample_rate_hz(int dlpf_cfg, int divider) noexcept {
