@@ -68,8 +68,8 @@ int run_status(const StatusOptions& o) {
     const std::int64_t now = imu::monotonic_now_ns();
     if (now >= next_print) {
       all_ok = true;
-      std::printf("%-11s %-9s %8s %9s %7s %7s %6s %9s  %s\n", "device", "state", "rate_hz",
-                  "samples", "lost", "crc_err", "dups", "age_ms",
+      std::printf("%-11s %-9s %8s %9s %7s %7s %7s %6s %9s  %s\n", "device", "state", "rate_hz",
+                  "samples", "lost", "crc_err", "cut", "dups", "age_ms",
                   "chip1 accel g | gyro dps | temp C");
       for (DeviceId id : setup.devices) {
         const imu::DeviceHealth h = manager.health(id, now);
@@ -77,9 +77,11 @@ int run_status(const StatusOptions& o) {
         const char* state = !h.connected ? "absent" : fresh ? "ok" : "stale";
         all_ok = all_ok && h.connected && fresh;
         std::printf(
-            "%-11s %-9s %8.1f %9llu %7llu %7llu %6llu %9.1f", std::string(device_name(id)).c_str(),
-            state, h.rate_hz, static_cast<unsigned long long>(h.samples),
-            static_cast<unsigned long long>(h.lost), static_cast<unsigned long long>(h.crc_errors),
+            "%-11s %-9s %8.1f %9llu %7llu %7llu %7llu %6llu %9.1f",
+            std::string(device_name(id)).c_str(), state, h.rate_hz,
+            static_cast<unsigned long long>(h.samples), static_cast<unsigned long long>(h.lost),
+            static_cast<unsigned long long>(h.crc_errors),
+            static_cast<unsigned long long>(h.truncated_frames),
             static_cast<unsigned long long>(h.duplicates),
             h.last_sample_age_ns < 0 ? -1.0 : static_cast<double>(h.last_sample_age_ns) * 1e-6);
         if (have[index(id)]) {

@@ -113,12 +113,13 @@ int run_record(const RecordOptions& o) {
   for (DeviceId id : setup.devices) {
     const imu::DeviceHealth h = manager.health(id, now);
     std::fprintf(stderr,
-                 "  %-11s %s: %llu samples, %llu lost, %llu CRC errors, %llu duplicates, %llu "
-                 "disconnects\n",
+                 "  %-11s %s: %llu samples, %llu lost, %llu CRC errors, %llu cut-short frames, "
+                 "%llu duplicates, %llu disconnects\n",
                  std::string(device_name(id)).c_str(), manager.describe(id).c_str(),
                  static_cast<unsigned long long>(h.samples),
                  static_cast<unsigned long long>(h.lost),
                  static_cast<unsigned long long>(h.crc_errors),
+                 static_cast<unsigned long long>(h.truncated_frames),
                  static_cast<unsigned long long>(h.duplicates),
                  static_cast<unsigned long long>(h.disconnects));
     if (h.samples == 0) {

@@ -50,9 +50,12 @@ rows=$(grep -c '^[0-9]*,torso,' "$work/raw.csv" || true)
 # The emulated device at rest: chip 1 y = +1 g (8192 at 4 g), chip 2 opposed.
 awk -F, '/^[0-9]+,torso,/ { if ($5 != 8192 || $12 != -8192) bad++ } END { exit bad > 0 }' \
   "$work/raw.csv" || fail "values differ from the emulator's"
-grep -q "torso .*0 CRC errors" "$work/record.err" || fail "summary: $(cat "$work/record.err")"
+grep -q "torso .* 0 CRC errors, 0 cut-short frames," "$work/record.err" \
+  || fail "summary: $(cat "$work/record.err")"
 
 "$hesa" imu status --config "$work/real.yaml" --duration-s 1.5 > "$work/status.out" || true
 grep -q "^torso " "$work/status.out" || fail "status: $(cat "$work/status.out")"
+grep -qE "^device +state +rate_hz +samples +lost +crc_err +cut +dups " "$work/status.out" \
+  || fail "status header: $(cat "$work/status.out")"
 grep -q "serial $work/torso at 1000000 baud" "$work/status.out" || fail "status source"
 echo "record_smoke: ok ($rows torso rows)"
