@@ -419,14 +419,19 @@ struct Recording {
   void write(const RunSnapshot& s) {
     if (raw) {
       try {
+        // `pending` is in stamp order: sort only this tick's samples and merge them in, the same
+        // order as a stable sort of the whole (stable: a device's own samples keep their order,
+        // and the replay takes them per device).
+        const auto held = static_cast<std::ptrdiff_t>(pending.size());
         for (std::size_t d = 0; d < kDeviceCount; ++d) {
           const DeviceBatch& b = s.in.devices[d];
           for (std::size_t k = 0; k < b.count; ++k) pending.push_back(b.samples[k]);
         }
-        // Stable: a device's own samples keep their order (the replay takes them per device).
-        std::stable_sort(
-            pending.begin(), pending.end(),
-            [](const DeviceSample& a, const DeviceSample& b) { return a.stamp_ns < b.stamp_ns; });
+        const auto by_stamp = [](const DeviceSample& a, const DeviceSample& b) {
+          return a.stamp_ns < b.stamp_ns;
+        };
+        std::stable_sort(pending.begin() + held, pending.end(), by_stamp);
+        std::inplace_merge(pending.begin(), pending.begin() + held, pending.end(), by_stamp);
         write_raw(s.in.stamp_ns - hold_ns);
       } catch (const std::invalid_argument& e) {
         raw_failed(s.out.tick, e);
