@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The counting global operator new/delete of the no-allocation tests (support/allocation_counter.hpp).
+add_library(hesa_test_allocation_counter STATIC support/allocation_counter.cpp)
+target_include_directories(hesa_test_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hesa_test_allocation_counter PRIVATE hesa::warnings)
+add_library(hesa::test_allocation_counter ALIAS hesa_test_allocation_counter)
+
 add_subdirectory(unit)
 add_subdirectory(integration)
 if(HESA_BUILD_BENCHMARKS)

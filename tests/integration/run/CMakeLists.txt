@@ -1,7 +1,8 @@
 # hesa run (issue 8): the real-time runner, its DDS telemetry (state, events, device health)
 # beside `hesa monitor`, the stalled-subscriber case (S17), the run recording's replay (S33),
 # and the missing-hardware errors. Timing numbers are printed, never asserted.
-hesa_test(test_run_no_alloc SOURCES test_run_no_alloc.cpp DEPS hesa::app_support LABELS integration)
+hesa_test(test_run_no_alloc SOURCES test_run_no_alloc.cpp
+  DEPS hesa::app_support hesa::test_allocation_counter LABELS integration)
 
 set(run_env HESA=$<TARGET_FILE:hesa> HESA_SOURCE_DIR=${PROJECT_SOURCE_DIR})
 foreach(t monitor_netns stalled_subscriber replay_bit_exact missing_hardware strace_control_thread

@@ -1,41 +1,12 @@
 // After start-up the control thread's loop body (ControlLoop::tick: simulated wearer and
 // drives, the Cycle, the command stage, the snapshot push) makes no heap allocation. Counted
-// with a replaced global operator new over many ticks in simulated time (no clock, no threads).
+// with the replaced global operator new of tests/support/allocation_counter.hpp over many ticks
+// in simulated time (no clock, no threads).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "apps/support/hesa_config.hpp"
 #include "apps/support/runner.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  const auto al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.hpp"
 
 TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   const hesa::HesaConfig config = hesa::load_hesa_config(HESA_SOURCE_DIR "/config/hesa.yaml");
@@ -65,20 +36,15 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   };
   run(500, false, false);  // start-up: first ticks may touch lazily built state
   // The hook counts (an explicit call cannot be elided).
-  g_counting = true;
-  ::operator delete(::operator new(8));
-  g_counting = false;
-  ASSERT_EQ(g_allocations.load(), 1u);
-  g_allocations = 0;
-  g_counting = true;
+  ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";
+  const hesa::test::AllocationCounter allocations;
   run(15000, false, false);  // 30 s: calibration, standby, assist request, sign check, walking
   const bool standby_before_release = standby;
   const bool torque_before_release = torque;
   run(1000, true, false);  // wind-down
   run(500, false, true);   // overruns: the fault path
   loop->disable_drives(now);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_EQ(allocations.count(), 0u);
   EXPECT_EQ(loop->ticks(), 17000u);
   // The loop did real work: calibration finished, the drives were commanded a torque (the
   // S10 sign check after the assist request; on this integration branch the default

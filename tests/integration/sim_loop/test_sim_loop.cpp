@@ -4,10 +4,7 @@
 // both hips within one tick of its detection and stays latched (S13, S14).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <vector>
 
 #include "apps/support/hesa_config.hpp"
@@ -17,16 +14,7 @@
 #include "controller/cycle.hpp"
 #include "sim/generator.hpp"
 #include "sim/scenario.hpp"
-
-// Counting allocator for this test binary.
-static std::atomic<std::uint64_t> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.hpp"
 
 namespace hesa {
 namespace {
@@ -150,9 +138,10 @@ TEST(Cycle, NoHeapAllocationOver100kTicks) {
     seen_standby = seen_standby || out->mode == Mode::kStandby;
   };
   for (int i = 0; i < 2000; ++i) tick();  // start-up
-  const std::uint64_t before = g_allocations.load();
+  ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";
+  const hesa::test::AllocationCounter allocations;
   for (int i = 0; i < 100000; ++i) tick();
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(allocations.count(), 0u);
 }
 
 }  // namespace

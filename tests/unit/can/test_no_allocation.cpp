@@ -1,9 +1,7 @@
 // The tick path of the CAN side allocates nothing: poll, feedback and command of both actuator
-// kinds over the in-process bus, counted with a replaced global operator new.
-#include <atomic>
+// kinds over the in-process bus, counted with the replaced global operator new of
+// tests/support/allocation_counter.hpp.
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include <gtest/gtest.h>
 
@@ -11,19 +9,8 @@
 #include "drivers/can/ak_mit_emulator.hpp"
 #include "drivers/can/cia402_actuator.hpp"
 #include "drivers/can/cia402_emulator.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/unit/can/rig.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace hesa::can {
 namespace {
@@ -62,17 +49,17 @@ TEST(CanTickPath, AllocatesNothingAcrossManyTicks) {
     return right.status().state == ActuatorState::kEnabled &&
            left.status().state == ActuatorState::kEnabled;
   }, 300), 0);
-  const long before = g_allocations.load();
+  const hesa::test::AllocationCounter allocations;
   for (int i = 0; i < 5000; ++i) {
     r.torque_nm = {std::sin(i * 0.01) * 3.0, -std::sin(i * 0.01) * 3.0};
     r.tick();
   }
   co_emu.inject_fault(0x2310);  // the fault path too
   r.run(50);
-  const long after = g_allocations.load();
-  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(allocations.count(), 0u);
+  const hesa::test::AllocationCounter diagnostic_allocations;
   EXPECT_FALSE(right.diagnostic().empty());  // not rt-safe: it allocates, which the counter sees
-  EXPECT_GT(g_allocations.load(), after) << "the allocation counter is not counting";
+  EXPECT_GT(diagnostic_allocations.count(), 0u) << "the allocation counter is not counting";
   EXPECT_EQ(left.status().state, ActuatorState::kFault);
   EXPECT_EQ(right.status().state, ActuatorState::kEnabled);
 }

@@ -5,4 +5,5 @@ hesa_test(test_estimation
           test_body_estimator.cpp
   DEPS hesa::estimation LABELS unit)
 # Its own binary: it replaces the global operator new to count allocations.
-hesa_test(test_estimation_alloc SOURCES test_device_alloc.cpp DEPS hesa::estimation LABELS unit)
+hesa_test(test_estimation_alloc SOURCES test_device_alloc.cpp
+  DEPS hesa::estimation hesa::test_allocation_counter LABELS unit)

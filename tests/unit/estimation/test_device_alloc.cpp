@@ -1,29 +1,14 @@
 // Counts heap allocations in the per-device update: the global operator new is replaced in this
-// test binary, and the update must not call it (DESIGN.md: no allocation on the control thread).
+// test binary (tests/support/allocation_counter.hpp), and the update must not call it
+// (DESIGN.md: no allocation on the control thread).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
+#include <vector>
 
 #include "device_sample_helpers.hpp"
 #include "estimation/body_estimator.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.hpp"
 
 namespace hesa::estimation {
 namespace {
@@ -43,19 +28,19 @@ TEST(EstimationAllocation, DeviceAndBodyUpdatesDoNotAllocate) {
       log.push_back(s);
     }
   }
+  ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";
   {
-    const long before = g_allocations.load();
-    std::vector<int> v(10);  // the counter works
-    EXPECT_GT(g_allocations.load(), before);
+    const hesa::test::AllocationCounter vector_allocations;
+    std::vector<int> v(10);  // the counter sees the standard allocator too
+    EXPECT_GT(vector_allocations.count(), 0u);
   }
-  const long before = g_allocations.load();
+  const hesa::test::AllocationCounter allocations;
   body.begin_standing_calibration();
   for (std::size_t k = 0; k < log.size(); k += kDeviceCount) {
     for (std::size_t d = 0; d < kDeviceCount; ++d) body.update_device(log[k + d], SampleUnits::kRaw);
     body.update(log[k].stamp_ns);
   }
-  const long after = g_allocations.load();
-  EXPECT_EQ(after - before, 0) << "allocations in " << log.size() << " device updates";
+  EXPECT_EQ(allocations.count(), 0u) << "allocations in " << log.size() << " device updates";
   EXPECT_TRUE(body.state().bias_calibrated);
 }
 

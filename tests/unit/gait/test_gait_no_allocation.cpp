@@ -1,38 +1,17 @@
 // Issue 4: the phase estimator and the strategy step allocate nothing (DESIGN.md: no heap on
-// the control thread). This binary replaces the global operator new to count allocations
-// around both estimators and every strategy over walking, stopping and invalid input.
+// the control thread). This binary replaces the global operator new
+// (tests/support/allocation_counter.hpp) to count allocations around both estimators and every
+// strategy over walking, stopping and invalid input.
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 
 #include "controller/assist_strategy.hpp"
 #include "estimation/gait_phase.hpp"
 #include "synthetic_gait.hpp"
-
-namespace {
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// GCC cannot see that these deletes pair with the malloc-based new above.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "tests/support/allocation_counter.hpp"
 
 namespace hesa {
 namespace {
@@ -63,11 +42,9 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
   configs[3].bench.profile = static_cast<std::size_t>(controller::BenchProfile::kChirp);
   controller::AssistController assist(configs[0], 75.0, kDt);
 
-  const std::uint64_t probe = g_allocations.load();
-  ::operator delete(::operator new(8));  // the counter is live (a call, not elidable)
-  ASSERT_EQ(g_allocations.load(), probe + 1);
+  ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";
 
-  const std::uint64_t before = g_allocations.load();
+  const hesa::test::AllocationCounter allocations;
   std::array<controller::LegAssistInput, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
   int valid_ticks = 0;
@@ -94,7 +71,7 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
     }
     torque_abs_sum += std::abs(torque[0]) + std::abs(torque[1]);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(allocations.count(), 0u);
   // The path under test really ran: phases valid and torque commanded.
   EXPECT_GT(valid_ticks, 20000);
   EXPECT_GT(torque_abs_sum, 0.0);

@@ -1,3 +1,5 @@
+# test_orientation_no_allocation.cpp replaces the global operator new of the whole binary
+# (counting, otherwise the standard behaviour).
 hesa_test(test_orientation_filter SOURCES test_orientation_filter.cpp
-          test_orientation_no_allocation.cpp DEPS hesa::estimation
+          test_orientation_no_allocation.cpp DEPS hesa::estimation hesa::test_allocation_counter
           LABELS unit)

@@ -8,4 +8,4 @@ hesa_test(test_safety_property
   DEPS hesa::safety LABELS unit)
 hesa_test(test_safety_no_allocation
   SOURCES test_no_allocation.cpp
-  DEPS hesa::safety LABELS unit)
+  DEPS hesa::safety hesa::test_allocation_counter LABELS unit)
