@@ -44,6 +44,29 @@ void BM_DeviceUpdateDualChipRaw(benchmark::State& st) {
 }
 BENCHMARK(BM_DeviceUpdateDualChipRaw)->Repetitions(10)->ReportAggregatesOnly(true);
 
+// The same with host-timed stamps (an i2c-polled device): every time step differs by up to
+// ±50 µs, so the filters' coefficients are recomputed on every sample.
+void BM_DeviceUpdateDualChipRawJitter(benchmark::State& st) {
+  DeviceCalibration cal;
+  cal.thermal.enabled = true;
+  cal.bias_valid = true;
+  DeviceEstimator est(DeviceEstimatorConfig{}, cal);
+  auto log = make_log(4096);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<std::int64_t> jitter(-50'000, 50'000);
+  for (auto& s : log) s.stamp_ns += jitter(rng);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(est.update(log[i], SampleUnits::kRaw));
+    if (++i == log.size()) {
+      i = 0;
+      for (auto& s : log) s.stamp_ns += 4096LL * 5'000'000LL;
+    }
+  }
+  benchmark::DoNotOptimize(est.state().sensor_to_world.coeffs());
+}
+BENCHMARK(BM_DeviceUpdateDualChipRawJitter)->Repetitions(10)->ReportAggregatesOnly(true);
+
 void BM_BodyTickUpdateBothHips(benchmark::State& st) {
   BodyEstimator body(BodyEstimatorConfig{}, {}, {true, true, true});
   std::mt19937 rng(2);
