@@ -87,6 +87,9 @@ telemetry:
   enabled: true                 # publish telemetry over DDS
   domain_id: 0                  # DDS domain id (tests use their own)
   transport: shm_and_loopback   # never leaves this machine unless set to network
+  state_reliability: best_effort  # rt/hesa/state: best_effort, or reliable for a recording monitor
+  state_max_blocking_s: 0.05    # reliable state: longest wait of one write for an acknowledgement
+  health_rate_hz: 10.0          # rt/hesa/health samples per second per device
 
 recording:
   enabled: false                # record a raw log of every run
