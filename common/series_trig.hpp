@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "common/units.hpp"
 
@@ -43,6 +44,45 @@ inline void sin_cos_tiny_angle(double a, double& sin_a, double& cos_a) noexcept 
   const double a2 = a * a;
   sin_a = a * horner(a2, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0});
   cos_a = horner(a2, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0});
+}
+
+/// The series of sin_cos_tiny_angle() and sin_cos_small_angle() in Estrin form, for a double or
+/// for both lanes of a DoublePair (common/double_pair.hpp; the oscillator's harmonics two at a
+/// time): the same terms (the same truncation bounds), evaluated as
+///   sin a = a + (a·x)·((s1 + s2·x) + x²·(s3 + s4·x) + …),  cos a = 1 + x·((c1 + c2·x) + x²·…),
+/// x = a², so that the dependency chain is about half as long as Horner's; the leading 1 or a
+/// is added last, so the result stays within rounding (tested in test_series_trig).
+/// |a| ≤ kTinyAngleMaxRad resp. kSmallAngleMaxRad.
+/// `c` as a T: a double, or a pair with c in both lanes (a 16-byte constant, not a broadcast).
+template <class T>
+constexpr T splat(double c) noexcept {
+  if constexpr (std::is_floating_point_v<T>) {
+    return c;
+  } else {
+    return T{c, c};
+  }
+}
+
+template <class T>
+inline void sin_cos_tiny_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept {
+  const T x = a * a;
+  const T x2 = x * x;
+  sin_a = a + (a * x) * ((splat<T>(-1.0 / 6.0) + x * splat<T>(1.0 / 120.0)) +
+                         x2 * (splat<T>(-1.0 / 5040.0) + x * splat<T>(1.0 / 362880.0)));
+  cos_a = splat<T>(1.0) + x * ((splat<T>(-0.5) + x * splat<T>(1.0 / 24.0)) +
+                               x2 * (splat<T>(-1.0 / 720.0) + x * splat<T>(1.0 / 40320.0)));
+}
+template <class T>
+inline void sin_cos_small_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept {
+  const T x = a * a;
+  const T x2 = x * x;
+  sin_a = a + (a * x) * ((splat<T>(-1.0 / 6.0) + x * splat<T>(1.0 / 120.0)) +
+                         x2 * ((splat<T>(-1.0 / 5040.0) + x * splat<T>(1.0 / 362880.0)) +
+                               x2 * splat<T>(-1.0 / 39916800.0)));
+  cos_a = splat<T>(1.0) +
+          x * ((splat<T>(-0.5) + x * splat<T>(1.0 / 24.0)) +
+               x2 * ((splat<T>(-1.0 / 720.0) + x * splat<T>(1.0 / 40320.0)) +
+                     x2 * (splat<T>(-1.0 / 3628800.0) + x * splat<T>(1.0 / 479001600.0))));
 }
 
 /// Largest |r| that atan_small() accepts.

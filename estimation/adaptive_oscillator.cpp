@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/double_pair.hpp"
+
 #include "common/series_trig.hpp"
 #include "common/units.hpp"
 
@@ -11,33 +13,13 @@ namespace hesa::estimation {
 namespace {
 /// Largest phase step (rad per tick) whose sine and cosine are taken from the series.
 constexpr double kMaxRotationStep = kSmallAngleMaxRad;
+constexpr double kTwoPi = 2.0 * kPi;
 
-/// Rotates (sin φ, cos φ) by `step` rad, |step| ≤ kMaxRotationStep (sin/cos of the step from
-/// the series, common/series_trig.hpp; the shorter one for the usual steps of a few
-/// hundredths of a radian).
-inline void rotate_by_step(double step, double& sin_phase, double& cos_phase) noexcept {
-  double sin_step;
-  double cos_step;
-  if (std::abs(step) <= kTinyAngleMaxRad) {
-    sin_cos_tiny_angle(step, sin_step, cos_step);
-  } else {
-    sin_cos_small_angle(step, sin_step, cos_step);
-  }
-  const double sp = sin_phase;
-  const double cp = cos_phase;
-  sin_phase = sp * cos_step + cp * sin_step;
-  cos_phase = cp * cos_step - sp * sin_step;
-}
-
-/// The slow path of a phase step: the phase wrapped (one step moves it by far less than a turn,
-/// so one subtraction or addition suffices, exact as fmod is; fmod stays for anything larger),
-/// or the step was too large to rotate by. Returns the phase in [0, 2π) and sets its sin/cos
-/// exactly, so that the rounding of the rotations never accumulates over more than one turn.
-/// Out of line: the libm calls would otherwise make the compiler keep the whole update loop's
-/// values on the stack.
-[[gnu::noinline]] double wrap_exactly(double phase, double& sin_phase,
-                                      double& cos_phase) noexcept {
-  constexpr double kTwoPi = 2.0 * kPi;
+/// The exact path of a phase step: the phase wrapped (one step moves it by far less than a
+/// turn, so one subtraction or addition suffices, exact as fmod is; fmod stays for anything
+/// larger). Returns the phase in [0, 2π) and sets its sin/cos exactly (libm), so that the
+/// rounding of the rotations never accumulates over more than one turn.
+double wrap_exactly(double phase, double& sin_phase, double& cos_phase) noexcept {
   if (phase >= kTwoPi) {
     phase -= kTwoPi;
   } else if (phase < 0.0) {
@@ -50,6 +32,41 @@ inline void rotate_by_step(double step, double& sin_phase, double& cos_phase) no
   sin_phase = std::sin(phase);
   cos_phase = std::cos(phase);
   return phase;
+}
+
+/// The slow path of a tick, one oscillator at a time: taken when a phase left [0, 2π) (a wrap,
+/// once per turn of each harmonic) or a step exceeds the short series' range. For each: sin/cos
+/// of the old phase rotated by its step (the series for |step| ≤ kMaxRotationStep), or, after
+/// a wrap or a larger step, the phase wrapped with its sin/cos set exactly. `phase` holds the
+/// new phases, `sin_phase`/`cos_phase` the old sines/cosines on entry. Returns θ̂ = a_0 +
+/// Σ a_i sin φ_i. Out of line: its libm calls would otherwise make the compiler keep the packed
+/// update's values on the stack.
+[[gnu::noinline]] double rotate_or_wrap(std::size_t count, const double* step, double offset,
+                                        std::array<double, kMaxOscillatorHarmonics>& phase,
+                                        const std::array<double, kMaxOscillatorHarmonics>& amplitude,
+                                        std::array<double, kMaxOscillatorHarmonics>& sin_phase,
+                                        std::array<double, kMaxOscillatorHarmonics>& cos_phase) noexcept {
+  double estimate = offset;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double magnitude = std::abs(step[i]);
+    if (magnitude <= kMaxRotationStep && phase[i] >= 0.0 && phase[i] < kTwoPi) {
+      double sin_step;
+      double cos_step;
+      if (magnitude <= kTinyAngleMaxRad) {
+        sin_cos_tiny_angle_estrin(step[i], sin_step, cos_step);
+      } else {
+        sin_cos_small_angle_estrin(step[i], sin_step, cos_step);
+      }
+      const double sp = sin_phase[i];
+      const double cp = cos_phase[i];
+      sin_phase[i] = sp * cos_step + cp * sin_step;
+      cos_phase[i] = cp * cos_step - sp * sin_step;
+    } else {
+      phase[i] = wrap_exactly(phase[i], sin_phase[i], cos_phase[i]);
+    }
+    estimate += amplitude[i] * sin_phase[i];
+  }
+  return estimate;
 }
 }  // namespace
 
@@ -74,6 +91,10 @@ AdaptiveOscillator::AdaptiveOscillator(const AdaptiveOscillatorConfig& config)
           std::clamp<std::int64_t>(config.harmonics, 1, kMaxOscillatorHarmonics))),
       min_omega_rad_s_(2.0 * kPi * config.min_frequency_hz),
       max_omega_rad_s_(2.0 * kPi * config.max_frequency_hz) {
+  for (std::size_t i = 0; i < n_; ++i) {
+    harmonic_[i] = static_cast<double>(i + 1);
+    phase_gain_[i] = config.phase_gain;
+  }
   reset();
 }
 
@@ -90,20 +111,20 @@ void AdaptiveOscillator::set_state(const AdaptiveOscillatorState& s) noexcept {
 }
 
 void AdaptiveOscillator::refresh() noexcept {
+  for (std::size_t i = n_; i < kMaxOscillatorHarmonics; ++i) {
+    state_.phase_rad[i] = 0.0;
+    state_.amplitude_rad[i] = 0.0;
+  }
   double estimate = state_.offset_rad;
   double amplitude_sum = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    sin_phase_[i] = std::sin(state_.phase_rad[i]);
-    cos_phase_[i] = std::cos(state_.phase_rad[i]);
+  for (std::size_t i = 0; i < kMaxOscillatorHarmonics; ++i) {
+    sin_phase_[i] = i < n_ ? std::sin(state_.phase_rad[i]) : 0.0;
+    cos_phase_[i] = i < n_ ? std::cos(state_.phase_rad[i]) : 1.0;
     estimate += state_.amplitude_rad[i] * sin_phase_[i];
     amplitude_sum += std::abs(state_.amplitude_rad[i]);
   }
   state_.estimate_rad = estimate;
-  amplitude_sum_ = amplitude_sum;
-}
-
-double AdaptiveOscillator::fundamental_phase() const noexcept {
-  return state_.phase_rad[0] / (2.0 * kPi);
+  inverse_amplitude_sum_ = 1.0 / std::max(amplitude_sum, 1e-3);
 }
 
 void AdaptiveOscillator::correct_frequency(double frequency_hz, double weight) noexcept {
@@ -131,39 +152,88 @@ void AdaptiveOscillator::update(double q, double dt_s) noexcept {
 }
 
 void AdaptiveOscillator::update_checked(double q, double dt_s) noexcept {
+  switch ((n_ + 1) / 2) {
+    case 1:
+      update_pairs<1>(q, dt_s);
+      break;
+    case 2:
+      update_pairs<2>(q, dt_s);
+      break;
+    default:
+      update_pairs<3>(q, dt_s);
+      break;
+  }
+}
+
+template <std::size_t Pairs>
+void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
+  static_assert(Pairs >= 1 && Pairs <= kPairs);
   auto& s = state_;
   const double e = q - s.estimate_rad;
   s.error_rad = e;
-  const double coupling = e / std::max(amplitude_sum_, 1e-3);
+  const double coupling = e * inverse_amplitude_sum_;
   const double omega_step = config_.frequency_gain * coupling * cos_phase_[0];
-  const double phase_coupling = config_.phase_gain * coupling;
   const double amplitude_step = dt_s * config_.amplitude_gain * e;
-  constexpr double kTwoPi = 2.0 * kPi;
-  // a_0 first, so that θ̂ is summed in the same pass, in the order a_0 + a_1 sin φ_1 + …
+  const double omega = s.omega_rad_s;
   s.offset_rad += amplitude_step;
-  double estimate = s.offset_rad;
-  double harmonic = 1.0;
-  double amplitude_sum = 0.0;  // Σ|a_i| of the new amplitudes, for the next tick's coupling
-  for (std::size_t i = 0; i < n_; ++i, harmonic += 1.0) {
-    const double phase_rate = harmonic * s.omega_rad_s + phase_coupling * cos_phase_[i];
-    s.amplitude_rad[i] += amplitude_step * sin_phase_[i];
-    const double step = dt_s * phase_rate;
-    double phase = s.phase_rad[i] + step;
-    if (std::abs(step) <= kMaxRotationStep && phase >= 0.0 && phase < kTwoPi) {
-      // sin/cos of the new phase: the old ones rotated by the (small) step (rotate_by_step)
-      // instead of two libm calls per harmonic and tick.
-      rotate_by_step(step, sin_phase_[i], cos_phase_[i]);
-    } else {
-      phase = wrap_exactly(phase, sin_phase_[i], cos_phase_[i]);
-    }
-    s.phase_rad[i] = phase;
-    estimate += s.amplitude_rad[i] * sin_phase_[i];
-    amplitude_sum += std::abs(s.amplitude_rad[i]);
+  // Two oscillators at a time (the unused one of an odd N, and those above N, have harmonic 0,
+  // phase gain 0, amplitude 0, phase 0: a step of exactly 0 keeps them so), with the sine and
+  // cosine of the old phases:
+  //   a_i += dt·ν_a·e·sin φ_i,  φ_i += dt·(i·ω + ν_φ·e/Σ|a|·cos φ_i),
+  // then sin/cos φ_i rotated by the step.
+  std::array<DoublePair, Pairs> sin_old;
+  std::array<DoublePair, Pairs> cos_old;
+  std::array<DoublePair, Pairs> amplitude;
+  std::array<DoublePair, Pairs> step;
+  std::array<DoublePair, Pairs> phase;
+  // Bit 2p + l: lane l of pair p stays on the fast path — its step within the short series and
+  // its phase still in [0, 2π) (a NaN fails both, as it does in the exact path's tests).
+  unsigned fast_lanes = 0;
+  DoublePair amplitude_sum = {0.0, 0.0};  // Σ|a_i| of the new amplitudes, for the next tick
+  for (std::size_t p = 0; p < Pairs; ++p) {
+    const std::size_t i = 2 * p;
+    sin_old[p] = load_pair(&sin_phase_[i]);
+    cos_old[p] = load_pair(&cos_phase_[i]);
+    amplitude[p] = load_pair(&s.amplitude_rad[i]) + amplitude_step * sin_old[p];
+    store_pair(&s.amplitude_rad[i], amplitude[p]);
+    amplitude_sum += abs_pair(amplitude[p]);
+    const DoublePair phase_rate =
+        load_pair(&harmonic_[i]) * omega + (coupling * load_pair(&phase_gain_[i])) * cos_old[p];
+    step[p] = dt_s * phase_rate;
+    phase[p] = load_pair(&s.phase_rad[i]) + step[p];
+    store_pair(&s.phase_rad[i], phase[p]);
+    constexpr DoublePair kZeroPair = {0.0, 0.0};
+    constexpr DoublePair kTwoPiPair = {kTwoPi, kTwoPi};
+    constexpr DoublePair kTinyStepPair = {kTinyAngleMaxRad, kTinyAngleMaxRad};
+    fast_lanes |= (lanes_less_equal(kZeroPair, phase[p]) & lanes_less(phase[p], kTwoPiPair) &
+                   lanes_less_equal(abs_pair(step[p]), kTinyStepPair))
+                  << (2 * p);
   }
-  amplitude_sum_ = amplitude_sum;
-  s.omega_rad_s = std::clamp(s.omega_rad_s + dt_s * omega_step, min_omega_rad_s_,
-                             max_omega_rad_s_);
-  s.estimate_rad = estimate;
+  constexpr unsigned kAllLanes = (1u << (2 * Pairs)) - 1;
+  if (fast_lanes == kAllLanes) [[likely]] {
+    // Every step within the short series (steps of a few hundredths of a radian), no wrap.
+    DoublePair estimate = {0.0, 0.0};
+    for (std::size_t p = 0; p < Pairs; ++p) {
+      const std::size_t i = 2 * p;
+      DoublePair sin_step;
+      DoublePair cos_step;
+      sin_cos_tiny_angle_estrin(step[p], sin_step, cos_step);
+      const DoublePair sin_new = sin_old[p] * cos_step + cos_old[p] * sin_step;
+      const DoublePair cos_new = cos_old[p] * cos_step - sin_old[p] * sin_step;
+      store_pair(&sin_phase_[i], sin_new);
+      store_pair(&cos_phase_[i], cos_new);
+      estimate += amplitude[p] * sin_new;
+    }
+    s.estimate_rad = s.offset_rad + lane_sum(estimate);
+  } else {
+    alignas(16) std::array<double, 2 * Pairs> steps;
+    for (std::size_t p = 0; p < Pairs; ++p) store_pair(&steps[2 * p], step[p]);
+    s.estimate_rad = rotate_or_wrap(2 * Pairs, steps.data(), s.offset_rad, s.phase_rad,
+                                    s.amplitude_rad, sin_phase_, cos_phase_);
+  }
+  inverse_amplitude_sum_ = 1.0 / std::max(lane_sum(amplitude_sum), 1e-3);
+  s.omega_rad_s =
+      std::clamp(omega + dt_s * omega_step, min_omega_rad_s_, max_omega_rad_s_);
 }
 
 double AdaptiveOscillator::predict(double ahead_s) const noexcept {

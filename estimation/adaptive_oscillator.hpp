@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "common/schema.hpp"
+#include "common/units.hpp"
 
 namespace hesa::estimation {
 
@@ -28,8 +29,9 @@ void describe(schema::Section& section, AdaptiveOscillatorConfig& config);
 struct AdaptiveOscillatorState {
   double omega_rad_s = 0.0;
   double offset_rad = 0.0;                                  ///< a_0
-  std::array<double, kMaxOscillatorHarmonics> phase_rad{};  ///< φ_i (wrapped to [0, 2π))
-  std::array<double, kMaxOscillatorHarmonics> amplitude_rad{};
+  /// φ_i (wrapped to [0, 2π)); entries i ≥ N are 0 (as are their amplitudes).
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> phase_rad{};
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> amplitude_rad{};
   double estimate_rad = 0.0;  ///< θ̂
   double error_rad = 0.0;     ///< θ − θ̂
 };
@@ -50,22 +52,41 @@ class AdaptiveOscillator {
   /// rt-safe. Warm start at a maximum-flexion event: offset a_0 = `centre_rad`, fundamental
   /// amplitude `amplitude_rad` at phase π/2 (its maximum), the harmonics small and in phase.
   void seed(double centre_rad, double amplitude_rad) noexcept;
-  /// Phase of the fundamental oscillator, [0, 1).
-  double fundamental_phase() const noexcept;
+  /// Phase of the fundamental oscillator, [0, 1). rt-safe.
+  double fundamental_phase() const noexcept {
+    // φ_1 ∈ [0, 2π) times 1/2π (a multiply, not a division: rounding only); the min keeps a φ_1
+    // just below 2π, whose product may round up to 1, inside [0, 1).
+    constexpr double kTurnsPerRad = 1.0 / (2.0 * kPi);
+    constexpr double kBelowOne = 1.0 - 0x1p-53;
+    const double turns = state_.phase_rad[0] * kTurnsPerRad;
+    return turns < kBelowOne ? turns : kBelowOne;
+  }
   const AdaptiveOscillatorState& state() const noexcept { return state_; }
   void set_state(const AdaptiveOscillatorState& s) noexcept;
 
  private:
-  /// θ̂ from the state, and sin/cos of every phase for the next update.
+  /// Harmonics are processed as packed pairs (i = 2p, 2p + 1): N = 1…6 is 1…3 pairs.
+  static constexpr std::size_t kPairs = (kMaxOscillatorHarmonics + 1) / 2;
+  /// update_checked() for `Pairs` pairs of harmonics (unrolled: every value in registers).
+  template <std::size_t Pairs>
+  void update_pairs(double hip_flexion_rad, double dt_s) noexcept;
+  /// θ̂ from the state, sin/cos of every phase and 1/Σ|a_i| for the next update; the entries
+  /// i ≥ N set to zero (phase, amplitude, sine; cosine 1), so that they stay zero.
   void refresh() noexcept;
   AdaptiveOscillatorConfig config_;
   std::size_t n_;
   double min_omega_rad_s_;
   double max_omega_rad_s_;
   AdaptiveOscillatorState state_;
-  std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
-  std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
-  double amplitude_sum_ = 0.0;  ///< Σ|a_i| of state_ (the coupling's normalisation)
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
+  /// i + 1 for i < N, 0 above: the multiple of ω of each oscillator (0 holds an unused one still).
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> harmonic_{};
+  /// ν_φ for i < N, 0 above: the phase coupling gain of each oscillator.
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> phase_gain_{};
+  /// 1 / max(Σ|a_i|, 1e-3) of state_ (the coupling's normalisation), computed at the end of a
+  /// tick so that the next tick multiplies instead of dividing at the start of its chain.
+  double inverse_amplitude_sum_ = 0.0;
 };
 
 }  // namespace hesa::estimation

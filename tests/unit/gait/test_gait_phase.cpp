@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -77,6 +79,76 @@ TEST(GaitPhase, AdaptiveOscillatorLearnsFrequency) {
   EXPECT_NEAR(ao.state().omega_rad_s / (2.0 * kPi), 1.1, 0.02);
   // Reconstruction error small once locked.
   EXPECT_LT(std::abs(ao.state().error_rad), deg_to_rad(4.0));
+}
+
+/// The adaptive oscillator written out plainly (Ronsse et al. 2011, as adaptive_oscillator.hpp
+/// describes it): one harmonic at a time, libm sin/cos of every phase each tick, a division by
+/// Σ|a_i|. The packed implementation (two harmonics at a time, rotation series, a cached
+/// reciprocal) must follow it to rounding.
+struct ReferenceOscillator {
+  explicit ReferenceOscillator(const AdaptiveOscillatorConfig& c)
+      : config(c), n(static_cast<std::size_t>(c.harmonics)) {
+    omega = 2.0 * kPi * c.initial_frequency_hz;
+    for (std::size_t i = 0; i < n; ++i) amplitude[i] = 0.01;
+  }
+  void update(double q, double dt) {
+    const double e = q - estimate;
+    double amplitude_sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) amplitude_sum += std::abs(amplitude[i]);
+    const double coupling = e / std::max(amplitude_sum, 1e-3);
+    const double omega_step = config.frequency_gain * coupling * std::cos(phase[0]);
+    offset += dt * config.amplitude_gain * e;
+    estimate = offset;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double rate = static_cast<double>(i + 1) * omega +
+                          config.phase_gain * coupling * std::cos(phase[i]);
+      amplitude[i] += dt * config.amplitude_gain * e * std::sin(phase[i]);
+      phase[i] = std::fmod(phase[i] + dt * rate + 2.0 * kPi, 2.0 * kPi);
+      estimate += amplitude[i] * std::sin(phase[i]);
+    }
+    omega = std::clamp(omega + dt * omega_step, 2.0 * kPi * config.min_frequency_hz,
+                       2.0 * kPi * config.max_frequency_hz);
+  }
+  AdaptiveOscillatorConfig config;
+  std::size_t n;
+  double omega = 0.0;
+  double offset = 0.0;
+  double estimate = 0.0;
+  std::array<double, kMaxOscillatorHarmonics> phase{};
+  std::array<double, kMaxOscillatorHarmonics> amplitude{};
+};
+
+TEST(AdaptiveOscillator, PackedUpdateFollowsThePlainEquationsForEveryHarmonicCount) {
+  // 0.9 Hz walking, then 1.9 Hz (steps of the upper harmonics beyond the short series: the
+  // packed update's exact per-harmonic path), 30 s each.
+  auto gait = test::make_gait(30.0, kDt, [](double) { return 0.9; });
+  const auto fast = test::make_gait(30.0, kDt, [](double) { return 1.9; });
+  gait.insert(gait.end(), fast.begin(), fast.end());
+  for (std::int64_t harmonics = 1; harmonics <= 6; ++harmonics) {
+    AdaptiveOscillatorConfig c;
+    c.harmonics = harmonics;
+    AdaptiveOscillator packed(c);
+    ReferenceOscillator reference(c);
+    double worst_estimate = 0.0;
+    double worst_omega = 0.0;
+    for (const auto& g : gait) {
+      packed.update(g.flexion_rad, kDt);
+      reference.update(g.flexion_rad, kDt);
+      worst_estimate =
+          std::max(worst_estimate, std::abs(packed.state().estimate_rad - reference.estimate));
+      worst_omega = std::max(worst_omega, std::abs(packed.state().omega_rad_s - reference.omega));
+    }
+    std::printf("harmonics %lld: worst |estimate difference| %.3g rad, |omega difference| %.3g rad/s\n",
+                static_cast<long long>(harmonics), worst_estimate, worst_omega);
+    // Rounding only (the estimate is ≈ 0.4 rad; a real difference of the update would be
+    // orders of magnitude larger), and the oscillators above N stay zero.
+    EXPECT_LT(worst_estimate, 1e-9) << harmonics;
+    EXPECT_LT(worst_omega, 1e-9) << harmonics;
+    for (std::size_t i = static_cast<std::size_t>(harmonics); i < kMaxOscillatorHarmonics; ++i) {
+      EXPECT_EQ(packed.state().amplitude_rad[i], 0.0) << harmonics;
+      EXPECT_EQ(packed.state().phase_rad[i], 0.0) << harmonics;
+    }
+  }
 }
 
 TEST(GaitPhase, QuietStandingWithWeightShiftIsNotWalking) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/double_pair.hpp"
 #include "common/series_trig.hpp"
 
 namespace hesa {
@@ -50,6 +51,51 @@ TEST(GaitSeriesTrig, SinCosTinyAngleWithinRoundingOverItsRange) {
   }
   EXPECT_LE(worst_sin, 1.1e-16);
   EXPECT_LE(worst_cos, 1.1e-16);
+}
+
+// The Estrin forms (the oscillator's packed rotation): within the same bounds as the Horner
+// forms over their ranges; every lane of a packed pair equal to the scalar evaluation; exactly
+// sin 0 = 0, cos 0 = 1 (the oscillator's inactive lanes rely on a rotation by 0 being exact).
+template <class F>
+void check_estrin(double max_angle, F sin_cos) {
+  double worst_sin = 0.0;
+  double worst_cos = 0.0;
+  std::size_t lanes_differing = 0;
+  constexpr int kSteps = 200000;
+  for (int i = -kSteps; i <= kSteps; ++i) {
+    const double a = max_angle * static_cast<double>(i) / kSteps;
+    double s = 0.0;
+    double c = 0.0;
+    sin_cos(a, s, c);
+    const long double al = a;
+    worst_sin = std::max(worst_sin, static_cast<double>(std::fabs(s - std::sin(al))));
+    worst_cos = std::max(worst_cos, static_cast<double>(std::fabs(c - std::cos(al))));
+    const DoublePair pair = {a, -0.5 * a};
+    DoublePair sp;
+    DoublePair cp;
+    sin_cos(pair, sp, cp);
+    double s1 = 0.0;
+    double c1 = 0.0;
+    sin_cos(-0.5 * a, s1, c1);
+    if (sp[0] != s || cp[0] != c || sp[1] != s1 || cp[1] != c1) ++lanes_differing;
+  }
+  EXPECT_LE(worst_sin, 1.1e-16);
+  EXPECT_LE(worst_cos, 1.1e-16);
+  EXPECT_EQ(lanes_differing, 0u);
+  double s = 1.0;
+  double c = 0.0;
+  sin_cos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+}
+
+TEST(GaitSeriesTrig, SinCosEstrinFormsWithinRoundingAndEqualPerLane) {
+  check_estrin(kTinyAngleMaxRad, [](const auto& a, auto& s, auto& c) {
+    sin_cos_tiny_angle_estrin(a, s, c);
+  });
+  check_estrin(kSmallAngleMaxRad, [](const auto& a, auto& s, auto& c) {
+    sin_cos_small_angle_estrin(a, s, c);
+  });
 }
 
 TEST(GaitSeriesTrig, AtanSmallWithinRoundingOverItsRange) {

@@ -1,0 +1,53 @@
+// Two doubles in one 16-byte vector register (the GCC/Clang vector extension: SSE2 on x86-64,
+// NEON on AArch64), for small fixed-size loops on the control tick that the compiler does not
+// vectorise itself, e.g. the adaptive oscillator's harmonics taken two at a time. Arithmetic
+// operators work lane by lane, a scalar operand is broadcast. rt-safe, header-only.
+#pragma once
+
+#include <cstdint>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace hesa {
+
+using DoublePair = double __attribute__((vector_size(16)));
+using BitsPair = std::int64_t __attribute__((vector_size(16)));
+
+namespace detail {
+/// The same vector type, allowed to alias the doubles it is loaded from.
+using DoublePairAlias = double __attribute__((vector_size(16), may_alias));
+}  // namespace detail
+
+/// The pair at `p`, which must be 16-byte aligned (alignas(16) arrays, even index).
+inline DoublePair load_pair(const double* p) noexcept {
+  return *static_cast<const detail::DoublePairAlias*>(__builtin_assume_aligned(p, 16));
+}
+inline void store_pair(double* p, DoublePair v) noexcept {
+  *static_cast<detail::DoublePairAlias*>(__builtin_assume_aligned(p, 16)) = v;
+}
+inline DoublePair abs_pair(DoublePair v) noexcept {
+  constexpr std::int64_t kNoSign = 0x7fffffffffffffff;
+  return reinterpret_cast<DoublePair>(reinterpret_cast<BitsPair>(v) & kNoSign);
+}
+/// Bit i set where lane i of `a` < lane i of `b` (false for NaN): 3 = both lanes.
+inline unsigned lanes_less(DoublePair a, DoublePair b) noexcept {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(a, b)));  // cmpltpd, movmskpd
+#else
+  return (a[0] < b[0] ? 1u : 0u) | (a[1] < b[1] ? 2u : 0u);
+#endif
+}
+/// Bit i set where lane i of `a` ≤ lane i of `b` (false for NaN).
+inline unsigned lanes_less_equal(DoublePair a, DoublePair b) noexcept {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b)));  // cmplepd, movmskpd
+#else
+  return (a[0] <= b[0] ? 1u : 0u) | (a[1] <= b[1] ? 2u : 0u);
+#endif
+}
+/// Lane 0 + lane 1.
+inline double lane_sum(DoublePair v) noexcept { return v[0] + v[1]; }
+
+}  // namespace hesa
