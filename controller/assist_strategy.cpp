@@ -81,6 +81,7 @@ AssistController::AssistController(const AssistConfig& config, double mass_kg, d
   active_delay_ticks_.fill(delay_ticks(config));
   active_ramp_in_step_.fill(dt_s_ / config.ramp_in_s);
   active_ramp_out_step_.fill(dt_s_ / config.ramp_out_s);
+  active_scale_.fill(scale(config));
 }
 
 std::size_t AssistController::delay_ticks(const AssistConfig& c) const noexcept {
@@ -129,7 +130,7 @@ AssistController::RawTorque AssistController::raw_torque(
     Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept {
   const auto& c = active_[index(side)];
   const auto& leg = legs[index(side)];
-  const double k = scale(c);
+  const double k = active_scale_[index(side)];
   const auto kind = static_cast<StrategyKind>(c.strategy);
   const bool phase_ok =
       leg.phase_valid && leg.walking && leg.phase_confidence >= c.min_phase_confidence;
@@ -197,6 +198,7 @@ void AssistController::take_pending(std::size_t i) noexcept {
   active_delay_ticks_[i] = delay_ticks(pending_);
   active_ramp_in_step_[i] = dt_s_ / pending_.ramp_in_s;
   active_ramp_out_step_[i] = dt_s_ / pending_.ramp_out_s;
+  active_scale_[i] = scale(pending_);
   state_.pending[i] = false;
   state_.gain[i] = 0.0;  // S5: ramp in again after every parameter change
 }

@@ -141,8 +141,10 @@ class AssistController {
     double torque = 0.0;
     bool available = false;  ///< the strategy can assist this leg now (phase known, …)
   };
-  RawTorque raw_torque(Side side, const std::array<LegAssistInput, kSideCount>& legs,
-                       double delayed_y) const noexcept;
+  /// Inline in step_leg(): the call, its register saves and the switch's setup are a large
+  /// part of a strategy tick.
+  [[gnu::always_inline]] inline RawTorque raw_torque(
+      Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept;
   double scale(const AssistConfig& c) const noexcept;
   /// Leg i takes the pending parameters (at its stride boundary) and ramps in again.
   [[gnu::noinline]] void take_pending(std::size_t i) noexcept;
@@ -155,6 +157,8 @@ class AssistController {
   /// Gain change per tick of the ramps of active_[i]: dt / ramp_in_s, dt / ramp_out_s.
   std::array<double, kSideCount> active_ramp_in_step_{};
   std::array<double, kSideCount> active_ramp_out_step_{};
+  /// scale(active_[i]): the wearer's mass for Nm/kg, else 1.
+  std::array<double, kSideCount> active_scale_{};
   AssistConfig pending_;
   double mass_kg_;
   double dt_s_;
