@@ -66,6 +66,8 @@ void GaitPhaseEstimator::reset() noexcept {
   }
   state_.bin_entry_s.fill(-1.0);
   output_ = GaitPhaseOutput{};
+  period_seen_s_ = 0.0;
+  stride_frequency_hz_ = 0.0;
 }
 
 void GaitPhaseEstimator::renormalise(const StrideStats& st) noexcept {
@@ -106,7 +108,8 @@ double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) 
   const double d = std::clamp(state_.portrait_turns - state_.stride_start_turns, 0.0, 0.999999);
   // Linearise through the learned map (d < 1, so pos < kPhaseTableBins).
   const double pos = d * static_cast<double>(kPhaseTableBins);
-  const auto bin = static_cast<std::size_t>(pos);
+  // (0 ≤ pos < 50: the signed conversion is one cvttsd2si; the unsigned one adds a range test.)
+  const auto bin = static_cast<std::size_t>(static_cast<std::int64_t>(pos));
   if (state_.bin_entry_s[bin] < 0.0) state_.bin_entry_s[bin] = time_s;
   const double frac = pos - static_cast<double>(bin);
   return state_.table[bin] + frac * (state_.table[bin + 1] - state_.table[bin]);
@@ -205,7 +208,12 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
 
   // Time since the stride began over the running stride period (both uses below).
   const bool timed = es.stride_period_s > 0.0 && state_.stride_start_s >= 0.0;
-  const double time_fraction = timed ? (t - state_.stride_start_s) / es.stride_period_s : 0.0;
+  if (es.stride_period_s != period_seen_s_) {
+    // 1 / the running stride period, once per change (a stride end) rather than twice a tick.
+    period_seen_s_ = es.stride_period_s;
+    stride_frequency_hz_ = es.stride_period_s > 0.0 ? 1.0 / es.stride_period_s : 0.0;
+  }
+  const double time_fraction = timed ? (t - state_.stride_start_s) * stride_frequency_hz_ : 0.0;
   double progress = 0.0;
   if (method_ == PhaseMethod::kPhasePortrait) {
     progress = portrait_progress(q, v, t);
@@ -233,7 +241,7 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   GaitPhaseOutput& out = output_;  // filled in place: every field is set below
   out.events = ev;
   out.walking = es.walking;
-  out.frequency_hz = es.stride_period_s > 0.0 ? 1.0 / es.stride_period_s : 0.0;
+  out.frequency_hz = stride_frequency_hz_;
   out.predicted_flexion_rad =
       method_ == PhaseMethod::kAdaptiveOscillator ? oscillator_.state().estimate_rad : 0.0;
   const bool ready = method_ == PhaseMethod::kPhasePortrait ? state_.table_learned
@@ -249,8 +257,10 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   out.confidence = 0.0;
   if (out.valid) {
     out.phase = wrap01(config_.max_flexion_phase + progress);
-    const double strides = static_cast<double>(es.plausible_strides);
-    out.confidence = std::clamp(strides / 3.0, 0.0, 1.0);
+    // strides / 3, clamped to [0, 1] (no division once walking has lasted 3 strides).
+    out.confidence = es.plausible_strides >= 3
+                         ? 1.0
+                         : std::clamp(static_cast<double>(es.plausible_strides) / 3.0, 0.0, 1.0);
     if (state_.last_valid && wrap01(out.phase - state_.last_phase) > 0.5) {
       // A backwards step of the phase (should not happen): report low confidence.
       out.confidence *= 0.5;

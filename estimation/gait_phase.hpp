@@ -101,6 +101,8 @@ class GaitPhaseEstimator {
   AdaptiveOscillator oscillator_;
   GaitPhaseState state_;
   GaitPhaseOutput output_;
+  double period_seen_s_ = 0.0;        ///< the events' stride period stride_frequency_hz_ is of
+  double stride_frequency_hz_ = 0.0;  ///< 1 / that period (0 while there is none)
 };
 
 }  // namespace hesa::estimation
