@@ -89,10 +89,15 @@ inline void sin_cos_small_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept 
 inline constexpr double kAtanSmallMax = 0.125;
 
 /// atan(r) for |r| ≤ kAtanSmallMax: the odd series to r^17, relative truncation
-/// < r^18/19 < 3e-18.
+/// < r^18/19 < 3e-18; evaluated as r + (r·x)·Q(x), x = r², Q in Estrin form (a dependency
+/// chain of 7 operations instead of Horner's 17; r added last, so within rounding).
 inline double atan_small(double r) noexcept {
-  return r * horner(r * r, std::array{1.0, -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0,
-                                      -1.0 / 11.0, 1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0});
+  const double x = r * r;
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  const double q = ((-1.0 / 3.0 + x * (1.0 / 5.0)) + x2 * (-1.0 / 7.0 + x * (1.0 / 9.0))) +
+                   x4 * ((-1.0 / 11.0 + x * (1.0 / 13.0)) + x2 * (-1.0 / 15.0 + x * (1.0 / 17.0)));
+  return r + (r * x) * q;
 }
 
 /// sin(2π·x) for a cycle fraction x (any finite x; fastest for |x| < 1.5). The reduction works
@@ -116,19 +121,30 @@ inline double sin_cycles(double x) noexcept {
   }
   constexpr double kTwoPi = 2.0 * kPi;
   const double magnitude = std::abs(x);
+  // Both series as leading term + correction, the correction's polynomial in Estrin form (a
+  // dependency chain about half as long as Horner's; the leading term added last).
   if (magnitude <= 0.125) {
     // |θ| ≤ π/4: sin to θ^15, truncation < (π/4)^17/17! < 5e-17.
     const double t = kTwoPi * x;
-    return t * horner(t * t, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0,
-                                        1.0 / 362880.0, -1.0 / 39916800.0, 1.0 / 6227020800.0,
-                                        -1.0 / 1307674368000.0});
+    const double u = t * t;
+    const double u2 = u * u;
+    const double u4 = u2 * u2;
+    const double q =
+        ((-1.0 / 6.0 + u * (1.0 / 120.0)) + u2 * (-1.0 / 5040.0 + u * (1.0 / 362880.0))) +
+        u4 * ((-1.0 / 39916800.0 + u * (1.0 / 6227020800.0)) + u2 * (-1.0 / 1307674368000.0));
+    return t + (t * u) * q;
   }
   // ⅛ < |x| ≤ ¼: sin 2πx = ±cos 2π(¼ − |x|) (¼ − |x| exact), |θ| < π/4: cos to θ^16,
   // truncation < (π/4)^18/18! < 3e-18.
   const double t = kTwoPi * (0.25 - magnitude);
-  const double c = horner(t * t, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0,
-                                            -1.0 / 3628800.0, 1.0 / 479001600.0,
-                                            -1.0 / 87178291200.0, 1.0 / 20922789888000.0});
+  const double u = t * t;
+  const double u2 = u * u;
+  const double u4 = u2 * u2;
+  const double q =
+      ((-0.5 + u * (1.0 / 24.0)) + u2 * (-1.0 / 720.0 + u * (1.0 / 40320.0))) +
+      u4 * ((-1.0 / 3628800.0 + u * (1.0 / 479001600.0)) +
+            u2 * (-1.0 / 87178291200.0 + u * (1.0 / 20922789888000.0)));
+  const double c = 1.0 + u * q;
   return x < 0.0 ? -c : c;
 }
 
