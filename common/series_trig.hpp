@@ -5,7 +5,6 @@
 // 10–35. rt-safe, header-only.
 #pragma once
 
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
@@ -14,45 +13,11 @@
 
 namespace hesa {
 
-/// c[0] + x·(c[1] + x·(c[2] + …)) (Horner), unrolled by the compiler for constant c.
-template <std::size_t N>
-constexpr double horner(double x, const std::array<double, N>& c) noexcept {
-  double r = c[N - 1];
-  for (std::size_t i = N - 1; i-- > 0;) r = r * x + c[i];
-  return r;
-}
-
 /// Largest |angle| (rad) that sin_cos_small_angle() accepts.
 inline constexpr double kSmallAngleMaxRad = 0.25;
-
-/// sin and cos of |a| ≤ kSmallAngleMaxRad: Taylor series to a^11 / a^12, truncation
-/// < |a|^13/13! < 3e-18 (sin) and |a|^14/14! < 1e-19 (cos).
-inline void sin_cos_small_angle(double a, double& sin_a, double& cos_a) noexcept {
-  const double a2 = a * a;
-  sin_a = a * horner(a2, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0,
-                                    -1.0 / 39916800.0});
-  cos_a = horner(a2, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0,
-                                -1.0 / 3628800.0, 1.0 / 479001600.0});
-}
-
 /// Largest |angle| (rad) that sin_cos_tiny_angle() accepts.
 inline constexpr double kTinyAngleMaxRad = 0.0625;
 
-/// sin and cos of |a| ≤ kTinyAngleMaxRad, two terms shorter: series to a^9 / a^8, truncation
-/// < |a|^11/11! < 2e-21 (sin) and |a|^10/10! < 3e-19 (cos).
-inline void sin_cos_tiny_angle(double a, double& sin_a, double& cos_a) noexcept {
-  const double a2 = a * a;
-  sin_a = a * horner(a2, std::array{1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0});
-  cos_a = horner(a2, std::array{1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0});
-}
-
-/// The series of sin_cos_tiny_angle() and sin_cos_small_angle() in Estrin form, for a double or
-/// for both lanes of a DoublePair (common/double_pair.hpp; the oscillator's harmonics two at a
-/// time): the same terms (the same truncation bounds), evaluated as
-///   sin a = a + (a·x)·((s1 + s2·x) + x²·(s3 + s4·x) + …),  cos a = 1 + x·((c1 + c2·x) + x²·…),
-/// x = a², so that the dependency chain is about half as long as Horner's; the leading 1 or a
-/// is added last, so the result stays within rounding (tested in test_series_trig).
-/// |a| ≤ kTinyAngleMaxRad resp. kSmallAngleMaxRad.
 /// `c` as a T: a double, or a pair with c in both lanes (a 16-byte constant, not a broadcast).
 template <class T>
 constexpr T splat(double c) noexcept {
@@ -63,8 +28,16 @@ constexpr T splat(double c) noexcept {
   }
 }
 
+/// sin and cos of |a| ≤ kSmallAngleMaxRad (Taylor series to a^11 / a^12, truncation
+/// < |a|^13/13! < 3e-18 (sin) and |a|^14/14! < 1e-19 (cos)), and of |a| ≤ kTinyAngleMaxRad two
+/// terms shorter (to a^9 / a^8, truncation < |a|^11/11! < 2e-21 and |a|^10/10! < 3e-19), for a
+/// double or for both lanes of a DoublePair (common/double_pair.hpp; the oscillator's harmonics
+/// two at a time). Evaluated as
+///   sin a = a + (a·x)·((s1 + s2·x) + x²·(s3 + s4·x) + …),  cos a = 1 + x·((c1 + c2·x) + x²·…),
+/// x = a² (Estrin form: a dependency chain about half as long as Horner's); the leading 1 or a
+/// is added last, so the result stays within rounding (tested in test_series_trig).
 template <class T>
-inline void sin_cos_tiny_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept {
+inline void sin_cos_tiny_angle(const T& a, T& sin_a, T& cos_a) noexcept {
   const T x = a * a;
   const T x2 = x * x;
   sin_a = a + (a * x) * ((splat<T>(-1.0 / 6.0) + x * splat<T>(1.0 / 120.0)) +
@@ -73,7 +46,7 @@ inline void sin_cos_tiny_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept {
                                x2 * (splat<T>(-1.0 / 720.0) + x * splat<T>(1.0 / 40320.0)));
 }
 template <class T>
-inline void sin_cos_small_angle_estrin(const T& a, T& sin_a, T& cos_a) noexcept {
+inline void sin_cos_small_angle(const T& a, T& sin_a, T& cos_a) noexcept {
   const T x = a * a;
   const T x2 = x * x;
   sin_a = a + (a * x) * ((splat<T>(-1.0 / 6.0) + x * splat<T>(1.0 / 120.0)) +

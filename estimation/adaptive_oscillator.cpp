@@ -53,9 +53,9 @@ double wrap_exactly(double phase, double& sin_phase, double& cos_phase) noexcept
       double sin_step;
       double cos_step;
       if (magnitude <= kTinyAngleMaxRad) {
-        sin_cos_tiny_angle_estrin(step[i], sin_step, cos_step);
+        sin_cos_tiny_angle(step[i], sin_step, cos_step);
       } else {
-        sin_cos_small_angle_estrin(step[i], sin_step, cos_step);
+        sin_cos_small_angle(step[i], sin_step, cos_step);
       }
       const double sp = sin_phase[i];
       const double cp = cos_phase[i];
@@ -217,7 +217,7 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
       const std::size_t i = 2 * p;
       DoublePair sin_step;
       DoublePair cos_step;
-      sin_cos_tiny_angle_estrin(step[p], sin_step, cos_step);
+      sin_cos_tiny_angle(step[p], sin_step, cos_step);
       const DoublePair sin_new = sin_old[p] * cos_step + cos_old[p] * sin_step;
       const DoublePair cos_new = cos_old[p] * cos_step - sin_old[p] * sin_step;
       store_pair(&sin_phase_[i], sin_new);

@@ -53,11 +53,11 @@ TEST(GaitSeriesTrig, SinCosTinyAngleWithinRoundingOverItsRange) {
   EXPECT_LE(worst_cos, 1.1e-16);
 }
 
-// The Estrin forms (the oscillator's packed rotation): within the same bounds as the Horner
-// forms over their ranges; every lane of a packed pair equal to the scalar evaluation; exactly
-// sin 0 = 0, cos 0 = 1 (the oscillator's inactive lanes rely on a rotation by 0 being exact).
+// The rotation series on packed pairs (the oscillator's harmonics two at a time): within the
+// same bounds; every lane of a pair equal to the scalar evaluation; exactly sin 0 = 0,
+// cos 0 = 1 (the oscillator's unused lanes rely on a rotation by 0 being exact).
 template <class F>
-void check_estrin(double max_angle, F sin_cos) {
+void check_on_pairs(double max_angle, F sin_cos) {
   double worst_sin = 0.0;
   double worst_cos = 0.0;
   std::size_t lanes_differing = 0;
@@ -89,12 +89,12 @@ void check_estrin(double max_angle, F sin_cos) {
   EXPECT_EQ(c, 1.0);
 }
 
-TEST(GaitSeriesTrig, SinCosEstrinFormsWithinRoundingAndEqualPerLane) {
-  check_estrin(kTinyAngleMaxRad, [](const auto& a, auto& s, auto& c) {
-    sin_cos_tiny_angle_estrin(a, s, c);
+TEST(GaitSeriesTrig, SinCosOnPackedPairsEqualScalarPerLane) {
+  check_on_pairs(kTinyAngleMaxRad, [](const auto& a, auto& s, auto& c) {
+    sin_cos_tiny_angle(a, s, c);
   });
-  check_estrin(kSmallAngleMaxRad, [](const auto& a, auto& s, auto& c) {
-    sin_cos_small_angle_estrin(a, s, c);
+  check_on_pairs(kSmallAngleMaxRad, [](const auto& a, auto& s, auto& c) {
+    sin_cos_small_angle(a, s, c);
   });
 }
 
