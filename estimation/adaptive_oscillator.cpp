@@ -93,7 +93,6 @@ AdaptiveOscillator::AdaptiveOscillator(const AdaptiveOscillatorConfig& config)
       max_omega_rad_s_(2.0 * kPi * config.max_frequency_hz) {
   for (std::size_t i = 0; i < n_; ++i) {
     harmonic_[i] = static_cast<double>(i + 1);
-    phase_gain_[i] = config.phase_gain;
   }
   reset();
 }
@@ -119,7 +118,7 @@ void AdaptiveOscillator::refresh() noexcept {
   double amplitude_sum = 0.0;
   for (std::size_t i = 0; i < kMaxOscillatorHarmonics; ++i) {
     sin_phase_[i] = i < n_ ? std::sin(state_.phase_rad[i]) : 0.0;
-    cos_phase_[i] = i < n_ ? std::cos(state_.phase_rad[i]) : 1.0;
+    cos_phase_[i] = i < n_ ? std::cos(state_.phase_rad[i]) : 0.0;
     estimate += state_.amplitude_rad[i] * sin_phase_[i];
     amplitude_sum += std::abs(state_.amplitude_rad[i]);
   }
@@ -151,20 +150,6 @@ void AdaptiveOscillator::update(double q, double dt_s) noexcept {
   update_checked(q, dt_s);
 }
 
-void AdaptiveOscillator::update_checked(double q, double dt_s) noexcept {
-  switch ((n_ + 1) / 2) {
-    case 1:
-      update_pairs<1>(q, dt_s);
-      break;
-    case 2:
-      update_pairs<2>(q, dt_s);
-      break;
-    default:
-      update_pairs<3>(q, dt_s);
-      break;
-  }
-}
-
 template <std::size_t Pairs>
 void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
   static_assert(Pairs >= 1 && Pairs <= kPairs);
@@ -174,11 +159,12 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
   const double coupling = e * inverse_amplitude_sum_;
   const double omega_step = config_.frequency_gain * coupling * cos_phase_[0];
   const double amplitude_step = dt_s * config_.amplitude_gain * e;
+  const double phase_coupling = config_.phase_gain * coupling;
   const double omega = s.omega_rad_s;
   s.offset_rad += amplitude_step;
   // Two oscillators at a time (the unused one of an odd N, and those above N, have harmonic 0,
-  // phase gain 0, amplitude 0, phase 0: a step of exactly 0 keeps them so), with the sine and
-  // cosine of the old phases:
+  // amplitude 0, phase 0 and sine and cosine 0: their step is exactly 0 and the rotation keeps
+  // them so), with the sine and cosine of the old phases:
   //   a_i += dt·ν_a·e·sin φ_i,  φ_i += dt·(i·ω + ν_φ·e/Σ|a|·cos φ_i),
   // then sin/cos φ_i rotated by the step.
   std::array<DoublePair, Pairs> sin_old;
@@ -198,7 +184,7 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
     store_pair(&s.amplitude_rad[i], amplitude[p]);
     amplitude_sum += abs_pair(amplitude[p]);
     const DoublePair phase_rate =
-        load_pair(&harmonic_[i]) * omega + (coupling * load_pair(&phase_gain_[i])) * cos_old[p];
+        load_pair(&harmonic_[i]) * omega + phase_coupling * cos_old[p];
     step[p] = dt_s * phase_rate;
     phase[p] = load_pair(&s.phase_rad[i]) + step[p];
     store_pair(&s.phase_rad[i], phase[p]);
@@ -235,6 +221,10 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
   s.omega_rad_s =
       std::clamp(omega + dt_s * omega_step, min_omega_rad_s_, max_omega_rad_s_);
 }
+
+template void AdaptiveOscillator::update_pairs<1>(double, double) noexcept;
+template void AdaptiveOscillator::update_pairs<2>(double, double) noexcept;
+template void AdaptiveOscillator::update_pairs<3>(double, double) noexcept;
 
 double AdaptiveOscillator::predict(double ahead_s) const noexcept {
   double estimate = state_.offset_rad;

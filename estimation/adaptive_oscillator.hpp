@@ -42,7 +42,16 @@ class AdaptiveOscillator {
   /// rt-safe.
   void update(double hip_flexion_rad, double dt_s) noexcept;
   /// rt-safe. update() for a caller that has already checked the angle finite and dt_s > 0.
-  void update_checked(double hip_flexion_rad, double dt_s) noexcept;
+  /// Inline: the caller branches straight to the update for the configured number of pairs.
+  void update_checked(double hip_flexion_rad, double dt_s) noexcept {
+    if (n_ <= 2) {
+      update_pairs<1>(hip_flexion_rad, dt_s);
+    } else if (n_ <= 4) {
+      update_pairs<2>(hip_flexion_rad, dt_s);
+    } else {
+      update_pairs<3>(hip_flexion_rad, dt_s);
+    }
+  }
   /// rt-safe. θ̂ predicted `ahead_s` into the future.
   double predict(double ahead_s) const noexcept;
   void reset() noexcept;
@@ -71,7 +80,7 @@ class AdaptiveOscillator {
   template <std::size_t Pairs>
   void update_pairs(double hip_flexion_rad, double dt_s) noexcept;
   /// θ̂ from the state, sin/cos of every phase and 1/Σ|a_i| for the next update; the entries
-  /// i ≥ N set to zero (phase, amplitude, sine; cosine 1), so that they stay zero.
+  /// i ≥ N set to zero (phase, amplitude, sine and cosine), so that they stay zero.
   void refresh() noexcept;
   AdaptiveOscillatorConfig config_;
   std::size_t n_;
@@ -79,11 +88,10 @@ class AdaptiveOscillator {
   double max_omega_rad_s_;
   AdaptiveOscillatorState state_;
   alignas(16) std::array<double, kMaxOscillatorHarmonics> sin_phase_{};  ///< sin φ_i of state_
-  alignas(16) std::array<double, kMaxOscillatorHarmonics> cos_phase_{};  ///< cos φ_i of state_
+  /// cos φ_i of state_ (0 for i ≥ N, which keeps those oscillators' coupling term 0)
+  alignas(16) std::array<double, kMaxOscillatorHarmonics> cos_phase_{};
   /// i + 1 for i < N, 0 above: the multiple of ω of each oscillator (0 holds an unused one still).
   alignas(16) std::array<double, kMaxOscillatorHarmonics> harmonic_{};
-  /// ν_φ for i < N, 0 above: the phase coupling gain of each oscillator.
-  alignas(16) std::array<double, kMaxOscillatorHarmonics> phase_gain_{};
   /// 1 / max(Σ|a_i|, 1e-3) of state_ (the coupling's normalisation), computed at the end of a
   /// tick so that the next tick multiplies instead of dividing at the start of its chain.
   double inverse_amplitude_sum_ = 0.0;

@@ -23,13 +23,15 @@ void describe(schema::Section& s, GaitPhaseConfig& c) {
 namespace {
 /// x − ⌊x⌋, in [0, 1). The phase arithmetic here stays within [−1, 2), where ⌊x⌋ is −1, 0 or 1:
 /// found by comparisons rather than the long std::floor sequence GCC emits for x86-64 without
-/// SSE4.1; the same result (up to the sign of a zero result).
+/// SSE4.1, the usual case (already in [0, 1)) first; the same result (up to the sign of a zero
+/// result).
 double wrap01(double x) noexcept {
+  if (x >= 0.0 && x < 1.0) return x;
   if (x >= 1.0 && x < 2.0) {
     x -= 1.0;
   } else if (x < 0.0 && x >= -1.0) {
     x += 1.0;
-  } else if (!(x >= 0.0 && x < 1.0)) {
+  } else {
     x -= std::floor(x);
   }
   return x >= 1.0 ? 0.0 : x;
