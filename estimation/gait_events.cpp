@@ -45,12 +45,6 @@ void GaitEvents::reset() noexcept {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-void widen(StrideStats& s, double q, double v) noexcept {
-  s.flexion_max_rad = std::max(s.flexion_max_rad, q);
-  s.flexion_min_rad = std::min(s.flexion_min_rad, q);
-  s.velocity_max_rad_s = std::max(s.velocity_max_rad_s, v);
-  s.velocity_min_rad_s = std::min(s.velocity_min_rad_s, v);
-}
 StrideStats empty_stats() noexcept { return {-kInf, kInf, -kInf, kInf}; }
 }  // namespace
 
@@ -80,80 +74,31 @@ std::uint8_t GaitEvents::update(double q, double v, double dt_s) noexcept {
   return update_checked(q, v, dt_s);
 }
 
-std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) noexcept {
-  std::uint8_t events = 0;
-  state_.time_s += dt_s;
-  // Running range window.
-  if (!state_.started) {
-    state_.slot_max_rad.fill(q);
-    state_.slot_min_rad.fill(q);
-    state_.current = empty_stats();
-    state_.slot_start_s = state_.time_s;
-    state_.others_max_rad = q;
-    state_.others_min_rad = q;
-    state_.started = true;
-  }
-  if (state_.time_s - state_.slot_start_s >= slot_s_) {
-    state_.slot_index = (state_.slot_index + 1) % GaitEventsState::kSlots;
-    state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)] = q;
-    state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)] = q;
-    state_.slot_start_s = state_.time_s;
-    // The window's extremes without the new slot, once per slot rather than every tick.
-    double hi = -kInf;
-    double lo = kInf;
-    for (int i = 0; i < GaitEventsState::kSlots; ++i) {
-      if (i == state_.slot_index) continue;
-      hi = std::max(hi, state_.slot_max_rad[static_cast<std::size_t>(i)]);
-      lo = std::min(lo, state_.slot_min_rad[static_cast<std::size_t>(i)]);
-    }
-    state_.others_max_rad = hi;
-    state_.others_min_rad = lo;
-  }
-  auto& smax = state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)];
-  auto& smin = state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)];
-  smax = std::max(smax, q);
-  smin = std::min(smin, q);
-  widen(state_.current, q, v);
+void GaitEvents::start(double q) noexcept {
+  state_.slot_max_rad.fill(q);
+  state_.slot_min_rad.fill(q);
+  state_.current = empty_stats();
+  state_.slot_start_s = state_.time_s;
+  state_.others_max_rad = q;
+  state_.others_min_rad = q;
+  state_.started = true;
+}
 
-  // Same as recent_range_rad() / recent_min_rad(), from the cached extremes of the other slots.
-  const double window_max = std::max(state_.others_max_rad, smax);
-  const double lo = std::min(state_.others_min_rad, smin);
-  const double range = window_max > lo ? window_max - lo : 0.0;
-  const bool moving_enough = range >= min_amplitude_rad_;
-
-  if (v > hysteresis_rad_s_) state_.velocity_was_positive = true;
-  if (v < -hysteresis_rad_s_) state_.velocity_was_negative = true;
-
-  // Maximum flexion: velocity turns from clearly positive to negative in the upper part of
-  // the range. Maximum extension: the mirror, in the lower part.
-  if (moving_enough && state_.velocity_was_positive && v <= 0.0 && q > lo + 0.6 * range &&
-      state_.last_extremum != 1) {
-    state_.velocity_was_positive = false;
-    state_.last_extremum = 1;
-    events |= static_cast<std::uint8_t>(GaitEvent::kMaxFlexion);
-    on_max_flexion(events);
-  } else if (moving_enough && state_.velocity_was_negative && v >= 0.0 &&
-             q < lo + 0.4 * range && state_.last_extremum != 2) {
-    state_.velocity_was_negative = false;
-    state_.last_extremum = 2;
-    state_.last_max_extension_time_s = state_.time_s;
-    events |= static_cast<std::uint8_t>(GaitEvent::kMaxExtension);
+void GaitEvents::next_slot(double q) noexcept {
+  state_.slot_index = (state_.slot_index + 1) % GaitEventsState::kSlots;
+  state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)] = q;
+  state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)] = q;
+  state_.slot_start_s = state_.time_s;
+  // The window's extremes without the new slot, once per slot rather than every tick.
+  double hi = -kInf;
+  double lo = kInf;
+  for (int i = 0; i < GaitEventsState::kSlots; ++i) {
+    if (i == state_.slot_index) continue;
+    hi = std::max(hi, state_.slot_max_rad[static_cast<std::size_t>(i)]);
+    lo = std::min(lo, state_.slot_min_rad[static_cast<std::size_t>(i)]);
   }
-
-  // Stopping: no stride end within the timeout, or the motion shrank below a stride.
-  if (state_.walking) {
-    const double since = state_.time_s - state_.last_max_flexion_time_s;
-    const double period = state_.stride_period_s > 0 ? state_.stride_period_s
-                                                     : config_.stride_period_max_s;
-    if (since > config_.stop_timeout_factor * period || !moving_enough) {
-      state_.walking = false;
-      state_.plausible_strides = 0;
-    }
-  }
-  if (!moving_enough && !state_.walking) {
-    state_.plausible_strides = 0;
-  }
-  return events;
+  state_.others_max_rad = hi;
+  state_.others_min_rad = lo;
 }
 
 void GaitEvents::on_max_flexion(std::uint8_t& events) noexcept {

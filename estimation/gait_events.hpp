@@ -4,7 +4,9 @@
 // by a few degrees only and never reach the stride amplitude, so they never count as walking.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "common/schema.hpp"
@@ -77,9 +79,11 @@ class GaitEvents {
   std::uint8_t update(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
                       double dt_s) noexcept;
   /// rt-safe. update() for a caller that has already checked both inputs finite and dt_s > 0
-  /// (the gait phase estimator): skips the checks.
-  std::uint8_t update_checked(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
-                              double dt_s) noexcept;
+  /// (the gait phase estimator): skips the checks. Inline (the estimator's tick calls it
+  /// every tick); the rare parts — start-up, a new slot of the range window, a stride end —
+  /// are out of line.
+  inline std::uint8_t update_checked(double hip_flexion_rad, double hip_flexion_velocity_rad_s,
+                                     double dt_s) noexcept;
   /// rt-safe. Forget everything (e.g. the angle stream became invalid).
   void reset() noexcept;
 
@@ -93,11 +97,73 @@ class GaitEvents {
 
  private:
   void on_max_flexion(std::uint8_t& events) noexcept;
+  /// The first sample: the range window filled with it, the stride extremes emptied.
+  void start(double hip_flexion_rad) noexcept;
+  /// The range window moves on by one slot (every slot_s_): the new slot starts at this sample,
+  /// the extremes of the other slots are recomputed once.
+  void next_slot(double hip_flexion_rad) noexcept;
   GaitEventsConfig config_;
   double min_amplitude_rad_;
   double hysteresis_rad_s_;
   double slot_s_;
   GaitEventsState state_;
 };
+
+inline std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) noexcept {
+  std::uint8_t events = 0;
+  state_.time_s += dt_s;
+  // Running range window.
+  if (!state_.started) [[unlikely]] start(q);
+  if (state_.time_s - state_.slot_start_s >= slot_s_) next_slot(q);
+  auto& smax = state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)];
+  auto& smin = state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)];
+  smax = std::max(smax, q);
+  smin = std::min(smin, q);
+  StrideStats& c = state_.current;
+  c.flexion_max_rad = std::max(c.flexion_max_rad, q);
+  c.flexion_min_rad = std::min(c.flexion_min_rad, q);
+  c.velocity_max_rad_s = std::max(c.velocity_max_rad_s, v);
+  c.velocity_min_rad_s = std::min(c.velocity_min_rad_s, v);
+
+  // Same as recent_range_rad() / recent_min_rad(), from the cached extremes of the other slots.
+  const double window_max = std::max(state_.others_max_rad, smax);
+  const double lo = std::min(state_.others_min_rad, smin);
+  const double range = window_max > lo ? window_max - lo : 0.0;
+  const bool moving_enough = range >= min_amplitude_rad_;
+
+  if (v > hysteresis_rad_s_) state_.velocity_was_positive = true;
+  if (v < -hysteresis_rad_s_) state_.velocity_was_negative = true;
+
+  // Maximum flexion: velocity turns from clearly positive to negative in the upper part of
+  // the range. Maximum extension: the mirror, in the lower part.
+  if (moving_enough && state_.velocity_was_positive && v <= 0.0 && q > lo + 0.6 * range &&
+      state_.last_extremum != 1) {
+    state_.velocity_was_positive = false;
+    state_.last_extremum = 1;
+    events |= static_cast<std::uint8_t>(GaitEvent::kMaxFlexion);
+    on_max_flexion(events);
+  } else if (moving_enough && state_.velocity_was_negative && v >= 0.0 &&
+             q < lo + 0.4 * range && state_.last_extremum != 2) {
+    state_.velocity_was_negative = false;
+    state_.last_extremum = 2;
+    state_.last_max_extension_time_s = state_.time_s;
+    events |= static_cast<std::uint8_t>(GaitEvent::kMaxExtension);
+  }
+
+  // Stopping: no stride end within the timeout, or the motion shrank below a stride.
+  if (state_.walking) {
+    const double since = state_.time_s - state_.last_max_flexion_time_s;
+    const double period = state_.stride_period_s > 0 ? state_.stride_period_s
+                                                     : config_.stride_period_max_s;
+    if (since > config_.stop_timeout_factor * period || !moving_enough) {
+      state_.walking = false;
+      state_.plausible_strides = 0;
+    }
+  }
+  if (!moving_enough && !state_.walking) {
+    state_.plausible_strides = 0;
+  }
+  return events;
+}
 
 }  // namespace hesa::estimation
