@@ -144,7 +144,8 @@ class AssistController {
   /// Inline in step_leg(): the call, its register saves and the switch's setup are a large
   /// part of a strategy tick.
   [[gnu::always_inline]] inline RawTorque raw_torque(
-      Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept;
+      Side side, const std::array<LegAssistInput, kSideCount>& legs,
+      double delayed_y) const noexcept;
   double scale(const AssistConfig& c) const noexcept;
   /// Leg i takes the pending parameters (at its stride boundary) and ramps in again.
   [[gnu::noinline]] void take_pending(std::size_t i) noexcept;

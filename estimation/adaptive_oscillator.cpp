@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "common/double_pair.hpp"
-
 #include "common/series_trig.hpp"
 #include "common/units.hpp"
 
@@ -41,11 +40,12 @@ double wrap_exactly(double phase, double& sin_phase, double& cos_phase) noexcept
 /// new phases, `sin_phase`/`cos_phase` the old sines/cosines on entry. Returns θ̂ = a_0 +
 /// Σ a_i sin φ_i. Out of line: its libm calls would otherwise make the compiler keep the packed
 /// update's values on the stack.
-[[gnu::noinline]] double rotate_or_wrap(std::size_t count, const double* step, double offset,
-                                        std::array<double, kMaxOscillatorHarmonics>& phase,
-                                        const std::array<double, kMaxOscillatorHarmonics>& amplitude,
-                                        std::array<double, kMaxOscillatorHarmonics>& sin_phase,
-                                        std::array<double, kMaxOscillatorHarmonics>& cos_phase) noexcept {
+[[gnu::noinline]] double rotate_or_wrap(
+    std::size_t count, const double* step, double offset,
+    std::array<double, kMaxOscillatorHarmonics>& phase,
+    const std::array<double, kMaxOscillatorHarmonics>& amplitude,
+    std::array<double, kMaxOscillatorHarmonics>& sin_phase,
+    std::array<double, kMaxOscillatorHarmonics>& cos_phase) noexcept {
   double estimate = offset;
   for (std::size_t i = 0; i < count; ++i) {
     const double magnitude = std::abs(step[i]);
@@ -183,8 +183,7 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
     amplitude[p] = load_pair(&s.amplitude_rad[i]) + amplitude_step * sin_old[p];
     store_pair(&s.amplitude_rad[i], amplitude[p]);
     amplitude_sum += abs_pair(amplitude[p]);
-    const DoublePair phase_rate =
-        load_pair(&harmonic_[i]) * omega + phase_coupling * cos_old[p];
+    const DoublePair phase_rate = load_pair(&harmonic_[i]) * omega + phase_coupling * cos_old[p];
     step[p] = dt_s * phase_rate;
     phase[p] = load_pair(&s.phase_rad[i]) + step[p];
     store_pair(&s.phase_rad[i], phase[p]);
@@ -218,8 +217,7 @@ void AdaptiveOscillator::update_pairs(double q, double dt_s) noexcept {
                                     s.amplitude_rad, sin_phase_, cos_phase_);
   }
   inverse_amplitude_sum_ = 1.0 / std::max(lane_sum(amplitude_sum), 1e-3);
-  s.omega_rad_s =
-      std::clamp(omega + dt_s * omega_step, min_omega_rad_s_, max_omega_rad_s_);
+  s.omega_rad_s = std::clamp(omega + dt_s * omega_step, min_omega_rad_s_, max_omega_rad_s_);
 }
 
 template void AdaptiveOscillator::update_pairs<1>(double, double) noexcept;

@@ -113,7 +113,8 @@ inline std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) 
   std::uint8_t events = 0;
   state_.time_s += dt_s;
   // Running range window.
-  if (!state_.started) [[unlikely]] start(q);
+  if (!state_.started) [[unlikely]]
+    start(q);
   if (state_.time_s - state_.slot_start_s >= slot_s_) next_slot(q);
   auto& smax = state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)];
   auto& smin = state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)];
@@ -142,8 +143,8 @@ inline std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) 
     state_.last_extremum = 1;
     events |= static_cast<std::uint8_t>(GaitEvent::kMaxFlexion);
     on_max_flexion(events);
-  } else if (moving_enough && state_.velocity_was_negative && v >= 0.0 &&
-             q < lo + 0.4 * range && state_.last_extremum != 2) {
+  } else if (moving_enough && state_.velocity_was_negative && v >= 0.0 && q < lo + 0.4 * range &&
+             state_.last_extremum != 2) {
     state_.velocity_was_negative = false;
     state_.last_extremum = 2;
     state_.last_max_extension_time_s = state_.time_s;
@@ -153,8 +154,8 @@ inline std::uint8_t GaitEvents::update_checked(double q, double v, double dt_s) 
   // Stopping: no stride end within the timeout, or the motion shrank below a stride.
   if (state_.walking) {
     const double since = state_.time_s - state_.last_max_flexion_time_s;
-    const double period = state_.stride_period_s > 0 ? state_.stride_period_s
-                                                     : config_.stride_period_max_s;
+    const double period =
+        state_.stride_period_s > 0 ? state_.stride_period_s : config_.stride_period_max_s;
     if (since > config_.stop_timeout_factor * period || !moving_enough) {
       state_.walking = false;
       state_.plausible_strides = 0;

@@ -100,8 +100,8 @@ struct ReferenceOscillator {
     offset += dt * config.amplitude_gain * e;
     estimate = offset;
     for (std::size_t i = 0; i < n; ++i) {
-      const double rate = static_cast<double>(i + 1) * omega +
-                          config.phase_gain * coupling * std::cos(phase[i]);
+      const double rate =
+          static_cast<double>(i + 1) * omega + config.phase_gain * coupling * std::cos(phase[i]);
       amplitude[i] += dt * config.amplitude_gain * e * std::sin(phase[i]);
       phase[i] = std::fmod(phase[i] + dt * rate + 2.0 * kPi, 2.0 * kPi);
       estimate += amplitude[i] * std::sin(phase[i]);
@@ -138,8 +138,9 @@ TEST(AdaptiveOscillator, PackedUpdateFollowsThePlainEquationsForEveryHarmonicCou
           std::max(worst_estimate, std::abs(packed.state().estimate_rad - reference.estimate));
       worst_omega = std::max(worst_omega, std::abs(packed.state().omega_rad_s - reference.omega));
     }
-    std::printf("harmonics %lld: worst |estimate difference| %.3g rad, |omega difference| %.3g rad/s\n",
-                static_cast<long long>(harmonics), worst_estimate, worst_omega);
+    std::printf(
+        "harmonics %lld: worst |estimate difference| %.3g rad, |omega difference| %.3g rad/s\n",
+        static_cast<long long>(harmonics), worst_estimate, worst_omega);
     // Rounding only (the estimate is ≈ 0.4 rad; a real difference of the update would be
     // orders of magnitude larger), and the oscillators above N stay zero.
     EXPECT_LT(worst_estimate, 1e-9) << harmonics;

@@ -90,12 +90,10 @@ void check_on_pairs(double max_angle, F sin_cos) {
 }
 
 TEST(GaitSeriesTrig, SinCosOnPackedPairsEqualScalarPerLane) {
-  check_on_pairs(kTinyAngleMaxRad, [](const auto& a, auto& s, auto& c) {
-    sin_cos_tiny_angle(a, s, c);
-  });
-  check_on_pairs(kSmallAngleMaxRad, [](const auto& a, auto& s, auto& c) {
-    sin_cos_small_angle(a, s, c);
-  });
+  check_on_pairs(kTinyAngleMaxRad,
+                 [](const auto& a, auto& s, auto& c) { sin_cos_tiny_angle(a, s, c); });
+  check_on_pairs(kSmallAngleMaxRad,
+                 [](const auto& a, auto& s, auto& c) { sin_cos_small_angle(a, s, c); });
 }
 
 TEST(GaitSeriesTrig, AtanSmallWithinRoundingOverItsRange) {
