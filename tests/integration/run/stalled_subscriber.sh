@@ -22,7 +22,7 @@ source "$(dirname "$0")/netns_prelude.sh"  # strict mode, unshare -n (only lo), 
 mon=""
 run=""
 trap '[ -n "$mon" ] && { kill -CONT $mon; kill $mon; } 2>/dev/null; [ -n "$run" ] && kill $run 2>/dev/null; rm -rf "$tmp"' EXIT
-sed 's|^  transport: shm_and_loopback.*|&\n  state_reliability: reliable|' config/hesa.yaml >"$tmp/hesa.yaml"
+sed 's|^  state_reliability: best_effort\b|  state_reliability: reliable|' config/hesa.yaml >"$tmp/hesa.yaml"
 grep -q "^  state_reliability: reliable" "$tmp/hesa.yaml" || { echo "FAIL: could not set state_reliability"; exit 1; }
 
 field() { sed -n "$2" "$1"; }
