@@ -63,6 +63,15 @@ done
 kill_tick=$(rows)  # the run is at least this far (rows are flushed late, never early)
 kill -9 "${emu[thigh_left]}"  # the device dies: its pty hangs up
 echo "thigh_left emulator killed at about tick $kill_tick"
+# Bounded: the run lasts 9 s; if it has not exited 60 s after the kill, say so and show where
+# its threads are instead of leaving it to ctest's timeout.
+for _ in $(seq 1 600); do kill -0 "$run" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$run" 2>/dev/null; then
+  echo "FAIL: hesa run (9 s) still running 60 s after the kill; its output so far:"
+  cat "$tmp/run.out"
+  for t in /proc/"$run"/task/*; do echo "thread $(cat "$t/comm" 2>/dev/null): $(cat "$t/wchan" 2>/dev/null)"; done
+  exit 1
+fi
 rc=0
 wait $run || rc=$?
 wait $mon || true
