@@ -47,6 +47,21 @@ inline unsigned lanes_less_equal(DoublePair a, DoublePair b) noexcept {
   return (a[0] <= b[0] ? 1u : 0u) | (a[1] <= b[1] ? 2u : 0u);
 #endif
 }
+/// Lane-wise max / min, for finite lanes (maxpd / minpd on SSE2: with a NaN the second operand).
+inline DoublePair max_pair(DoublePair a, DoublePair b) noexcept {
+#if defined(__SSE2__)
+  return _mm_max_pd(a, b);
+#else
+  return DoublePair{a[0] > b[0] ? a[0] : b[0], a[1] > b[1] ? a[1] : b[1]};
+#endif
+}
+inline DoublePair min_pair(DoublePair a, DoublePair b) noexcept {
+#if defined(__SSE2__)
+  return _mm_min_pd(a, b);
+#else
+  return DoublePair{a[0] < b[0] ? a[0] : b[0], a[1] < b[1] ? a[1] : b[1]};
+#endif
+}
 /// Lane 0 + lane 1.
 inline double lane_sum(DoublePair v) noexcept { return v[0] + v[1]; }
 

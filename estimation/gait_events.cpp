@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/double_pair.hpp"
 #include "common/units.hpp"
 
 namespace hesa::estimation {
@@ -86,19 +87,24 @@ void GaitEvents::start(double q) noexcept {
 
 void GaitEvents::next_slot(double q) noexcept {
   state_.slot_index = (state_.slot_index + 1) % GaitEventsState::kSlots;
-  state_.slot_max_rad[static_cast<std::size_t>(state_.slot_index)] = q;
-  state_.slot_min_rad[static_cast<std::size_t>(state_.slot_index)] = q;
+  const auto slot = static_cast<std::size_t>(state_.slot_index);
   state_.slot_start_s = state_.time_s;
-  // The window's extremes without the new slot, once per slot rather than every tick.
-  double hi = -kInf;
-  double lo = kInf;
-  for (int i = 0; i < GaitEventsState::kSlots; ++i) {
-    if (i == state_.slot_index) continue;
-    hi = std::max(hi, state_.slot_max_rad[static_cast<std::size_t>(i)]);
-    lo = std::min(lo, state_.slot_min_rad[static_cast<std::size_t>(i)]);
+  // The window's extremes without the new slot, once per slot rather than every tick: the new
+  // slot is held at −∞ / +∞ (neutral for max / min) while all slots are scanned two at a time
+  // (maxpd / minpd: no per-slot index test; the inputs are finite, checked by the caller), then
+  // it starts at this sample.
+  state_.slot_max_rad[slot] = -kInf;
+  state_.slot_min_rad[slot] = kInf;
+  DoublePair hi = load_pair(&state_.slot_max_rad[0]);
+  DoublePair lo = load_pair(&state_.slot_min_rad[0]);
+  for (std::size_t i = 2; i < static_cast<std::size_t>(GaitEventsState::kSlots); i += 2) {
+    hi = max_pair(hi, load_pair(&state_.slot_max_rad[i]));
+    lo = min_pair(lo, load_pair(&state_.slot_min_rad[i]));
   }
-  state_.others_max_rad = hi;
-  state_.others_min_rad = lo;
+  state_.others_max_rad = std::max(hi[0], hi[1]);
+  state_.others_min_rad = std::min(lo[0], lo[1]);
+  state_.slot_max_rad[slot] = q;
+  state_.slot_min_rad[slot] = q;
 }
 
 void GaitEvents::on_max_flexion(std::uint8_t& events) noexcept {

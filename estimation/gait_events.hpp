@@ -62,8 +62,8 @@ struct GaitEventsState {
   bool last_valid = false;
   // Running angle range over range_window_s: slots of max/min, each slot_s long.
   static constexpr int kSlots = 32;
-  std::array<double, kSlots> slot_max_rad{};
-  std::array<double, kSlots> slot_min_rad{};
+  alignas(16) std::array<double, kSlots> slot_max_rad{};  ///< 16-byte aligned: scanned as pairs
+  alignas(16) std::array<double, kSlots> slot_min_rad{};
   int slot_index = 0;
   double slot_start_s = 0.0;
   double others_max_rad = 0.0;  ///< max / min over every slot but slot_index (cached per slot)
