@@ -165,13 +165,24 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
     reset();
     return output_;
   }
+  // One body per method (the method's tests resolved at compile time).
+  if (method_ == PhaseMethod::kAdaptiveOscillator) {
+    tick<PhaseMethod::kAdaptiveOscillator>(q, v, dt_s);
+  } else {
+    tick<PhaseMethod::kPhasePortrait>(q, v, dt_s);
+  }
+  return output_;
+}
+
+template <PhaseMethod Method>
+void GaitPhaseEstimator::tick(double q, double v, double dt_s) noexcept {
   const StrideStats stats_before = events_.state().current;
   const bool was_walking = events_.state().walking;
   const std::uint8_t ev = events_.update_checked(q, v, dt_s);  // inputs checked above
   const auto& es = events_.state();
   const double t = es.time_s;
-  const bool use_oscillator = method_ == PhaseMethod::kAdaptiveOscillator;
-  if (use_oscillator) oscillator_.update_checked(q, dt_s);
+  constexpr bool use_oscillator = Method == PhaseMethod::kAdaptiveOscillator;
+  if constexpr (use_oscillator) oscillator_.update_checked(q, dt_s);
 
   if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) != 0) {
     const bool plausible = (ev & static_cast<std::uint8_t>(GaitEvent::kStrideRejected)) == 0;
@@ -217,7 +228,7 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   }
   const double time_fraction = timed ? (t - state_.stride_start_s) * stride_frequency_hz_ : 0.0;
   double progress = 0.0;
-  if (method_ == PhaseMethod::kPhasePortrait) {
+  if constexpr (!use_oscillator) {
     progress = portrait_progress(q, v, t);
     if ((ev & static_cast<std::uint8_t>(GaitEvent::kMaxFlexion)) == 0) {
       progress = std::max(progress, state_.progress);  // monotone within the stride
@@ -245,9 +256,8 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   out.walking = es.walking;
   out.frequency_hz = stride_frequency_hz_;
   out.predicted_flexion_rad =
-      method_ == PhaseMethod::kAdaptiveOscillator ? oscillator_.state().estimate_rad : 0.0;
-  const bool ready = method_ == PhaseMethod::kPhasePortrait ? state_.table_learned
-                                                            : state_.oscillator_anchored;
+      use_oscillator ? oscillator_.state().estimate_rad : 0.0;
+  const bool ready = use_oscillator ? state_.oscillator_anchored : state_.table_learned;
   // The stride must keep progressing: when the leg stops (the wearer stops walking, the
   // portrait freezes) the time since the stride began runs ahead of the portrait's progress,
   // and the phase is no longer trusted — long before the walking timeout ends the stride. A
@@ -273,7 +283,6 @@ const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_
   }
   state_.last_phase = out.phase;
   state_.last_valid = out.valid;
-  return output_;
 }
 
 }  // namespace hesa::estimation
