@@ -110,10 +110,12 @@ double GaitPhaseEstimator::portrait_progress(double q, double v, double time_s) 
   const double d = std::clamp(state_.portrait_turns - state_.stride_start_turns, 0.0, 0.999999);
   // Linearise through the learned map (d < 1, so pos < kPhaseTableBins).
   const double pos = d * static_cast<double>(kPhaseTableBins);
-  // (0 ≤ pos < 50: the signed conversion is one cvttsd2si; the unsigned one adds a range test.)
-  const auto bin = static_cast<std::size_t>(static_cast<std::int64_t>(pos));
+  // (0 ≤ pos < 50: the signed conversions are one cvttsd2si / cvtsi2sd each; the unsigned ones
+  // add a sign test, so the fraction is formed from the signed integer.)
+  const auto whole = static_cast<std::int64_t>(pos);
+  const auto bin = static_cast<std::size_t>(whole);
   if (state_.bin_entry_s[bin] < 0.0) state_.bin_entry_s[bin] = time_s;
-  const double frac = pos - static_cast<double>(bin);
+  const double frac = pos - static_cast<double>(whole);
   return state_.table[bin] + frac * (state_.table[bin + 1] - state_.table[bin]);
 }
 
