@@ -163,21 +163,18 @@ void GaitPhaseEstimator::finish_stride(const StrideStats& stats, bool plausible,
 }
 
 const GaitPhaseOutput& GaitPhaseEstimator::update(double q, double v, double dt_s) noexcept {
+  // One body per method (the method's tests resolved at compile time); a tail call.
+  return method_ == PhaseMethod::kAdaptiveOscillator
+             ? tick<PhaseMethod::kAdaptiveOscillator>(q, v, dt_s)
+             : tick<PhaseMethod::kPhasePortrait>(q, v, dt_s);
+}
+
+template <PhaseMethod Method>
+const GaitPhaseOutput& GaitPhaseEstimator::tick(double q, double v, double dt_s) noexcept {
   if (!std::isfinite(q) || !std::isfinite(v) || !(dt_s > 0.0)) {
     reset();
     return output_;
   }
-  // One body per method (the method's tests resolved at compile time).
-  if (method_ == PhaseMethod::kAdaptiveOscillator) {
-    tick<PhaseMethod::kAdaptiveOscillator>(q, v, dt_s);
-  } else {
-    tick<PhaseMethod::kPhasePortrait>(q, v, dt_s);
-  }
-  return output_;
-}
-
-template <PhaseMethod Method>
-void GaitPhaseEstimator::tick(double q, double v, double dt_s) noexcept {
   const StrideStats stats_before = events_.state().current;
   const bool was_walking = events_.state().walking;
   const std::uint8_t ev = events_.update_checked(q, v, dt_s);  // inputs checked above
@@ -285,6 +282,7 @@ void GaitPhaseEstimator::tick(double q, double v, double dt_s) noexcept {
   }
   state_.last_phase = out.phase;
   state_.last_valid = out.valid;
+  return output_;
 }
 
 }  // namespace hesa::estimation

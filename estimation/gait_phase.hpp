@@ -92,9 +92,9 @@ class GaitPhaseEstimator {
  private:
   [[gnu::always_inline]] inline double portrait_progress(double q, double v,
                                                         double time_s) noexcept;
-  /// update() after the input check, for one method.
+  /// update() for one method.
   template <PhaseMethod Method>
-  void tick(double q, double v, double dt_s) noexcept;
+  const GaitPhaseOutput& tick(double q, double v, double dt_s) noexcept;
   void finish_stride(const StrideStats& stats, bool plausible, double time_s) noexcept;
   void renormalise(const StrideStats& stats) noexcept;
 
