@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "controller/assist_profiles.hpp"
 #include "controller/assist_strategy.hpp"
@@ -173,6 +174,118 @@ TEST(AssistStrategy, S5_ParameterChangeTakesEffectAtStrideBoundary) {
   EXPECT_DOUBLE_EQ(ac.active(Side::kLeft).hesa_phase.peak_torque, 4.0);
   EXPECT_NEAR(tau[1], 8.0 * kDt / c.ramp_in_s, 1e-9) << "ramps in again";
   EXPECT_NEAR(tau[0], 4.0, 1e-9);
+}
+
+// Every strategy that produces torque, set up so that its steady torque on the right leg is
+// non-zero for walking_legs(0.6, 0.6) with constant angles (right 20°, left −10°), and a
+// parameter set of twice that strength.
+struct StrategyCase {
+  const char* name;
+  AssistConfig config;
+  AssistConfig doubled;
+};
+
+std::vector<StrategyCase> torque_strategies() {
+  std::vector<StrategyCase> cases;
+  AssistConfig base;
+  base.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  base.ramp_in_s = 1.0;
+  {
+    AssistConfig c = base;
+    c.strategy = static_cast<std::size_t>(StrategyKind::kHesaPhase);
+    c.hesa_phase.peak_torque = 4.0;
+    AssistConfig d = c;
+    d.hesa_phase.peak_torque = 8.0;
+    cases.push_back({"hesa_phase", c, d});
+  }
+  {
+    AssistConfig c = base;
+    c.strategy = static_cast<std::size_t>(StrategyKind::kSplineProfile);
+    c.spline_profile.flexion_peak_torque = 3.0;  // 0.6 is the flexion peak
+    AssistConfig d = c;
+    d.spline_profile.flexion_peak_torque = 6.0;
+    cases.push_back({"spline_profile", c, d});
+  }
+  {
+    AssistConfig c = base;
+    c.strategy = static_cast<std::size_t>(StrategyKind::kDelayedFeedback);
+    c.delayed_feedback.gain = 10.0;
+    c.delayed_feedback.delay_s = 0.1;
+    AssistConfig d = c;
+    d.delayed_feedback.gain = 20.0;
+    cases.push_back({"delayed_feedback", c, d});
+  }
+  {
+    AssistConfig c = base;
+    c.strategy = static_cast<std::size_t>(StrategyKind::kBench);
+    c.bench_mode = true;
+    c.bench.profile = static_cast<std::size_t>(BenchProfile::kConstant);
+    c.bench.amplitude_nm = 1.0;
+    AssistConfig d = c;
+    d.bench.amplitude_nm = 2.0;
+    cases.push_back({"bench", c, d});
+  }
+  return cases;
+}
+
+std::array<LegAssistInput, kSideCount> steady_legs() {
+  auto legs = walking_legs(0.6, 0.6);
+  legs[1].hip_flexion_rad = 20.0 * kRadPerDeg;
+  legs[0].hip_flexion_rad = -10.0 * kRadPerDeg;
+  return legs;
+}
+
+TEST(AssistStrategy, S5_EveryStrategyRampsInFromZeroAndOutAtOnceWhenDisabled) {
+  for (const StrategyCase& k : torque_strategies()) {
+    SCOPED_TRACE(k.name);
+    const auto legs = steady_legs();
+    // The steady torque, from a controller that has finished its ramp.
+    AssistController ref(k.config, kMass, kDt);
+    std::array<double, kSideCount> tau{};
+    for (int i = 0; i < 1000; ++i) ref.step(legs, true, tau);
+    const double steady = tau[1];
+    ASSERT_NE(steady, 0.0);
+    // A fresh controller, disabled long enough for the delayed-feedback history to fill, then
+    // enabled: T/ramp_in_s of the steady torque on the first tick, half at 0.5 s, all at 1 s.
+    AssistController ac(k.config, kMass, kDt);
+    for (int i = 0; i < 200; ++i) {
+      ac.step(legs, false, tau);
+      ASSERT_EQ(tau[1], 0.0);
+    }
+    ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], steady * kDt / k.config.ramp_in_s, 1e-9);
+    for (int i = 1; i < 250; ++i) ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], 0.5 * steady, 1e-6);
+    for (int i = 0; i < 300; ++i) ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], steady, 1e-9);
+    ac.step(legs, false, tau);
+    EXPECT_EQ(tau[1], 0.0) << "disabled: zero at once";
+    ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], steady * kDt / k.config.ramp_in_s, 1e-9) << "re-enabled: from zero";
+  }
+}
+
+TEST(AssistStrategy, S5_EveryStrategyTakesNewParametersAtTheStrideBoundary) {
+  for (const StrategyCase& k : torque_strategies()) {
+    SCOPED_TRACE(k.name);
+    auto legs = steady_legs();
+    AssistController ac(k.config, kMass, kDt);
+    std::array<double, kSideCount> tau{};
+    for (int i = 0; i < 1000; ++i) ac.step(legs, true, tau);
+    const std::array<double, kSideCount> steady = tau;
+    ASSERT_NE(steady[1], 0.0);
+    ac.request_parameters(k.doubled);
+    for (int i = 0; i < 100; ++i) ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], steady[1], 1e-9) << "no change before the stride boundary";
+    legs[1].heel_strike = true;  // right stride boundary only
+    ac.step(legs, true, tau);
+    legs[1].heel_strike = false;
+    EXPECT_NEAR(tau[1], 2.0 * steady[1] * kDt / k.doubled.ramp_in_s, 1e-9)
+        << "the new parameters, ramped in again from zero";
+    EXPECT_NEAR(tau[0], steady[0], 1e-9) << "the left leg keeps its parameters";
+    for (int i = 0; i < 600; ++i) ac.step(legs, true, tau);
+    EXPECT_NEAR(tau[1], 2.0 * steady[1], 1e-9);
+  }
 }
 
 TEST(AssistStrategy, BenchOnlyInBenchModeAndWithinItsLimit) {
