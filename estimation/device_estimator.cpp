@@ -45,10 +45,8 @@ void DeviceEstimator::set_bias(const std::array<ChipBias, kChipCount>& bias) noe
 
 void DeviceEstimator::update_bias_channels() noexcept {
   for (std::size_t c = 0; c < kChipCount; ++c) {
-    ImuSi b;
-    b.accel_m_s2 = calibration_.bias[c].accel_m_s2;
-    b.gyro_rad_s = calibration_.bias[c].gyro_rad_s;
-    bias_channels_[c] = to_channels(b);
+    bias_channels_[c].head<3>() = calibration_.bias[c].accel_m_s2.array();
+    bias_channels_[c].tail<3>() = calibration_.bias[c].gyro_rad_s.array();
   }
 }
 
