@@ -1,9 +1,12 @@
 #include "estimation/orientation_filter.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "common/double_pair.hpp"
 #include "common/units.hpp"
 
 namespace hesa::estimation {
@@ -69,17 +72,96 @@ constexpr double kSeriesNormLimit = 1e-6;
 /// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
 /// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
 /// instructions on the update's critical path. q = 0 gives factor 1 (it stays 0, norm error −1).
+// The update works on its vectors and quaternions as pairs of doubles (SSE2 / NEON registers),
+// with the same operations in the same order as the Eigen expressions they replace (so the
+// results are the same to the bit): Eigen keeps a quaternion in memory to broadcast its
+// coefficients and copies its temporaries, which cost about a third of the update's
+// instructions.
+struct V3 {  // a Vec3: (x, y) and z
+  DoublePair xy;
+  double z;
+};
+struct Q4 {  // a quaternion's coefficients in Eigen's order: (x, y) and (z, w)
+  DoublePair xy;
+  DoublePair zw;
+};
+inline DoublePair load_unaligned(const double* p) noexcept {
+  DoublePair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store_unaligned(double* p, DoublePair v) noexcept { std::memcpy(p, &v, sizeof v); }
+inline V3 load(const Vec3& v) noexcept { return {load_unaligned(v.data()), v.z()}; }
+inline Q4 load(const Quat& q) noexcept {
+  return {load_unaligned(q.coeffs().data()), load_unaligned(q.coeffs().data() + 2)};
+}
+inline void store(Vec3& v, const V3& r) noexcept {
+  store_unaligned(v.data(), r.xy);
+  v.z() = r.z;
+}
+inline void store(Quat& q, const Q4& r) noexcept {
+  store_unaligned(q.coeffs().data(), r.xy);
+  store_unaligned(q.coeffs().data() + 2, r.zw);
+}
+inline V3 operator+(const V3& a, const V3& b) noexcept { return {a.xy + b.xy, a.z + b.z}; }
+inline V3 operator-(const V3& a, const V3& b) noexcept { return {a.xy - b.xy, a.z - b.z}; }
+inline V3 operator*(double k, const V3& a) noexcept { return {k * a.xy, k * a.z}; }
+inline Q4 operator*(const Q4& a, double k) noexcept { return {a.xy * k, a.zw * k}; }
+inline DoublePair swapped(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 1, 0); }
+inline DoublePair lane0(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 0, 0); }
+inline DoublePair lane1(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 1, 1); }
+/// (−v0, v1) and (v0, −v1): a sign flip, exact.
+inline DoublePair negate_lane0(DoublePair v) noexcept {
+  return reinterpret_cast<DoublePair>(reinterpret_cast<BitsPair>(v) ^
+                                      BitsPair{std::numeric_limits<std::int64_t>::min(), 0});
+}
+inline DoublePair negate_lane1(DoublePair v) noexcept {
+  return reinterpret_cast<DoublePair>(reinterpret_cast<BitsPair>(v) ^
+                                      BitsPair{0, std::numeric_limits<std::int64_t>::min()});
+}
+/// Vec3::squaredNorm(): (x² + y²) + z².
+inline double squared_norm(const V3& v) noexcept {
+  const DoublePair p = v.xy * v.xy;
+  return (p[0] + p[1]) + v.z * v.z;
+}
+/// Quaternion::squaredNorm(), summed as Eigen does: (x² + z²) + (y² + w²).
+inline double squared_norm(const Q4& q) noexcept { return lane_sum(q.xy * q.xy + q.zw * q.zw); }
+/// a ⊗ b, Eigen's SSE2 quaternion product (Geometry_SIMD.h) operation for operation.
+inline Q4 product(const Q4& a, const Q4& b) noexcept {
+  const DoublePair ax = lane0(a.xy), ay = lane1(a.xy), az = lane0(a.zw), aw = lane1(a.zw);
+  const DoublePair t1 = aw * b.xy + ay * b.zw;
+  const DoublePair t2 = az * b.xy - ax * b.zw;
+  const DoublePair t3 = aw * b.zw - ay * b.xy;
+  const DoublePair t4 = az * b.zw + ax * b.xy;
+  return {t1 + negate_lane0(swapped(t2)), swapped(swapped(t3) + negate_lane0(t4))};
+}
+/// Quaternion::_transformVector (q · v · q*, q unit): uv = 2 (q_v × v), v + w·uv + q_v × uv.
+inline V3 rotate(const Q4& q, const V3& v) noexcept {
+  const double qx = q.xy[0], qy = q.xy[1], qz = q.zw[0], qw = q.zw[1];
+  const double vx = v.xy[0], vy = v.xy[1], vz = v.z;
+  double ux = qy * vz - qz * vy, uy = qz * vx - qx * vz, uz = qx * vy - qy * vx;
+  ux += ux;
+  uy += uy;
+  uz += uz;
+  return {DoublePair{(vx + qw * ux) + (qy * uz - qz * uy), (vy + qw * uy) + (qz * ux - qx * uz)},
+          (vz + qw * uz) + (qx * uy - qy * ux)};
+}
+
+/// The factor that scales q to unit norm, and ‖q‖ − 1 (the S24 norm error, signed). A product
+/// of unit quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
+/// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
+/// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
+/// instructions on the update's critical path. q = 0 gives factor 1 (it stays 0, norm error −1).
 struct NormFactor {
   double factor;
   double norm_error;
 };
-inline NormFactor unit_factor(const Quat& q) noexcept {
-  const double e = q.squaredNorm() - 1.0;
+inline NormFactor unit_factor(const Q4& q) noexcept {
+  const double e = squared_norm(q) - 1.0;
   if (std::abs(e) < kSeriesNormLimit) return {1.0 - e * (0.5 - 0.375 * e), e * (0.5 - 0.125 * e)};
   const double n = std::sqrt(e + 1.0);
   return {n > 0.0 ? 1.0 / n : 1.0, n - 1.0};
 }
-
 
 }  // namespace
 
@@ -149,16 +231,36 @@ void OrientationFilter::prepare_coefficients(double dt_s) noexcept {
 // rt-safe
 void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
                                double dt_s) noexcept {
-  OrientationFilterState& s = state_;
-  std::uint32_t flags = s.initialised ? 0u : bit(OrientationFlag::kNotInitialised);
+  // The steady case (initialised, initial averaging over, finite inputs, a valid time step) is
+  // step<true>: the same code with those branches folded away; everything else is step<false>.
   // A NaN or ±Inf in any input makes the sum non-finite (cheaper than testing each value).
-  if (!std::isfinite(gyro_rad_s.sum() + accel_m_s2.sum())) {
+  if (std::isfinite(gyro_rad_s.sum() + accel_m_s2.sum()) && dt_s > 0.0 &&
+      dt_s <= config_.max_time_step_s && state_.initialised &&
+      !(state_.init_elapsed_s < config_.init_time_s)) [[likely]] {
+    step<true>(gyro_rad_s, accel_m_s2, dt_s);
+  } else {
+    step_general(gyro_rad_s, accel_m_s2, dt_s);
+  }
+}
+
+void OrientationFilter::step_general(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
+                                     double dt_s) noexcept {
+  step<false>(gyro_rad_s, accel_m_s2, dt_s);
+}
+
+template <bool kSteady>
+inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
+                                    double dt_s) noexcept {
+  OrientationFilterState& s = state_;
+  std::uint32_t flags = kSteady || s.initialised ? 0u : bit(OrientationFlag::kNotInitialised);
+  // A NaN or ±Inf in any input makes the sum non-finite (cheaper than testing each value).
+  if (!kSteady && !std::isfinite(gyro_rad_s.sum() + accel_m_s2.sum())) {
     s.flags = flags | bit(OrientationFlag::kInputNonFinite);
     ++s.ignored_samples;
     return;
   }
-  const bool first = !s.initialised;
-  if (!(dt_s > 0.0 && dt_s <= config_.max_time_step_s) && !first) {
+  const bool first = !kSteady && !s.initialised;
+  if (!kSteady && !(dt_s > 0.0 && dt_s <= config_.max_time_step_s) && !first) {
     s.flags = flags | bit(OrientationFlag::kBadTimeStep);
     ++s.ignored_samples;
     return;
@@ -174,7 +276,10 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
       gyro_rad_s.cwiseAbs().maxCoeff() >= config_.gyro_saturation_rad_s) {
     flags |= bit(OrientationFlag::kGyroSaturated);
   }
-  const double deviation_m_s2 = std::abs(accel_m_s2.norm() - kStandardGravity_m_s2);
+  const V3 gyro = load(gyro_rad_s);
+  const V3 accel = load(accel_m_s2);
+  const double deviation_m_s2 =
+      std::abs(std::sqrt(squared_norm(accel)) - kStandardGravity_m_s2);
   const double deviation_lowpass_m_s2 =
       first ? deviation_m_s2
             : s.accel_deviation_lowpass_m_s2 +
@@ -196,44 +301,44 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   }
 
   // 1. Rest detector on the raw signals; the bias follows the gyro while at rest.
-  Vec3 rest_gyro = s.rest_gyro_lowpass_rad_s;
-  Vec3 rest_accel = s.rest_accel_lowpass_m_s2;
+  V3 rest_gyro = load(s.rest_gyro_lowpass_rad_s);
+  V3 rest_accel = load(s.rest_accel_lowpass_m_s2);
   double gyro_dev_sq = s.rest_gyro_deviation_sq;
   double accel_dev_sq = s.rest_accel_deviation_sq;
   double rest_elapsed_s = s.rest_elapsed_s;
-  Vec3 bias = s.gyro_bias_rad_s;
+  V3 bias = load(s.gyro_bias_rad_s);
   if (first) {
-    rest_gyro = gyro_rad_s;
-    rest_accel = accel_m_s2;
+    rest_gyro = gyro;
+    rest_accel = accel;
     gyro_dev_sq = 0.0;
     accel_dev_sq = 0.0;
     rest_elapsed_s = 0.0;
   } else {
-    rest_gyro += rest_alpha_ * (gyro_rad_s - rest_gyro);
-    rest_accel += rest_alpha_ * (accel_m_s2 - rest_accel);
-    gyro_dev_sq += rest_alpha_ * ((gyro_rad_s - rest_gyro).squaredNorm() - gyro_dev_sq);
-    accel_dev_sq += rest_alpha_ * ((accel_m_s2 - rest_accel).squaredNorm() - accel_dev_sq);
-    const bool still = (gyro_rad_s - rest_gyro).squaredNorm() < rest_gyro_threshold_sq_ &&
-                       gyro_dev_sq < rest_gyro_threshold_sq_ &&
+    rest_gyro = rest_gyro + rest_alpha_ * (gyro - rest_gyro);
+    rest_accel = rest_accel + rest_alpha_ * (accel - rest_accel);
+    const double gyro_sq = squared_norm(gyro - rest_gyro);
+    gyro_dev_sq += rest_alpha_ * (gyro_sq - gyro_dev_sq);
+    accel_dev_sq += rest_alpha_ * (squared_norm(accel - rest_accel) - accel_dev_sq);
+    const bool still = gyro_sq < rest_gyro_threshold_sq_ && gyro_dev_sq < rest_gyro_threshold_sq_ &&
                        accel_dev_sq < rest_accel_threshold_sq_ &&
-                       rest_gyro.squaredNorm() < rest_gyro_bias_max_sq_ &&
+                       squared_norm(rest_gyro) < rest_gyro_bias_max_sq_ &&
                        (flags & bit(OrientationFlag::kGyroSaturated)) == 0;
     rest_elapsed_s = still ? rest_elapsed_s + dt_s : 0.0;
   }
   const bool at_rest = rest_elapsed_s >= config_.rest_min_time_s;
-  if (at_rest) bias += bias_alpha_ * (gyro_rad_s - bias);
+  if (at_rest) bias = bias + bias_alpha_ * (gyro - bias);
 
   // 2. Strapdown integration of the bias-corrected rate: q ← q ⊗ exp(ω dt / 2).
-  Quat sensor_to_inertial = s.sensor_to_inertial;
+  Q4 sensor_to_inertial = load(s.sensor_to_inertial);
   if (!first) {
-    const Vec3 rate_rad_s = gyro_rad_s - bias;
+    const V3 rate_rad_s = gyro - bias;
     // exp of half the rotation vector, h = |ω| dt / 2. Per sample h is small: below 0.05 rad
     // the Taylor series of sin(h)/h and cos(h) to h⁶ are exact to < 1e-13 and need no sqrt or
     // sincos call.
-    const double h2 = 0.25 * dt_s * dt_s * rate_rad_s.squaredNorm();
+    const double h2 = 0.25 * dt_s * dt_s * squared_norm(rate_rad_s);
     double sin_h_over_h;
     double cos_h;
-    if (h2 < 0.0025) {
+    if (h2 < 0.0025) [[likely]] {
       // sin(h)/h = 1 − h²/6 + h⁴/120 − h⁶/5040, cos h = 1 − h²/2 + h⁴/24 − h⁶/720, evaluated as
       // (a + b·h²) + h⁴·(c + d·h²) (Estrin): the two halves run in parallel, so the chain from
       // the gyro to the quaternion is about half as long as the nested (Horner) form's.
@@ -246,9 +351,8 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
       sin_h_over_h = std::sin(h) / h;
       cos_h = std::cos(h);
     }
-    const Vec3 v = (0.5 * dt_s * sin_h_over_h) * rate_rad_s;
-    const Quat step(cos_h, v.x(), v.y(), v.z());
-    sensor_to_inertial = sensor_to_inertial * step;
+    const V3 v = (0.5 * dt_s * sin_h_over_h) * rate_rad_s;
+    sensor_to_inertial = product(sensor_to_inertial, Q4{v.xy, DoublePair{v.z, cos_h}});
   }
   // One norm for the S24 check and the renormalisation.
   const NormFactor si_norm = unit_factor(sensor_to_inertial);
@@ -258,24 +362,24 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   // is in the series range (|‖q‖ − 1| < 5e-7, in practice ~1e-16: the state is renormalised
   // every sample), which changes it by at most that relative amount and takes the
   // renormalisation off the chain gyro → quaternion → specific force → tilt correction.
-  const Quat integrated = sensor_to_inertial;
-  sensor_to_inertial.coeffs() *= si_norm.factor;
+  const Q4 integrated = sensor_to_inertial;
+  sensor_to_inertial = sensor_to_inertial * si_norm.factor;
 
   // 3. The specific force in the inertial frame, low-passed (initially: averaged).
   // (A branch, not a select: a predicted branch does not wait for the norm.)
-  Vec3 accel_inertial;
-  if (norm_error < 0.5 * kSeriesNormLimit) {
-    accel_inertial = integrated * accel_m_s2;
+  V3 accel_inertial;
+  if (norm_error < 0.5 * kSeriesNormLimit) [[likely]] {
+    accel_inertial = rotate(integrated, accel);
   } else {
-    accel_inertial = sensor_to_inertial * accel_m_s2;
+    accel_inertial = rotate(sensor_to_inertial, accel);
   }
-  Vec3 lowpass = s.accel_lowpass_in_inertial_m_s2;
-  Vec3 memory1 = s.accel_filter_memory1;
-  Vec3 memory2 = s.accel_filter_memory2;
+  V3 lowpass = load(s.accel_lowpass_in_inertial_m_s2);
+  V3 memory1 = load(s.accel_filter_memory1);
+  V3 memory2 = load(s.accel_filter_memory2);
   double init_elapsed_s = s.init_elapsed_s;
   std::uint64_t init_samples = s.init_samples;
   const Biquad& c = accel_lowpass_;
-  if (first || init_elapsed_s < config_.init_time_s) {
+  if (!kSteady && (first || init_elapsed_s < config_.init_time_s)) {
     // Initialisation from gravity: a running mean of the (trusted) samples, the filter held in
     // steady state at it, so the tilt is right from the first sample and converges as 1/√N.
     if (first) {
@@ -284,61 +388,65 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
       init_samples = weight > 0.0 ? 1 : 0;
     } else if (weight > 0.0) {
       ++init_samples;
-      lowpass += (accel_inertial - lowpass) / static_cast<double>(init_samples);
+      const double n = static_cast<double>(init_samples);
+      const V3 d = accel_inertial - lowpass;
+      lowpass = lowpass + V3{d.xy / n, d.z / n};
     }
     init_elapsed_s += first ? 0.0 : dt_s;
     memory1 = (1.0 - c.b0) * lowpass;
     memory2 = (c.b2 - c.a2) * lowpass;
-  } else if (weight > 0.0) {  // weight 0: the filter holds (a biquad fed its own output would not)
-    const Vec3 input =
+  } else if (weight > 0.0) [[likely]] {  // weight 0: the filter holds (a biquad fed its own
+                                         // output would not)
+    const V3 input =
         weight == 1.0 ? accel_inertial : weight * accel_inertial + (1.0 - weight) * lowpass;
-    const Vec3 output = c.b0 * input + memory1;
-    memory1 = c.b1 * input - c.a1 * output + memory2;
+    const V3 output = c.b0 * input + memory1;
+    memory1 = (c.b1 * input - c.a1 * output) + memory2;
     memory2 = c.b2 * input - c.a2 * output;
     lowpass = output;
   }
 
   // 4. Tilt correction: rotate the low-passed specific force, seen in the world, exactly onto
   // world +z (the smallest rotation, about a horizontal axis).
-  Quat inertial_to_world = s.inertial_to_world;
-  const double lowpass_norm = lowpass.norm();
-  if (lowpass_norm > 1e-6) {
+  Q4 inertial_to_world = load(s.inertial_to_world);
+  const double lowpass_norm = std::sqrt(squared_norm(lowpass));
+  if (lowpass_norm > 1e-6) [[likely]] {
     // u = the low-pass seen in the world, |u| = L. The smallest rotation taking u onto +z is
     // (L + u_z, u × z) = (L + u_z, u_y, −u_x, 0) normalised; its norm² is 2L(L + u_z). Scaled
     // by 1/(2L) instead, its norm² is (L + u_z)/(2L) = 1 − θ²/4 + … for a correction of θ: the
     // product with q_IW is then unit to within the per-sample correction's θ²/4, and the one
     // unit_factor() below (series for a small θ, exact otherwise) makes it unit. This saves the
     // sqrt and the division of normalising the correction first.
-    const Vec3 u = inertial_to_world * lowpass;
-    const double cw = lowpass_norm + u.z();
-    const Quat q = inertial_to_world;
-    if (cw > 2e-12 * lowpass_norm) {  // the sqrt((1 + v_z)/2) > 1e-6 of the normalised form
+    const V3 u = rotate(inertial_to_world, lowpass);
+    const double cw = lowpass_norm + u.z;
+    const Q4 q = inertial_to_world;
+    if (cw > 2e-12 * lowpass_norm) [[likely]] {  // the sqrt((1 + v_z)/2) > 1e-6 of the
+                                                 // normalised form
       const double k = 0.5 / lowpass_norm;
-      const double w = k * cw, x = k * u.y(), y = -k * u.x();  // its z is 0
-      inertial_to_world =
-          Quat(w * q.w() - x * q.x() - y * q.y(), w * q.x() + x * q.w() + y * q.z(),
-               w * q.y() - x * q.z() + y * q.w(), w * q.z() + x * q.y() - y * q.x());
-    } else {  // upside down: half turn about x, (0, 1, 0, 0) ⊗ q
-      inertial_to_world = Quat(-q.x(), q.w(), -q.z(), q.y());
+      const double w = k * cw, x = k * u.xy[1], y = -k * u.xy[0];  // its z is 0
+      // (w, x, y, 0) ⊗ q: x = (w q_x + x q_w) + y q_z, y = (w q_y − x q_z) + y q_w,
+      // z = (w q_z + x q_y) − y q_x, w = (w q_w − x q_x) − y q_y, two lanes at a time.
+      inertial_to_world = {(w * q.xy + x * negate_lane1(swapped(q.zw))) + y * q.zw,
+                           (w * q.zw + x * negate_lane1(swapped(q.xy))) - y * q.xy};
+    } else {  // upside down: half turn about x, (0, 1, 0, 0) ⊗ q = (−q_x, q_w, −q_z, q_y)
+      inertial_to_world = {negate_lane1(swapped(q.zw)), negate_lane1(swapped(q.xy))};
     }
   }
   // Also when not corrected: a restored state may hold a non-unit one. The output is the product
   // with the corrected quaternion scaled afterwards (the factor is found in parallel with the
   // product, not before it); both factors are then unit to rounding, so the product is.
   const double iw_factor = unit_factor(inertial_to_world).factor;
-  const Quat corrected = inertial_to_world;
-  inertial_to_world.coeffs() *= iw_factor;
-  Quat sensor_to_world = corrected * sensor_to_inertial;
-  sensor_to_world.coeffs() *= iw_factor;
+  const Q4 corrected = inertial_to_world;
+  inertial_to_world = inertial_to_world * iw_factor;
+  const Q4 sensor_to_world = product(corrected, sensor_to_inertial) * iw_factor;
 
   // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
-  // (Summed element-wise first: the quaternions' four lanes in two SSE additions each.)
-  const double state_sum =
-      (sensor_to_world.coeffs() + sensor_to_inertial.coeffs() + inertial_to_world.coeffs()).sum() +
-      (bias + lowpass + memory1 + memory2 + rest_gyro + rest_accel).sum() + gyro_dev_sq +
-      accel_dev_sq + deviation_lowpass_m_s2;
-  const bool finite = std::isfinite(state_sum);
-  if (!finite) {
+  // (Summed element-wise first: the quaternions' four lanes in two pair additions each.)
+  const DoublePair q_xy = (sensor_to_world.xy + sensor_to_inertial.xy) + inertial_to_world.xy;
+  const DoublePair q_zw = (sensor_to_world.zw + sensor_to_inertial.zw) + inertial_to_world.zw;
+  const V3 v_sum = ((((bias + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
+  const double state_sum = lane_sum(q_xy + q_zw) + ((v_sum.xy[0] + v_sum.xy[1]) + v_sum.z) +
+                           gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
+  if (!std::isfinite(state_sum)) [[unlikely]] {
     s.flags = flags | bit(OrientationFlag::kStateNonFinite);
     ++s.ignored_samples;
     return;
@@ -348,36 +456,39 @@ void OrientationFilter::update(const Vec3& gyro_rad_s, const Vec3& accel_m_s2,
   const double gravity_m_s2 = lowpass_norm;
   // While the initial mean is still forming (a log may start walking: a partial stride's mean
   // specific force is not 1 g) the magnitude is not judged; the output says it is initialising.
-  if (init_elapsed_s < config_.init_time_s) {
+  if (!kSteady && init_elapsed_s < config_.init_time_s) {
     flags |= bit(OrientationFlag::kInitialising);
   } else if (std::abs(gravity_m_s2 - kStandardGravity_m_s2) >
              config_.gravity_plausible_deviation_m_s2) {
     flags |= bit(OrientationFlag::kGravityImplausible);
   }
   flags &= ~bit(OrientationFlag::kNotInitialised);
-  s.sensor_to_world = sensor_to_world;
+  store(s.sensor_to_world, sensor_to_world);
   // Third row of R(q): R^T·z, world up in sensor axes.
-  const double qw = sensor_to_world.w(), qx = sensor_to_world.x(), qy = sensor_to_world.y(),
-               qz = sensor_to_world.z();
+  const double qx = sensor_to_world.xy[0], qy = sensor_to_world.xy[1], qz = sensor_to_world.zw[0],
+               qw = sensor_to_world.zw[1];
   s.up_in_sensor =
       Vec3(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy));
-  s.gyro_bias_rad_s = bias;
+  // Unchanged in the steady case: the bias while in motion, the initialisation fields.
+  if (!kSteady || at_rest) store(s.gyro_bias_rad_s, bias);
   s.at_rest = at_rest;
-  s.initialised = true;
+  if (!kSteady) s.initialised = true;
   s.flags = flags;
   s.accel_weight = weight;
   s.gravity_lowpass_m_s2 = gravity_m_s2;
   s.norm_error = norm_error;
   ++s.accepted_samples;
-  s.sensor_to_inertial = sensor_to_inertial;
-  s.inertial_to_world = inertial_to_world;
-  s.accel_lowpass_in_inertial_m_s2 = lowpass;
-  s.accel_filter_memory1 = memory1;
-  s.accel_filter_memory2 = memory2;
-  s.init_elapsed_s = init_elapsed_s;
-  s.init_samples = init_samples;
-  s.rest_gyro_lowpass_rad_s = rest_gyro;
-  s.rest_accel_lowpass_m_s2 = rest_accel;
+  store(s.sensor_to_inertial, sensor_to_inertial);
+  store(s.inertial_to_world, inertial_to_world);
+  store(s.accel_lowpass_in_inertial_m_s2, lowpass);
+  store(s.accel_filter_memory1, memory1);
+  store(s.accel_filter_memory2, memory2);
+  if (!kSteady) {
+    s.init_elapsed_s = init_elapsed_s;
+    s.init_samples = init_samples;
+  }
+  store(s.rest_gyro_lowpass_rad_s, rest_gyro);
+  store(s.rest_accel_lowpass_m_s2, rest_accel);
   s.rest_gyro_deviation_sq = gyro_dev_sq;
   s.rest_accel_deviation_sq = accel_dev_sq;
   s.rest_elapsed_s = rest_elapsed_s;
