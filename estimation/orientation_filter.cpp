@@ -443,7 +443,11 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   // (Summed element-wise first: the quaternions' four lanes in two pair additions each.)
   const DoublePair q_xy = (sensor_to_world.xy + sensor_to_inertial.xy) + inertial_to_world.xy;
   const DoublePair q_zw = (sensor_to_world.zw + sensor_to_inertial.zw) + inertial_to_world.zw;
-  const V3 v_sum = ((((bias + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
+  // In the steady case the rest low-passes and the bias need no term of their own: a non-finite
+  // ω̄ or ā makes |ω − ω̄|² or |a − ā|², so its low-pass, non-finite (α > 0), and a non-finite
+  // bias makes the rate, so q_SI, non-finite. (Not so on the first sample: no integration.)
+  const V3 v_sum = kSteady ? (lowpass + memory1) + memory2
+                           : ((((bias + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
   const double state_sum = lane_sum(q_xy + q_zw) + ((v_sum.xy[0] + v_sum.xy[1]) + v_sum.z) +
                            gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
   if (!std::isfinite(state_sum)) [[unlikely]] {
