@@ -65,8 +65,10 @@ struct CommandResult {
 
 /// Runs `hesa <args>` (stdout and stderr captured).
 CommandResult hesa(const std::string& args) {
-  const std::string out = scratch("stdout.txt");
-  const std::string err = scratch("stderr.txt");
+  // Per test (ctest may run the tests of this file in parallel).
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string out = scratch(test + ".stdout.txt");
+  const std::string err = scratch(test + ".stderr.txt");
   const std::string command = kHesa + " " + args + " > " + out + " 2> " + err;
   const int status = std::system(command.c_str());
   CommandResult r;
