@@ -35,7 +35,7 @@ struct GaitConfig {
 Jet stride_frequency_hz(const GaitConfig& config, Jet speed_m_s) noexcept;
 
 /// The normative sagittal hip angle (flexion +, degrees) over one cycle, phase 0 at heel strike,
-/// as a 5-harmonic least-squares fit to a normative curve (peak flexion ≈ +31° at ≈ 88 %,
+/// as a 5-harmonic least-squares fit to a normative curve (peak flexion ≈ +31° at 91.3 %,
 /// peak extension ≈ −11° near 55 %). Returns the value and its first two derivatives with
 /// respect to phase (cycles).
 class HipFlexionProfile {
