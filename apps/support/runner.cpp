@@ -12,7 +12,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -29,6 +31,7 @@
 #include "drivers/imu/device_manager.hpp"
 #include "drivers/log/event_log.hpp"
 #include "drivers/log/raw_log.hpp"
+#include "drivers/log/raw_reorder.hpp"
 #include "drivers/log/replay_out.hpp"
 #include "drivers/log/tick_log.hpp"
 
@@ -387,52 +390,65 @@ struct Recording {
     if (out) out->flush();
     if (events) events->flush();
   }
-  /// raw-log v1 is in time order, but a tick's batches are not: a sample stamped just before a
-  /// tick's drain can land in the next tick, after a later-stamped sample of another device. So
-  /// samples wait here, in stamp order, until they are `hold_ns` older than the tick (every
-  /// sample that old has been drained by then); `hesa replay --ticks` regroups them per device.
-  std::vector<DeviceSample> pending;
-  std::int64_t hold_ns = 20'000'000;
+  /// raw-log v1 order (drivers/log/raw_reorder.hpp): a sample that arrives behind rows already
+  /// written (overload) is left out and counted, and the tick log ends there (the replay of the
+  /// ticks needs every sample).
+  log::RawReorderBuffer reorder;
 
-  void write_raw(std::int64_t before_ns) {
-    std::size_t n = 0;
-    while (n < pending.size() && pending[n].stamp_ns < before_ns) raw->write(pending[n++]);
-    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
+  void write_raw(std::uint64_t tick, bool all) {
+    const auto write = [this](const DeviceSample& p) { raw->write(p); };
+    const auto late = [this, tick](const DeviceSample& p, std::int64_t lateness_ns) {
+      if (reorder.late_samples() == 1 && ticks) {
+        notes += std::string("tick log ends at tick ") + std::to_string(tick) + ": a " +
+                 std::string(device_name(p.device)) + " sample arrived " +
+                 std::to_string(static_cast<double>(lateness_ns) * 1e-6) +
+                 " ms behind rows already in the raw log (the raw log goes on; `hesa replay "
+                 "--ticks` is exact up to here)\n";
+        ticks->flush();
+        ticks.reset();
+      }
+    };
+    if (all) {
+      reorder.release_all(write, late);
+    } else {
+      reorder.release(write, late);
+    }
   }
   void raw_failed(std::uint64_t tick, const std::invalid_argument& e) {
     notes += std::string("raw log and tick log end at tick ") + std::to_string(tick) + ": " +
              e.what() + "\n";
     raw->flush();
     raw.reset();
-    ticks->flush();
-    ticks.reset();
+    if (ticks) {
+      ticks->flush();
+      ticks.reset();
+    }
   }
   /// End of the run: the samples still held.
   void finish(std::uint64_t tick) {
     if (!raw) return;
     try {
-      write_raw(INT64_MAX);
+      write_raw(tick, true);
     } catch (const std::invalid_argument& e) {
       raw_failed(tick, e);
+    }
+    if (reorder.late_samples() > 0) {
+      notes += std::string("raw log: ") + std::to_string(reorder.late_samples()) +
+               " samples left out, each arrived behind rows already written (up to " +
+               std::to_string(static_cast<double>(reorder.late_max_ns()) * 1e-6) +
+               " ms late: the machine was overloaded); the reorder hold was raised to " +
+               std::to_string(static_cast<double>(reorder.hold_ns()) * 1e-6) + " ms\n";
     }
   }
   void write(const RunSnapshot& s) {
     if (raw) {
       try {
-        // `pending` is in stamp order: sort only this tick's samples and merge them in, the same
-        // order as a stable sort of the whole (stable: a device's own samples keep their order,
-        // and the replay takes them per device).
-        const auto held = static_cast<std::ptrdiff_t>(pending.size());
         for (std::size_t d = 0; d < kDeviceCount; ++d) {
           const DeviceBatch& b = s.in.devices[d];
-          for (std::size_t k = 0; k < b.count; ++k) pending.push_back(b.samples[k]);
+          reorder.add_tick(std::span<const DeviceSample>(b.samples.data(), b.count),
+                           s.in.stamp_ns);
         }
-        const auto by_stamp = [](const DeviceSample& a, const DeviceSample& b) {
-          return a.stamp_ns < b.stamp_ns;
-        };
-        std::stable_sort(pending.begin() + held, pending.end(), by_stamp);
-        std::inplace_merge(pending.begin(), pending.begin() + held, pending.end(), by_stamp);
-        write_raw(s.in.stamp_ns - hold_ns);
+        write_raw(s.out.tick, false);
       } catch (const std::invalid_argument& e) {
         raw_failed(s.out.tick, e);
       }
