@@ -1,5 +1,6 @@
 // libFuzzer target for the other text-format readers, all from memory: imu-csv v1, the
-// orientation output, the BROAD truth layout and replay-out v1. Each input is given to every
+// orientation output, the BROAD truth layout, replay-out v1, and `hesa phase`'s angle file and
+// phase output. Each input is given to every
 // reader: it is read or refused with FormatError, nothing else. An accepted imu-csv input must
 // round-trip bit-exactly through ImuCsvWriter.
 #include <bit>
@@ -12,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "drivers/log/angle_csv.hpp"
 #include "drivers/log/imu_csv.hpp"
 #include "drivers/log/replay_out.hpp"
 
@@ -77,5 +79,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 [&] { (void)read_truth_csv_from_string(text, "fuzz-input"); });
   (void)accepts("replay-out: unexpected exception",
                 [&] { (void)read_replay_out_from_string(text, "fuzz-input"); });
+  (void)accepts("angle file: unexpected exception",
+                [&] { (void)read_angle_csv_from_string(text, "fuzz-input"); });
+  (void)accepts("phase output: unexpected exception",
+                [&] { (void)read_phase_csv_from_string(text, "fuzz-input"); });
   return 0;
 }

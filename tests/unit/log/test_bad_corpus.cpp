@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/log/angle_csv.hpp"
 #include "drivers/log/imu_csv.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "drivers/log/replay_out.hpp"
@@ -146,6 +147,19 @@ TEST(GoodCorpus, EveryExampleReads) {
   EXPECT_TRUE(replay.rows[2].faults.test(Fault::kEmergencyStop));
   EXPECT_FALSE(replay.rows[2].sides[1].present);
   EXPECT_TRUE(replay.rows[0].sides[1].present);
+  std::ifstream angle_file(p("small.angles.csv"));
+  std::stringstream angle_text;
+  angle_text << angle_file.rdbuf();
+  const std::string angle_string = angle_text.str();
+  const std::vector<AngleSample> angles =
+      read_angle_csv_from_string(angle_string, "small.angles.csv");
+  ASSERT_EQ(angles.size(), 3u);
+  EXPECT_EQ(angles[2].hip_flexion_velocity_deg_s, -3.0);  // "-3E0"
+  const PhaseCsv phase = read_phase_csv(p("small.phase.csv"));
+  ASSERT_EQ(phase.rows.size(), 3u);
+  EXPECT_FALSE(phase.rows[0].walking);
+  EXPECT_FALSE(phase.rows[0].gait_phase.has_value());
+  EXPECT_EQ(phase.rows[1].gait_phase.value_or(-1.0), 0.125);
 }
 
 }  // namespace
