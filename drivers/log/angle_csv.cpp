@@ -30,15 +30,6 @@ detail::Preamble read_exact_preamble(detail::LineSource& src,
   return pre;
 }
 
-// The next non-comment line; false at the end. Refuses blank lines.
-bool next_data_line(detail::LineSource& src, std::string_view& line) {
-  do {
-    if (!src.next(line)) return false;
-  } while (!line.empty() && line.front() == '#');
-  if (line.empty()) src.fail_line("empty line; expected a data row (remove blank lines)");
-  return true;
-}
-
 double increasing_time(detail::CsvRow& row, bool have, double last) {
   const double t = row.double_cell(row.take());
   if (have && !(t > last)) {
@@ -83,7 +74,7 @@ const Metadata& AngleCsvReader::read_header() {
 
 bool AngleCsvReader::next(AngleSample& s) {
   std::string_view line;
-  if (!next_data_line(*source_, line)) return false;
+  if (!detail::next_data_line(*source_, line)) return false;
   detail::CsvRow row(line, *source_, columns_);
   AngleSample out;  // a refused row never half-updates the caller's sample
   out.t_s = increasing_time(row, have_row_, last_t_s_);
@@ -112,22 +103,7 @@ std::vector<AngleSample> read_angle_csv_from_string(std::string_view text,
 PhaseCsvWriter::PhaseCsvWriter(std::ostream& os,
                                const std::vector<std::pair<std::string, std::string>>& metadata)
     : out_(os) {
-  for (const auto& [key, val] : metadata) {
-    bool key_ok = !key.empty();
-    for (char c : key) {
-      key_ok = key_ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                          (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.');
-    }
-    if (!key_ok || val.find_first_of("\r\n") != std::string::npos) {
-      throw std::invalid_argument("phase writer: metadata key '" + key +
-                                  "' is not [A-Za-z0-9_.-]+ or its value spans lines");
-    }
-    out_.text("# ");
-    out_.text(key);
-    out_.text(": ");
-    out_.text(val);
-    out_.end_line();
-  }
+  detail::write_metadata(out_, metadata, "phase writer");
   out_.text(joined(kPhaseCsvColumns));
   out_.end_line();
 }
@@ -162,7 +138,7 @@ PhaseCsv read_phase(detail::LineSource& src) {
   std::string_view line;
   bool have = false;
   double last = 0.0;
-  while (next_data_line(src, line)) {
+  while (detail::next_data_line(src, line)) {
     detail::CsvRow row(line, src, pre.columns);
     PhaseRow r;
     r.t_s = increasing_time(row, have, last);

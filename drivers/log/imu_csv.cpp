@@ -7,27 +7,6 @@
 namespace hesa::log {
 namespace {
 
-void write_metadata(detail::TextOut& out,
-                    const std::vector<std::pair<std::string, std::string>>& metadata,
-                    const char* who) {
-  for (const auto& [key, val] : metadata) {
-    bool key_ok = !key.empty();
-    for (char c : key) {
-      key_ok = key_ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                          (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.');
-    }
-    if (!key_ok || val.find_first_of("\r\n") != std::string::npos) {
-      throw std::invalid_argument(std::string(who) + ": metadata key '" + key +
-                                  "' is not [A-Za-z0-9_.-]+ or its value spans lines");
-    }
-    out.text("# ");
-    out.text(key);
-    out.text(": ");
-    out.text(val);
-    out.end_line();
-  }
-}
-
 template <std::size_t N>
 void write_header(detail::TextOut& out, const std::array<std::string_view, N>& columns) {
   for (std::size_t i = 0; i < N; ++i) {
@@ -40,15 +19,6 @@ void require_finite(double v, const char* who, std::string_view column) {
   if (!std::isfinite(v)) {
     throw std::invalid_argument(std::string(who) + ": " + std::string(column) + " is not finite");
   }
-}
-
-// Reads the next non-comment line; false at the end. Refuses blank lines.
-bool next_data_line(detail::LineSource& src, std::string_view& line) {
-  do {
-    if (!src.next(line)) return false;
-  } while (!line.empty() && line.front() == '#');
-  if (line.empty()) src.fail_line("empty line; expected a data row (remove blank lines)");
-  return true;
 }
 
 double time_cell(detail::CsvRow& row, std::string_view cell, bool& have, double& last,
@@ -96,7 +66,7 @@ const ImuCsvHeader& ImuCsvReader::read_header() {
 
 bool ImuCsvReader::next(ImuCsvSample& s) {
   std::string_view line;
-  if (!next_data_line(*source_, line)) return false;
+  if (!detail::next_data_line(*source_, line)) return false;
   detail::CsvRow row(line, *source_, columns_);
   // Parse into locals so a refused row never half-updates the caller's sample.
   bool have = have_row_;
@@ -139,7 +109,7 @@ ImuCsvWriter::ImuCsvWriter(std::ostream& os,
     : out_(os) {
   out_.text(kImuCsvMagic);
   out_.end_line();
-  write_metadata(out_, metadata, "imu-csv writer");
+  detail::write_metadata(out_, metadata, "imu-csv writer");
   write_header(out_, kImuCsvColumns);
   out_.end_line();
 }
@@ -172,7 +142,7 @@ OrientationWriter::OrientationWriter(
     std::ostream& os, std::vector<std::string> extra_columns,
     const std::vector<std::pair<std::string, std::string>>& metadata)
     : out_(os), extra_count_(extra_columns.size()) {
-  write_metadata(out_, metadata, "orientation writer");
+  detail::write_metadata(out_, metadata, "orientation writer");
   write_header(out_, kOrientationColumns);
   for (const auto& name : extra_columns) {
     if (name.empty() || name.find_first_of(",\r\n#") != std::string::npos) {
@@ -221,7 +191,7 @@ OrientationCsv read_orientation(detail::LineSource& src) {
   std::string_view line;
   bool have = false;
   double last = 0.0;
-  while (next_data_line(src, line)) {
+  while (detail::next_data_line(src, line)) {
     detail::CsvRow row(line, src, pre.columns);
     OrientationRow r;
     r.t_s = time_cell(row, row.take(), have, last, "t_s");
@@ -244,7 +214,7 @@ TruthCsv read_truth(detail::LineSource& src) {
   std::string_view line;
   bool have = false;
   double last = 0.0;
-  while (next_data_line(src, line)) {
+  while (detail::next_data_line(src, line)) {
     detail::CsvRow row(line, src, pre.columns);
     TruthRow r;
     r.t_s = time_cell(row, row.take(), have, last, "t_s");

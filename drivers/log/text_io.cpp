@@ -404,5 +404,33 @@ std::string format_double(double v) {
   return std::string(buf, r.ptr);
 }
 
+bool next_data_line(LineSource& source, std::string_view& line) {
+  do {
+    if (!source.next(line)) return false;
+  } while (!line.empty() && line.front() == '#');
+  if (line.empty()) source.fail_line("empty line; expected a data row (remove blank lines)");
+  return true;
+}
+
+void write_metadata(TextOut& out, const std::vector<std::pair<std::string, std::string>>& metadata,
+                    const char* who) {
+  for (const auto& [key, val] : metadata) {
+    bool key_ok = !key.empty();
+    for (char c : key) {
+      key_ok = key_ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                          (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.');
+    }
+    if (!key_ok || val.find_first_of("\r\n") != std::string::npos) {
+      throw std::invalid_argument(std::string(who) + ": metadata key '" + key +
+                                  "' is not [A-Za-z0-9_.-]+ or its value spans lines");
+    }
+    out.text("# ");
+    out.text(key);
+    out.text(": ");
+    out.text(val);
+    out.end_line();
+  }
+}
+
 }  // namespace detail
 }  // namespace hesa::log

@@ -229,6 +229,16 @@ class TextOut {
   std::string buffer_;
 };
 
+/// The next data line of a CSV-like file: `#` lines skipped; false at the end. A blank line is
+/// refused (FormatError naming it).
+bool next_data_line(LineSource& source, std::string_view& line);
+
+/// Writes `# key: value` metadata lines. Throws std::invalid_argument (prefixed with `who`)
+/// for a key that is not [A-Za-z0-9_.-]+ or a value that spans lines.
+void write_metadata(TextOut& out, const std::vector<std::pair<std::string, std::string>>& metadata,
+                    const char* who);
+
+
 /// Shortest round-trip decimal of a double (what TextOut::number writes).
 std::string format_double(double v);
 
