@@ -1,4 +1,4 @@
-// `hesa analyze`: static characterisation of one yIMU device from a raw log (issue 9; thesis
+// `hesa analyze`: static characterisation of one yIMU device from a raw log (thesis
 // 2.1.4–2.1.7, 2.5.1–2.5.5). The math is estimation/imu_characterisation.hpp; this file reads
 // the log, writes the Markdown report laid out like the thesis's tables (chip 1, chip 2, fused
 // side by side), the plot data and the PNG plots (gnuplot, run as a subprocess). docs/analyze.md.

@@ -1,5 +1,5 @@
 // `hesa phase --input ANGLES.csv --output OUT.csv [--config FILE] [--estimator NAME] [--quiet]`
-// (issue 4): the controller's gait phase estimator (estimation/gait_phase.hpp) alone, over one
+// The controller's gait phase estimator (estimation/gait_phase.hpp) alone, over one
 // hip's angle file `t_s,hip_flexion_deg,hip_flexion_velocity_deg_s`, writing one row per input
 // row: `t_s,gait_phase,walking` (docs/gait.md, "hesa phase"; formats: docs/log-formats.md).
 //
@@ -131,8 +131,8 @@ int run(const PhaseArgs& a) {
     if (i == names.size()) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "hesa phase: --estimator '%s' is not one of %s\n",
-                   a.estimator.c_str(), list.c_str());
+      std::fprintf(stderr, "hesa phase: --estimator '%s' is not one of %s\n", a.estimator.c_str(),
+                   list.c_str());
       return kExitUsage;
     }
     gait.method = i;
@@ -160,8 +160,7 @@ void register_phase(CLI::App& root, Commands& commands) {
   auto a = std::make_shared<PhaseArgs>();
   CLI::App* sub = root.add_subcommand(
       "phase", "gait phase estimator over one hip's angle file (t_s,gait_phase,walking)");
-  sub->add_option("--input", a->input,
-                  "angle file: t_s,hip_flexion_deg,hip_flexion_velocity_deg_s")
+  sub->add_option("--input", a->input, "angle file: t_s,hip_flexion_deg,hip_flexion_velocity_deg_s")
       ->required();
   sub->add_option("--output", a->output, "output CSV: t_s,gait_phase,walking")->required();
   sub->add_option("--config", a->config, "device file (its `gait` section is used)")

@@ -1,11 +1,9 @@
 // How `hesa` subcommands are wired. Each apps/cmd_*.cpp registers itself with
-// HESA_REGISTER_COMMAND; the subcommand contract that is not built yet is listed in main.cpp
-// and answers "not implemented yet" with exit 2. Exceptions from parts are caught once, in
-// main.cpp.
+// HESA_REGISTER_COMMAND, so `hesa --help` lists exactly the subcommands this build has.
+// Exceptions from parts are caught once, in main.cpp.
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <string>
 #include <vector>
@@ -15,7 +13,7 @@ namespace hesa::app {
 /// Exit codes of every subcommand.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  ///< bad input, a fault, a failed check
-inline constexpr int kExitUsage = 2;    ///< wrong arguments, or a subcommand not built yet
+inline constexpr int kExitUsage = 2;    ///< wrong arguments
 
 struct Command {
   CLI::App* app = nullptr;
@@ -37,6 +35,6 @@ struct Registrar {
 
 /// Registers `fn`, which adds the top-level subcommand or group `name`.
 #define HESA_REGISTER_COMMAND(name, fn) \
-  static const ::hesa::app::Registrar hesa_registrar_##fn{name, &fn}
+  static const ::hesa::app::Registrar hesa_registrar_##fn { name, &fn }
 
 }  // namespace hesa::app

@@ -1,4 +1,4 @@
-// The hip-assist strategies (issue 4) and the per-leg logic around them: ramps in and out (S5),
+// The hip-assist strategies and the per-leg logic around them: ramps in and out (S5),
 // parameter changes at a stride boundary (S5), zero torque whenever the phase is unknown.
 //
 //   zero               transparent: 0 Nm

@@ -7,7 +7,7 @@
 // anterior, y superior, z to the wearer's right. Hip angles: R_thigh = R_torso · R_rel with
 // R_rel = Rz(flex)·Rx(add)·Ry(rot) on the right and Rz(flex)·Rx(−add)·Ry(−rot) on the left.
 //
-// Closed loop (issue 5): with hip_plant.enabled the thigh's flexion is a state that follows the
+// Closed loop: with hip_plant.enabled the thigh's flexion is a state that follows the
 // intended trajectory through a spring-damper (stiffness, damping, inertia), and the exoskeleton
 // torque passed to step() changes the motion. With zero torque it tracks the intention exactly.
 #pragma once
@@ -23,18 +23,18 @@
 namespace hesa::sim {
 
 struct BodyGeometry {
-  double pelvis_height_m = 0.95;    ///< pelvis origin above the ground when standing
-  double leg_length_m = 0.90;       ///< hip to ground (weight shift → hip adduction)
-  Vec3 torso_sensor_in_torso_m{-0.12, 0.25, 0.0};    ///< on the back, above the pelvis
-  Vec3 right_hip_in_torso_m{0.0, -0.08, 0.09};       ///< left: z mirrored
+  double pelvis_height_m = 0.95;  ///< pelvis origin above the ground when standing
+  double leg_length_m = 0.90;     ///< hip to ground (weight shift → hip adduction)
+  Vec3 torso_sensor_in_torso_m{-0.12, 0.25, 0.0};         ///< on the back, above the pelvis
+  Vec3 right_hip_in_torso_m{0.0, -0.08, 0.09};            ///< left: z mirrored
   Vec3 right_thigh_sensor_in_thigh_m{0.02, -0.20, 0.08};  ///< lateral thigh; left: z mirrored
 };
 
 struct HipPlantConfig {
   bool enabled = false;
-  double stiffness_nm_per_rad = 150.0;    ///< how firmly the wearer holds their intention
+  double stiffness_nm_per_rad = 150.0;  ///< how firmly the wearer holds their intention
   double damping_nm_s_per_rad = 10.0;
-  double thigh_inertia_kg_m2 = 0.35;      ///< leg about the hip
+  double thigh_inertia_kg_m2 = 0.35;  ///< leg about the hip
 };
 
 struct StandingSwayConfig {
@@ -57,8 +57,8 @@ struct WearerConfig {
 
 struct SegmentTruth {
   Quat segment_to_world = Quat::Identity();
-  Vec3 angular_velocity_rad_s = Vec3::Zero();        ///< segment axes
-  Vec3 angular_acceleration_rad_s2 = Vec3::Zero();   ///< segment axes
+  Vec3 angular_velocity_rad_s = Vec3::Zero();       ///< segment axes
+  Vec3 angular_acceleration_rad_s2 = Vec3::Zero();  ///< segment axes
   Vec3 specific_force_m_s2 = Vec3::Zero();  ///< at the sensor point, segment axes (+g up at rest)
   Vec3 sensor_position_m = Vec3::Zero();    ///< world
   Vec3 sensor_velocity_m_s = Vec3::Zero();  ///< world
@@ -66,7 +66,7 @@ struct SegmentTruth {
 };
 
 struct LegTruth {
-  double phase = 0.0;     ///< 0 ≤ phase < 1, 0 at this leg's heel strike (meaningful if walking)
+  double phase = 0.0;  ///< 0 ≤ phase < 1, 0 at this leg's heel strike (meaningful if walking)
   bool walking = false;
   bool heel_strike = false;  ///< this leg's heel struck during the last step()
   double hip_flexion_rad = 0.0;
@@ -82,7 +82,7 @@ struct BodyTruth {
   double walk_intensity = 0.0;  ///< 0 standing … 1 walking (the start/stop transient)
   double speed_m_s = 0.0;       ///< forward speed of the pelvis, stride average
   double stride_frequency_hz = 0.0;
-  double heading_rad = 0.0;     ///< about world z, + = left
+  double heading_rad = 0.0;                         ///< about world z, + = left
   std::array<SegmentTruth, kDeviceCount> segments;  ///< by DeviceId
   std::array<LegTruth, kSideCount> legs;            ///< by Side
 };
@@ -101,7 +101,7 @@ struct WearerState {
   double time_s = 0.0;
   Follower speed, intensity, turn_rate, weight_shift, sway_scale;
   double heading_rad = 0.0;
-  double phase_cycles = 0.0;  ///< right leg phase, unwrapped
+  double phase_cycles = 0.0;               ///< right leg phase, unwrapped
   Vec3 forward_position_m = Vec3::Zero();  ///< world, integrated
   Vec3 forward_velocity_m_s = Vec3::Zero();
   std::array<double, kSideCount> plant_deflection_rad{};  ///< thigh flexion − intended

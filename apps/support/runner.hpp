@@ -1,4 +1,4 @@
-// `hesa run`, the composition root on the device (issue 8): devices (simulated wearer or real
+// `hesa run`, the composition root on the device: devices (simulated wearer or real
 // yIMUs through imu::DeviceManager), drives (in-process emulators or SocketCAN), the Cycle, and
 // two threads. The control thread wakes at absolute multiples of the period
 // (runtime::PeriodicClock), runs ControlLoop::tick() and hands a snapshot of the tick to the

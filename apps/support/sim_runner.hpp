@@ -1,4 +1,4 @@
-// The closed-loop simulated HESA (issue 5): the scenario drives the simulated wearer (sim/), the
+// The closed-loop simulated HESA: the scenario drives the simulated wearer (sim/), the
 // simulated yIMUs feed the same Cycle as the live controller, its torques go through the real
 // AK MIT codecs over an in-process CAN bus to drive emulators, whose torque (after the drive
 // dynamics: bandwidth, saturation, heat) pushes the wearer's thighs through the hip plant.

@@ -1,4 +1,4 @@
-// Issue 9: a one-hour 1 kHz static log of a dual-chip device analysed in under 10 s.
+// Target: a one-hour 1 kHz static log of a dual-chip device analysed in under 10 s.
 // BM_CharacteriseDevice1h: every analysis of chip 1, chip 2 and fused (18 channels of 3.6 M
 // samples); BM_BuildDeviceSeries1h: raw register samples → converted and fused series.
 // Reading the CSV file is `hesa analyze`'s other cost (its stderr line reports it); the whole
@@ -52,7 +52,11 @@ void BM_CharacteriseDevice1h(benchmark::State& state) {
   }
   state.counters["samples"] = static_cast<double>(s.samples);
 }
-BENCHMARK(BM_CharacteriseDevice1h)->Unit(benchmark::kSecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CharacteriseDevice1h)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_BuildDeviceSeries1h(benchmark::State& state) {
   const auto raw = raw_samples();
@@ -61,7 +65,11 @@ void BM_BuildDeviceSeries1h(benchmark::State& state) {
     benchmark::DoNotOptimize(s);
   }
 }
-BENCHMARK(BM_BuildDeviceSeries1h)->Unit(benchmark::kSecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_BuildDeviceSeries1h)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace hesa::estimation

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 9's speed target, as a user runs it: `hesa analyze` (read + convert + fuse + analysis +
+# The analysis speed target, as a user runs it: `hesa analyze` (read + convert + fuse + analysis +
 # report + PNG plots + --suggest-config) on a one-hour 1 kHz static log of three dual-/single-
 # chip devices (977 MB CSV, `hesa generate --scenario static_1h --rate-hz 1000 --seed 1`).
 #   tests/bench/analyze/bench_analyze_end_to_end.sh BUILD_DIR [RUNS] [HESA_BINARY]

@@ -1,10 +1,10 @@
-// Cost of the gait phase estimator and the assist strategy per leg and tick (issue 4 target:
+// Cost of the gait phase estimator and the assist strategy per leg and tick (target:
 // ≤ 200 ns per leg), on a synthetic 0.9 Hz hip trajectory sampled at 500 Hz, strategy
 // hesa_phase, assist enabled (the strategy's full path: phase valid, ramp, torque).
 //
 //   BM_<estimator>_OneLeg   one leg: GaitPhaseEstimator::update + AssistController::begin_tick
 //                           (the tick's shared part, counted whole for this one leg) +
-//                           AssistController::step_leg for that leg. The issue's figure.
+//                           AssistController::step_leg for that leg. The target's figure.
 //   BM_<estimator>_TwoLegTick  both legs as the Cycle runs them (two estimators, one
 //                           AssistController::step); the counter ns_per_leg is time / 2.
 //   BM_Component_*          parts alone, for diagnosis.
@@ -101,7 +101,7 @@ void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
   estimation::GaitPhaseConfig gc;
   gc.method = static_cast<std::size_t>(method);
   std::array<estimation::GaitPhaseEstimator, kSideCount> est{estimation::GaitPhaseEstimator(gc),
-                                                            estimation::GaitPhaseEstimator(gc)};
+                                                             estimation::GaitPhaseEstimator(gc)};
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
   std::array<controller::LegAssistInput, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
@@ -117,9 +117,9 @@ void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
   };
   for (std::size_t w = 0; w < kWarmupTicks; ++w) tick();
   for (auto _ : state) tick();
-  state.counters["ns_per_leg"] = benchmark::Counter(
-      static_cast<double>(2 * state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_leg"] =
+      benchmark::Counter(static_cast<double>(2 * state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_PhasePortrait_OneLeg(benchmark::State& s) {

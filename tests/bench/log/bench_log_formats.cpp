@@ -1,4 +1,4 @@
-// raw-log v1 parsing throughput (issue 2 target: >= 200 MB/s, one hour of three devices at
+// raw-log v1 parsing throughput (target: >= 200 MB/s, one hour of three devices at
 // 500 Hz in about two seconds). Figures in BENCHMARKS.md, "Data formats".
 //
 //   build/release/tests/bench/log/bench_log_formats

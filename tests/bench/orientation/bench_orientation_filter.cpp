@@ -1,4 +1,4 @@
-// OrientationFilter::update() cost per call (issue 3: the whole per-device update has a 300 ns
+// OrientationFilter::update() cost per call (the whole per-device update has a 300 ns
 // median budget; this is the orientation share). Inputs cycle through a precomputed movement so
 // the branches (rest/no rest, trust) are exercised as in use.
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
 # Accuracy of the estimation and gait-phase pipeline against the sim/ generator's truth and the
-# real walking log (issues 3 and 4, "Done means"). Release: each test runs in well under 60 s.
+# real walking log (the accuracy requirements). Release: each test runs in well under 60 s.
 hesa_test(test_hip_accuracy SOURCES test_hip_accuracy.cpp
           DEPS hesa::sim hesa::estimation LABELS integration)
 target_include_directories(test_hip_accuracy PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-// Issue 4, "Done means": on generated walking (sim/ preset walk_10min: speeds 0.6-1.6 m/s with
+// Gait phase accuracy on generated walking (sim/ preset walk_10min: speeds 0.6-1.6 m/s with
 // ramps, a start after 10 s standing, 3 stops and restarts, 4 turns, mounting errors up to
 // 15 deg), fed with the ESTIMATED hip angles of the BodyEstimator as the Cycle feeds them (only
 // while the angles are valid), for both phase estimators:
@@ -170,7 +170,7 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
       EXPECT_LE(std::abs(r.mean_err), 0.01);  // max_flexion_phase is calibrated
       EXPECT_LE(r.misses, r.strikes / 50);
       EXPECT_GT(r.strikes, 400);
-      // Issue 4 targets, both estimators (measured: BENCHMARKS.md, "Gait phase and assist").
+      // The targets, both estimators (measured: BENCHMARKS.md, "Gait phase and assist").
       EXPECT_LE(r.rmse, 0.03);
       EXPECT_LE(r.hs_mae_ms, 30.0);
       // Two-sided: an error of exactly zero would mean the truth is scored against itself.

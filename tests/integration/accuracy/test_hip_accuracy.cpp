@@ -1,4 +1,4 @@
-// Issue 3, "Done means": generated walking (sim/ preset walk_10min: 600 s, 0.6-1.6 m/s with
+// Hip angle accuracy on generated walking (sim/ preset walk_10min: 600 s, 0.6-1.6 m/s with
 // ramps, 3 stops, 4 turns, mounting errors up to 15 deg, devices warming 22 -> 34 deg C), the
 // estimation pipeline of the Cycle (BodyEstimator, standing calibration at the start, then the
 // flexion axes from the first strides). Hip flexion RMSE <= 2.0 deg, adduction and internal

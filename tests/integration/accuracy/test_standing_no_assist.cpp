@@ -1,4 +1,4 @@
-// Issue 4, "Done means": 60 s of generated quiet standing with weight shifts (sim/ preset
+// No assistance while standing: 60 s of generated quiet standing with weight shifts (sim/ preset
 // standing_60s_weight_shift: ±5 cm lateral pelvis shift every 8 s, sway, mounting <= 10 deg)
 // through the closed-loop simulator (apps/support/sim_runner.hpp: the whole Cycle, the drives on
 // the in-process CAN bus) with config/hesa.yaml, the strategy forced to hesa_phase and the

@@ -1,4 +1,4 @@
-// Issue 3, "Done means": the generated one-hour static log (sim/ preset static_1h: on a table,
+// Static accuracy on the generated one-hour static log (sim/ preset static_1h: on a table,
 // constant temperature, no mounting error; the thesis's error model with a 0.4 common-mode
 // share). Heading drift of the fused device <= 0.5 deg/h (goal 0.1 deg/h), and the fused
 // device's noise and bias instability lower than either chip alone.
@@ -170,7 +170,7 @@ TEST(StaticFusion, OneHourHeadingDriftNoiseAndBiasInstability) {
     std::printf("%-7s heading drift %.4f deg/h (max excursion %.4f deg over %.3f h)\n", names[k],
                 drift[k], max_excursion[k] * kDegPerRad, hours);
   }
-  EXPECT_LE(drift[0], 0.5);  // issue 3; goal 0.1 deg/h
+  EXPECT_LE(drift[0], 0.5);  // requirement; goal 0.1 deg/h
   EXPECT_LE(max_excursion[0] * kDegPerRad, 0.5);
 
   const char* ch_names[6] = {"gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z"};

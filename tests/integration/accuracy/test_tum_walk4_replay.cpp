@@ -1,9 +1,9 @@
 // The real walking log ../shared/data/walking/tum_walk4.raw.csv (si, single-chip, no standing
 // period, unaligned sensors) replayed through the whole Cycle (apps/support/replay.hpp, as
 // `hesa replay` runs it) with config/replay-tum-walk4.yaml.
-//   Issue 3: replays without a fault, hip flexion peak-to-peak per detected stride in
+//   Estimation: replays without a fault, hip flexion peak-to-peak per detected stride in
 //            [25, 70] deg.
-//   Issue 4: one detected stride per real stride, phase increasing within each stride.
+//   Gait phase: one detected stride per real stride, phase increasing within each stride.
 // Real strides are counted independently of the estimator, from each thigh's raw gyroscope:
 // the dominant rotation axis (largest-variance direction of the angular velocity, = the
 // sagittal axis of a walking thigh), the rate about it low-passed (two passes of a 0.15 s

@@ -1,4 +1,4 @@
-// Done means (issue 3): orientation on the four BROAD trials, one parameter set for all (the
+// Orientation accuracy on the four BROAD trials, one parameter set for all (the
 // defaults), mean inclination RMSE ≤ 1.0° (goal ≤ 0.7°), scored as ../shared/data/README.md
 // says. Two-sided: a sudden improvement is also a change someone should look at.
 #include <gtest/gtest.h>
@@ -42,7 +42,7 @@ TEST(BroadOrientation, AllFourTrialsOneParameterSetMeetTheInclinationTarget) {
   }
   const double mean_deg = sum_deg / 4.0;
   std::printf("BROAD mean inclination RMSE %.3f deg\n", mean_deg);
-  EXPECT_LE(mean_deg, 1.0);  // Done means
+  EXPECT_LE(mean_deg, 1.0);  // the requirement
   EXPECT_LE(mean_deg, 0.7);  // the goal, reached: keep it
   EXPECT_GT(mean_deg, 0.2);  // two-sided
 }

@@ -1,7 +1,7 @@
-// Issue 3: "the controller applies [the thermal calibration] from each chip's own temperature
-// sensor". devices.<name>.calibration_file names the CALIB.yaml of `hesa calibrate --thermal`
-// (relative to the device file); load_hesa_config() reads it strictly and the DeviceEstimator
-// subtracts the polynomial each sample at the chip's temperature.
+// The controller applies the thermal calibration from each chip's own temperature sensor.
+// devices.<name>.calibration_file names the CALIB.yaml of `hesa calibrate --thermal` (relative to
+// the device file); load_hesa_config() reads it strictly and the DeviceEstimator subtracts the
+// polynomial each sample at the chip's temperature.
 //
 // End to end: the generator's static_thermal_ramp (20 min on a table, warming 22 -> ~46 degC,
 // seed 7) -> raw log -> run_thermal_calibration -> CALIB.yaml; a device file naming it; a

@@ -2,7 +2,7 @@
 # Runs the i2c-stub test binary ($1, extra args passed on) inside a user-mode-linux guest with
 # the host root mounted read-only, no network, and i2c-core, i2c-dev and
 # i2c-stub chip_addr=0x68,0x69 loaded from Debian's user-mode-linux modules. Exit code: the
-# test binary's. (Stopgap until scripts/guest/run-in-uml.sh from the CAN issue is on main.)
+# test binary's.
 set -euo pipefail
 binary=$(readlink -f "$1"); shift
 uml=$(command -v linux.uml || command -v linux || true)

@@ -1,4 +1,4 @@
-# `hesa phase` (issue 4, "What to build" 4) end to end: the binary on generated angle files.
+# `hesa phase` end to end: the binary on generated angle files.
 hesa_test(test_hesa_phase SOURCES test_hesa_phase.cpp
           DEPS hesa::app_support hesa::drivers hesa::sim LABELS integration)
 target_include_directories(test_hesa_phase PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,19 +1,18 @@
-// `hesa phase` end to end (issue 4, "What to build" 4): the `hesa` binary is run on angle files
+// `hesa phase` end to end: the `hesa` binary is run on angle files
 // written here, and its output file is read back and scored.
 //   - generated angles with known truth phase: a 1 Hz sinusoid (velocity its exact derivative)
 //     and the sim/ wearer's normative hip curve (walking at changing speed, a stop, a restart),
 //     for both estimators: walking detected, the phase increasing within each stride, and the
-//     phase RMSE against the truth <= 3 % of the gait cycle once converged (issue 4's line);
+//     phase RMSE against the truth <= 3 % of the gait cycle once converged (the requirement);
 //   - standing (constant angle; slow sway) gives walking 0 and an empty phase on every row;
 //   - every malformed input gives exit 1, a message naming FILE:LINE, and no output file;
-//   - `hesa phase --help` exits 0; `hesa --help` no longer lists phase as "not built yet".
+//   - `hesa phase --help` exits 0; `hesa --help` lists phase with its description.
 // Truth and estimate share the zero convention: gait phase 0 at heel strike, maximum hip flexion
 // at gait.max_flexion_phase (docs/gait.md). For the sinusoid the truth phase is defined with the
 // device file's calibrated max_flexion_phase; for the wearer's curve (lag-free angles, so the
 // calibrated value, which includes the controller's filter lag, does not apply) the config is
 // the device file with max_flexion_phase set to the curve's own phase of maximum flexion.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -102,7 +101,7 @@ struct Score {
   double sum_err = 0.0;
   std::size_t backward_steps = 0;  ///< the phase decreased without wrapping (within a stride)
   double largest_backward_step = 0.0;
-  std::size_t wraps = 0;           ///< estimated heel strikes (phase wrapped from > 0.5 to < 0.5)
+  std::size_t wraps = 0;  ///< estimated heel strikes (phase wrapped from > 0.5 to < 0.5)
   double rmse() const { return std::sqrt(sum_err2 / static_cast<double>(converged_with_phase)); }
   double mean() const { return sum_err / static_cast<double>(converged_with_phase); }
   double coverage() const {
@@ -111,7 +110,7 @@ struct Score {
 };
 
 /// Scores an output against the truth. Converged: from the 3rd truth heel strike after the
-/// onset of each truth walking bout on (issue 4: converged within 3 strides), while walking.
+/// onset of each truth walking bout on (required: converged within 3 strides), while walking.
 Score score(const log::PhaseCsv& out, const std::vector<double>& t_s,
             const std::vector<Truth>& truth) {
   Score s;
@@ -191,17 +190,18 @@ TEST(HesaPhase, Sinusoid1Hz30sBothEstimators) {
   write_file(input, text);
   for (const char* estimator : kEstimators) {
     const std::string output = scratch(std::string("sinusoid_") + estimator + ".out.csv");
-    const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " + estimator +
-                       " --input " + input + " --output " + output);
+    const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " +
+                                 estimator + " --input " + input + " --output " + output);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const log::PhaseCsv out = log::read_phase_csv(output);
     ASSERT_NE(out.metadata.find("estimator"), nullptr);
     EXPECT_EQ(*out.metadata.find("estimator"), estimator);
     const Score s = score(out, t_s, truth);
-    std::printf("sinusoid %-19s walking from %.3f s, coverage %.4f, phase RMSE %.3f %% (mean "
-                "%+.3f %%), %zu strides, %zu backward steps\n",
-                estimator, s.first_walking_s, s.coverage(), 100.0 * s.rmse(), 100.0 * s.mean(),
-                s.wraps, s.backward_steps);
+    std::printf(
+        "sinusoid %-19s walking from %.3f s, coverage %.4f, phase RMSE %.3f %% (mean "
+        "%+.3f %%), %zu strides, %zu backward steps\n",
+        estimator, s.first_walking_s, s.coverage(), 100.0 * s.rmse(), 100.0 * s.mean(), s.wraps,
+        s.backward_steps);
     // Walking is declared after gait.events.strides_to_confirm (2) strides, well before 4 s.
     EXPECT_GT(s.first_walking_s, 0.0) << estimator;
     EXPECT_LT(s.first_walking_s, 4.0) << estimator;
@@ -216,7 +216,7 @@ TEST(HesaPhase, Sinusoid1Hz30sBothEstimators) {
     EXPECT_GE(s.wraps, 26u) << estimator;
     EXPECT_LE(s.wraps, 28u) << estimator;
     EXPECT_GE(s.coverage(), 0.99) << estimator;
-    EXPECT_LE(s.rmse(), 0.03) << estimator;  // issue 4: phase RMSE <= 3 % of the gait cycle
+    EXPECT_LE(s.rmse(), 0.03) << estimator;  // required: phase RMSE <= 3 % of the gait cycle
     std::remove(output.c_str());
   }
   std::remove(input.c_str());
@@ -254,8 +254,7 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
   device.replace(at + key.size(), end - (at + key.size()), value);
   const std::string config = scratch("lag_free.yaml");
   write_file(config, device);
-  ASSERT_DOUBLE_EQ(load_hesa_config(config).cycle.gait.max_flexion_phase,
-                   std::stod(value));
+  ASSERT_DOUBLE_EQ(load_hesa_config(config).cycle.gait.max_flexion_phase, std::stod(value));
 
   const sim::Scenario scenario = sim::parse_scenario(
       "name phase_tool\n"
@@ -288,15 +287,16 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
   for (const char* estimator : kEstimators) {
     const std::string output = scratch(std::string("wearer_") + estimator + ".out.csv");
     const CommandResult r = hesa("phase --quiet --config " + config + " --estimator " + estimator +
-                       " --input " + input + " --output " + output);
+                                 " --input " + input + " --output " + output);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const log::PhaseCsv out = log::read_phase_csv(output);
     const Score s = score(out, t_s, truth);
-    std::printf("wearer   %-19s walking from %.3f s, coverage %.4f, phase RMSE %.3f %% (mean "
-                "%+.3f %%), %zu estimated / %zu truth strides, %zu backward steps (largest "
-                "%.3f %%)\n",
-                estimator, s.first_walking_s, s.coverage(), 100.0 * s.rmse(), 100.0 * s.mean(),
-                s.wraps, truth_strides, s.backward_steps, 100.0 * s.largest_backward_step);
+    std::printf(
+        "wearer   %-19s walking from %.3f s, coverage %.4f, phase RMSE %.3f %% (mean "
+        "%+.3f %%), %zu estimated / %zu truth strides, %zu backward steps (largest "
+        "%.3f %%)\n",
+        estimator, s.first_walking_s, s.coverage(), 100.0 * s.rmse(), 100.0 * s.mean(), s.wraps,
+        truth_strides, s.backward_steps, 100.0 * s.largest_backward_step);
     // Standing 5 s: no walking before the wearer walks.
     EXPECT_GT(s.first_walking_s, 5.0) << estimator;
     // The stop: walking 0 again within the stop (8 s) and no phase there.
@@ -306,7 +306,7 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
     }
     EXPECT_EQ(walking_in_stop, 0u) << estimator;
     if (std::string(estimator) == "phase_portrait") {
-      // The default estimator: monotone within every stride (as issue 4 requires on tum_walk4).
+      // The default estimator: monotone within every stride (as required on tum_walk4).
       EXPECT_EQ(s.backward_steps, 0u) << estimator;
     } else {
       // The oscillator re-anchors its offset at each maximum-flexion event (a circular
@@ -318,7 +318,7 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
     }
     EXPECT_GT(s.converged_rows, 20000u) << estimator;
     EXPECT_GE(s.coverage(), 0.95) << estimator;
-    EXPECT_LE(s.rmse(), 0.03) << estimator;  // issue 4: phase RMSE <= 3 % of the gait cycle
+    EXPECT_LE(s.rmse(), 0.03) << estimator;  // required: phase RMSE <= 3 % of the gait cycle
     std::remove(output.c_str());
   }
   std::remove(input.c_str());
@@ -344,8 +344,8 @@ TEST(HesaPhase, StandingGivesWalkingZeroAndNoPhase) {
     const std::string output = scratch(std::string("standing_") + c.name + ".out.csv");
     write_file(input, text);
     for (const char* estimator : kEstimators) {
-      const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " + estimator +
-                         " --input " + input + " --output " + output);
+      const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " +
+                                   estimator + " --input " + input + " --output " + output);
       ASSERT_EQ(r.exit_code, 0) << r.err;
       const log::PhaseCsv out = log::read_phase_csv(output);
       ASSERT_EQ(out.rows.size(), 30000u) << c.name;
@@ -399,8 +399,8 @@ TEST(HesaPhase, MalformedInputIsRefusedNamingTheLine) {
     const std::string output = scratch(std::string("bad_") + c.name + ".out.csv");
     write_file(input, c.text);
     std::remove(output.c_str());
-    const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --input " + input +
-                       " --output " + output);
+    const CommandResult r =
+        hesa("phase --quiet --config " + kDeviceFile + " --input " + input + " --output " + output);
     EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.err;
     const std::string where = input + ":" + std::to_string(c.line) + ":";
     EXPECT_NE(r.err.find(where), std::string::npos) << c.name << ": " << r.err;
@@ -414,8 +414,8 @@ TEST(HesaPhase, MissingInputOrConfigAndBadArgumentsAreRefused) {
   const std::string output = scratch("missing.out.csv");
   const std::string missing = scratch("does_not_exist.csv");
   std::remove(missing.c_str());
-  CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --input " + missing + " --output " +
-               output);
+  CommandResult r =
+      hesa("phase --quiet --config " + kDeviceFile + " --input " + missing + " --output " + output);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find(missing + ": cannot open"), std::string::npos) << r.err;
   EXPECT_FALSE(exists(output));
@@ -440,9 +440,9 @@ TEST(HesaPhase, MissingInputOrConfigAndBadArgumentsAreRefused) {
   // The well-formed one-row file itself is accepted (the refusals above are about what they say).
   r = hesa("phase --quiet --config " + kDeviceFile + " --input " + input + " --output " + output);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(read_text(output),
-            "# source: hesa phase\n# input: " + input + "\n# config: " + kDeviceFile +
-                "\n# estimator: phase_portrait\nt_s,gait_phase,walking\n0,,0\n");
+  EXPECT_EQ(read_text(output), "# source: hesa phase\n# input: " + input +
+                                   "\n# config: " + kDeviceFile +
+                                   "\n# estimator: phase_portrait\nt_s,gait_phase,walking\n0,,0\n");
   std::remove(input.c_str());
   std::remove(output.c_str());
 }
@@ -461,7 +461,6 @@ TEST(HesaPhase, HelpDescribesTheBuiltCommand) {
   const auto at = r.out.find("\n  phase ");
   ASSERT_NE(at, std::string::npos) << r.out;
   const std::string line = r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1);
-  EXPECT_EQ(line.find("not built yet"), std::string::npos) << line;
   EXPECT_NE(line.find("gait phase estimator"), std::string::npos) << line;
 }
 

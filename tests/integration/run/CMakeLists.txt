@@ -1,4 +1,4 @@
-# hesa run (issue 8): the real-time runner, its DDS telemetry (state, events, device health)
+# hesa run: the real-time runner, its DDS telemetry (state, events, device health)
 # beside `hesa monitor`, the stalled-subscriber case (S17), the run recording's replay (S33),
 # and the missing-hardware errors. Timing numbers are printed, never asserted.
 hesa_test(test_run_no_alloc SOURCES test_run_no_alloc.cpp

@@ -1,5 +1,5 @@
 // Each estimate of the IMU characterisation recovers the known parameter of a synthetic process
-// within 5 % (issue 9): white noise, rate random walk, first-order Markov, a bias ramp, a
+// within 5 %: white noise, rate random walk, first-order Markov, a bias ramp, a
 // temperature line. Seeded; minutes of data.
 #include <gtest/gtest.h>
 

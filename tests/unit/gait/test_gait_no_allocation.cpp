@@ -1,4 +1,4 @@
-// Issue 4: the phase estimator and the strategy step allocate nothing (DESIGN.md: no heap on
+// The phase estimator and the strategy step allocate nothing (DESIGN.md: no heap on
 // the control thread). This binary replaces the global operator new
 // (tests/support/allocation_counter.hpp) to count allocations around both estimators and every
 // strategy over walking, stopping and invalid input.

@@ -71,7 +71,7 @@ void read_with_prefix(const std::string& name, const std::string& path, const st
   }
 }
 
-TEST(BadCorpus, TableCoversEveryFileAndHasTheIssueCases) {
+TEST(BadCorpus, TableCoversEveryFileAndHasTheRequiredCases) {
   const auto cases = load_table();
   std::set<std::string> listed;
   for (const auto& c : cases)

@@ -1,5 +1,5 @@
 // OrientationFilter: closed-form cases, invariants, split/restore, bad inputs, and the static
-// heading drift on synthetic signals (issue 3, "Orientation filter").
+// heading drift on synthetic signals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -190,7 +190,7 @@ TEST(OrientationFilter, MovementIsNotRestAndFreezesTheBias) {
   EXPECT_LT((f.state().gyro_bias_rad_s - learned).norm(), deg_to_rad(0.03));
 }
 
-// Heading drift of a static device (Done means: ≤ 0.5 °/h, goal ≤ 0.1 °/h) on a synthetic hour
+// Heading drift of a static device (required: ≤ 0.5 °/h, goal ≤ 0.1 °/h) on a synthetic hour
 // at 100 Hz: white noise, static bias and a first-order Markov drifting bias (thesis Tables
 // 2.9–2.12). The generator engineer's static log replaces this signal later.
 TEST(OrientationFilter, StaticHeadingDriftOverOneSyntheticHourIsBelowTheGoal) {

@@ -1,4 +1,4 @@
-// update() allocates nothing (issue 3: no heap allocation in the per-device update). The global
+// update() allocates nothing (no heap allocation in the per-device update). The global
 // operator new of this test binary (tests/support/allocation_counter.hpp) counts allocations.
 #include <gtest/gtest.h>
 

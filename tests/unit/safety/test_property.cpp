@@ -1,4 +1,4 @@
-// Property test over randomized ticks (issue 5, "Done means"): random configs within the
+// Property test over randomized ticks: random configs within the
 // schema's ranges, random sample streams and operator inputs, random faults. Every tick, per
 // side:
 //   P1 the command is finite;
