@@ -54,6 +54,9 @@ class Generator {
   std::uint64_t total_ticks() const noexcept { return total_ticks_; }
   /// Host time of the current tick.
   std::int64_t stamp_ns() const noexcept;
+  /// Moves the host clock of tick 0 (a live run starts it at the first deadline). Only before
+  /// the first step.
+  void set_start_time_ns(std::int64_t ns) noexcept { config_.start_time_ns = ns; }
 
   /// Advances one tick (1 / rate_hz) and samples every device. May be called past the end
   /// (the last segment continues). No heap allocation. // rt-safe

@@ -39,18 +39,22 @@ struct Expectation {
 
 Expectation expectation(FaultKind k, const SafetyConfig& s, double period_s) {
   const double t2 = 2.0 * period_s;
+  // A fault carried by a sample is seen by the first tick at or after the sample's arrival: the
+  // sample arrives after its period boundary (the device's stagger and jitter) and so waits up
+  // to one more period for that tick.
+  const double ts = t2 + period_s;
   switch (k) {
-    case FaultKind::kImuDropout: return {true, Fault::kImuStale, Limit::kNone, s.stream_timeout_s + t2, "S12"};
+    case FaultKind::kImuDropout: return {true, Fault::kImuStale, Limit::kNone, s.stream_timeout_s + ts, "S12"};
     case FaultKind::kImuStuck:
       return {true, Fault::kImuStale, Limit::kNone,
-              static_cast<double>(s.stuck_samples_limit) * period_s + t2, "S21"};
+              static_cast<double>(s.stuck_samples_limit) * period_s + ts, "S21"};
     // The share is kept over a sliding 1 s window of ticks: more than share × 1 s of saturated
     // samples, plus the window's tick resolution.
     case FaultKind::kImuSaturation: return {true, Fault::kImuSaturated, Limit::kNone, s.saturation_share_limit + 0.03, "S22"};
-    case FaultKind::kImuNan: return {true, Fault::kNone, Limit::kNone, t2, "S3/S24"};
-    case FaultKind::kTimestampJump: return {true, Fault::kBadTimestamp, Limit::kNone, t2, "S19"};
-    case FaultKind::kDeadChip: return {true, Fault::kNone, Limit::kNone, s.chip_disagreement_time_s + t2, "S23"};
-    case FaultKind::kChipDisagreement: return {true, Fault::kChipDisagreement, Limit::kNone, s.chip_disagreement_time_s + t2, "S23"};
+    case FaultKind::kImuNan: return {true, Fault::kNone, Limit::kNone, ts, "S3/S24"};
+    case FaultKind::kTimestampJump: return {true, Fault::kBadTimestamp, Limit::kNone, ts, "S19"};
+    case FaultKind::kDeadChip: return {true, Fault::kNone, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
+    case FaultKind::kChipDisagreement: return {true, Fault::kChipDisagreement, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
     case FaultKind::kSequenceGaps: return {true, Fault::kSampleLoss, Limit::kNone, 0.05, "S20"};
     case FaultKind::kFeedbackLoss: return {true, Fault::kActuatorFeedbackStale, Limit::kNone, s.stream_timeout_s + t2 + period_s, "S12"};
     case FaultKind::kBusOff: return {true, Fault::kCanBusOff, Limit::kNone, t2, "S28"};

@@ -1,9 +1,9 @@
-// `hesa run`, the composition root on the device: devices (simulated wearer or real
-// yIMUs through imu::DeviceManager), drives (in-process emulators or SocketCAN), the Cycle, and
-// two threads. The control thread wakes at absolute multiples of the period
-// (runtime::PeriodicClock), runs ControlLoop::tick() and hands a snapshot of the tick to the
-// telemetry thread through an SPSC queue (a full queue drops and counts: the control thread
-// never blocks, S17). The telemetry thread publishes over DDS and writes the run recording.
+// `hesa run`, the composition root on the device: devices (simulated wearer or real yIMUs
+// through imu::DeviceManager), drives (in-process emulators or SocketCAN), the Cycle, and two
+// threads. The control thread runs the loop driver on the real-time clock (it wakes at
+// absolute multiples of the period) and hands a snapshot of each tick to the telemetry thread
+// through an SPSC queue (a full queue drops and counts: the control thread never blocks, S17).
+// The telemetry thread publishes over DDS and writes the run recording.
 #pragma once
 
 #include <atomic>
@@ -16,6 +16,8 @@
 #include "common/spsc_queue.hpp"
 #include "common/tick.hpp"
 #include "drivers/dds/telemetry.hpp"
+#include "controller/runtime/loop_driver.hpp"
+#include "controller/runtime/real_time_clock.hpp"
 #include "drivers/imu/device_health.hpp"
 
 namespace hesa {
@@ -54,8 +56,12 @@ struct RunSnapshot {
 };
 using SnapshotQueue = SpscQueue<RunSnapshot, 1024>;
 
-/// The control thread's state: devices, drives, the Cycle, and the loop body. Built before the
-/// control thread starts (allocates); tick() is rt-safe.
+/// The control thread's parts: the Cycle, the sample source (simulated wearer or the yIMU
+/// readers), the actuator sink (emulated drives, CAN drives or none), the operator (signals and
+/// the scripted assist request), the real-time clock and the loop driver
+/// (controller/runtime/loop_driver.hpp), whose observer hands each tick to the telemetry
+/// thread through an SPSC queue (a full queue drops and counts: the control thread never
+/// blocks, S17). Built before the control thread starts (allocates); ticking is rt-safe.
 class ControlLoop {
  public:
   /// Throws std::runtime_error naming the key, the device or interface and what to do when
@@ -67,12 +73,13 @@ class ControlLoop {
 
   /// Starts the real devices' reader threads (none with simulated devices).
   void start_devices();
-  /// rt-safe, allocation-free: one control tick at monotonic time now_ns (real devices; the
-  /// simulated wearer keeps its own clock, one step per tick). `previous_overran` goes into
-  /// TickInput::previous_tick_overran (S11); `release` withdraws the operator's assist request
-  /// (shutdown). Pushes the snapshot (drops and counts when the queue is full).
-  void tick(std::int64_t now_ns, bool previous_overran, bool release,
-            const dds::LoopStatsValues& loop) noexcept;
+  /// Starts the clocks at the first deadline (the simulated wearer's clock too).
+  void start_clock(std::int64_t first_deadline_ns) noexcept;
+  /// The control thread's loop: ticks at the control rate until `stop`, then winds down
+  /// (assist released, torque ramps to zero) and disables the drives.
+  runtime::LoopEnd run(const runtime::StopRule& stop);
+  /// One tick at time now_ns without the clock (tests in simulated time). rt-safe.
+  void tick(std::int64_t now_ns, bool previous_overran, bool release) noexcept;
   /// rt-safe: zero torque command and drives disabled (end of shutdown).
   void disable_drives(std::int64_t now_ns) noexcept;
 
@@ -81,11 +88,10 @@ class ControlLoop {
   /// simulated or absent device.
   bool reader_health(DeviceId device, std::int64_t now_ns, imu::DeviceHealth& out) const noexcept;
   bool device_present(DeviceId device) const noexcept;
-  /// CLOCK_MONOTONIC right after the tick's command frames were handed to the bus.
-  std::int64_t last_frame_ns() const noexcept { return last_frame_ns_; }
-  std::uint64_t ticks() const noexcept { return ticks_; }
-  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
-  SnapshotQueue& queue() noexcept { return *queue_; }
+  const runtime::RealTimeClock& clock() const noexcept;
+  std::uint64_t ticks() const noexcept;
+  std::uint64_t dropped() const noexcept;
+  SnapshotQueue& queue() noexcept;
   bool simulated_devices() const noexcept { return simulated_devices_; }
   /// "simulated wearer (scenario default_30s)", "serial /dev/ttyUSB0 …".
   const std::string& description() const noexcept { return description_; }
@@ -95,33 +101,20 @@ class ControlLoop {
 
  private:
   struct Parts;
+  void build_simulated(const HesaConfig& config, const RunOptions& options, int sim_drives,
+                       int real_drives);
+  void build_real(const HesaConfig& config, const RunOptions& options, int sim_drives,
+                  int real_drives);
+  void build_driver();
   std::unique_ptr<Parts> parts_;
-  std::unique_ptr<SnapshotQueue> queue_;
-  std::unique_ptr<RunSnapshot> scratch_;
-  std::uint64_t ticks_ = 0;
-  std::array<std::uint64_t, kDeviceCount> samples_{};
-  std::atomic<std::uint64_t> dropped_{0};
   bool simulated_devices_ = true;
-  bool drives_on_ = false;
-  bool last_reset_ = false;
-  std::int64_t last_frame_ns_ = 0;
   int accel_range_g_ = 4;
   int gyro_range_dps_ = 500;
   std::string description_;
-  const std::atomic<bool>* emergency_stop_ = nullptr;
-  const std::atomic<bool>* reset_ = nullptr;
-  AssistOperator assist_operator_;  ///< presses assist in standby, again after a refusal
-  Mode last_mode_ = Mode::kBoot;
 };
 
-/// One overrun (S11) and what the tick before it spent: attribution of the late deadline.
-struct OverrunRecord {
-  std::uint64_t tick = 0;            ///< the tick that saw previous_tick_overran
-  double previous_wake_late_us = 0;  ///< how late the previous tick woke
-  double previous_step_us = 0;       ///< how long the previous tick's ControlLoop::tick took
-  double previous_end_late_us = 0;   ///< how far past its deadline the previous tick ended
-};
-inline constexpr std::size_t kOverrunRecords = 16;
+using runtime::kOverrunRecords;
+using runtime::OverrunRecord;
 
 struct RunReport {
   std::uint64_t ticks = 0;

@@ -30,8 +30,11 @@ class SimPlant {
   SimPlant(const SimPlant&) = delete;
   SimPlant& operator=(const SimPlant&) = delete;
 
-  /// The simulated clock: the stamp of the next samples (ns).
+  /// The simulated clock: the base stamp of the samples of the latest step (ns); the next
+  /// step's samples are stamped one period later (plus each device's stagger and jitter).
   std::int64_t stamp_ns() const noexcept { return generator_->stamp_ns(); }
+  /// Starts the simulated clock at `ns` (before the first step).
+  void set_start_time_ns(std::int64_t ns) noexcept { generator_->set_start_time_ns(ns); }
   /// One period: the drives apply last period's command (physics), answer over the bus, the
   /// host side polls their replies, and the wearer moves one sample under the exoskeleton's
   /// (plus `hw`'s external) torque. Returns the period's samples. rt-safe.

@@ -1,40 +1,78 @@
 #include "apps/support/sim_runner.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 
-#include "apps/support/operator_script.hpp"
+#include "apps/support/loop_parts.hpp"
 #include "apps/support/setup.hpp"
 #include "apps/support/sim_plant.hpp"
+#include "apps/support/sim_source.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
-#include "drivers/can/actuator_bus.hpp"
-#include "drivers/can/ak_mit_actuator.hpp"
-#include "drivers/can/ak_mit_emulator.hpp"
-#include "drivers/can/bus.hpp"
-#include "drivers/can/in_process_bus.hpp"
-#include "drivers/log/event_log.hpp"
-#include "drivers/log/raw_log.hpp"
-#include "drivers/log/replay_out.hpp"
-#include "drivers/log/tick_log.hpp"
-#include "sim/drive_dynamics.hpp"
-#include "sim/generator.hpp"
+#include "controller/runtime/loop_driver.hpp"
 #include "sim/scenario.hpp"
 
 namespace hesa {
 
 namespace {
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  return f;
-}
+/// The result's figures, the caller's callbacks and progress.
+class SimObserver final : public runtime::TickObserver {
+ public:
+  SimObserver(SimResult& result, const SimOptions& options, const controller::Cycle& cycle,
+              const SimPlant& plant, std::int64_t start_ns, std::uint64_t total_ticks)
+      : result_(result),
+        options_(options),
+        cycle_(cycle),
+        plant_(plant),
+        start_ns_(start_ns),
+        total_ticks_(total_ticks) {}
+
+  void on_tick(const TickInput& in, const TickOutput& out) override {
+    result_.faults_seen.merge(out.faults);
+    result_.final_mode = out.mode;
+    if (out.mode == Mode::kAssist) ++result_.assist_ticks;
+    for (const LegState& leg : out.legs) {
+      result_.peak_abs_torque_nm = std::max(result_.peak_abs_torque_nm,
+                                            std::abs(leg.torque_command_nm));
+    }
+    result_.events += out.event_count;
+    for (std::uint8_t e = 0; e < out.event_count; ++e) {
+      if (out.events[e].kind == EventKind::kRefused && result_.first_refusal.empty()) {
+        note_refusal(in.stamp_ns);
+      }
+    }
+    if (options_.on_tick) options_.on_tick(out, plant_.generator().truth());
+    ++result_.ticks;
+    const double done = static_cast<double>(result_.ticks) / static_cast<double>(total_ticks_);
+    if (options_.progress && done >= next_progress_) {
+      options_.progress(done);
+      next_progress_ += 0.02;
+    }
+  }
+
+ private:
+  void note_refusal(std::int64_t stamp_ns) {
+    const auto failures = cycle_.pre_assist_failures();
+    result_.first_refusal =
+        "at t = " + std::to_string(static_cast<double>(stamp_ns - start_ns_) * 1e-9) + " s:";
+    for (std::size_t c = 0; c < safety::kPreAssistCheckCount; ++c) {
+      if (failures.test(static_cast<safety::PreAssistCheck>(1u << c))) {
+        result_.first_refusal += " " + std::string(safety::kPreAssistCheckNames[c]);
+      }
+    }
+  }
+
+  SimResult& result_;
+  const SimOptions& options_;
+  const controller::Cycle& cycle_;
+  const SimPlant& plant_;
+  std::int64_t start_ns_;
+  std::uint64_t total_ticks_;
+  double next_progress_ = 0.02;
+};
 
 }  // namespace
 
@@ -51,144 +89,56 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
     throw std::runtime_error("the controller refuses this config: " + problem);
   }
   const double dt_s = cycle_config.period_s;
+  const std::int64_t period_ns = s_to_ns(dt_s);
 
-  // The wearer, the yIMUs and the drives (apps/support/sim_plant.hpp).
+  // The wearer, the yIMUs and the drives (apps/support/sim_plant.hpp), the faults.
   const ImuDeviceConfig& torso = config.devices[DeviceId::kTorso];
   auto plant = std::make_unique<SimPlant>(config, scenario, options.seed);
-  can::ActuatorBus& actuators = plant->actuators();
-
+  const std::int64_t start_ns = plant->stamp_ns();
   sim::FaultInjector injector(options.faults, static_cast<double>(torso.accel_range_g),
                               static_cast<double>(torso.gyro_range_dps), SampleUnits::kRaw);
+  std::array<bool, kDeviceCount> present{};
+  for (std::size_t i = 0; i < kDeviceCount; ++i) present[i] = config.devices.device[i].present;
+  SimWearerSource source(*plant, present, period_ns, &injector);
+  SimFaultHook hook(injector, start_ns);
+  BusActuators drives(plant->actuators(), false);
+  ScriptedOperator::Options oo;
+  oo.ticks_per_s = config.control.rate_hz;
+  oo.assist = options.assist;
+  if (options.reset_at_s >= 0.0) oo.reset_at_ns = start_ns + s_to_ns(options.reset_at_s);
+  ScriptedOperator op(oo);
 
   // Outputs.
-  std::ofstream raw_file, tick_file, out_file, event_file;
-  std::unique_ptr<log::RawLogWriter> raw_writer;
-  std::unique_ptr<log::TickLogWriter> tick_writer;
-  std::unique_ptr<log::ReplayOutWriter> out_writer;
-  std::unique_ptr<log::EventLogWriter> event_writer;
-  if (!options.raw_log_path.empty()) {
-    raw_file = open_out(options.raw_log_path);
-    log::RawLogWriterConfig rc;
-    rc.units = SampleUnits::kRaw;
-    rc.accel_range_g = static_cast<int>(torso.accel_range_g);
-    rc.gyro_range_dps = static_cast<int>(torso.gyro_range_dps);
-    rc.metadata = {{"source", "hesa sim, scenario " + scenario.name},
-                   {"seed", std::to_string(options.seed)}};
-    raw_writer = std::make_unique<log::RawLogWriter>(raw_file, rc);
-  }
-  if (!options.tick_log_path.empty()) {
-    tick_file = open_out(options.tick_log_path);
-    tick_writer = std::make_unique<log::TickLogWriter>(tick_file);
-  }
-  if (!options.replay_out_path.empty()) {
-    out_file = open_out(options.replay_out_path);
-    out_writer = std::make_unique<log::ReplayOutWriter>(out_file);
-  }
-  if (!options.event_log_path.empty()) {
-    event_file = open_out(options.event_log_path);
-    event_writer = std::make_unique<log::EventLogWriter>(event_file);
-  }
+  log::RawLogWriterConfig rc;
+  rc.units = SampleUnits::kRaw;
+  rc.accel_range_g = static_cast<int>(torso.accel_range_g);
+  rc.gyro_range_dps = static_cast<int>(torso.gyro_range_dps);
+  rc.metadata = {{"source", "hesa sim, scenario " + scenario.name},
+                 {"seed", std::to_string(options.seed)}};
+  Recording recording({options.raw_log_path, options.tick_log_path, options.replay_out_path,
+                       options.event_log_path},
+                      rc, false);
 
-  auto in = std::make_unique<TickInput>();
-  auto out = std::make_unique<TickOutput>();
   const double total_s = options.stop_at_s > 0.0 ? options.stop_at_s
                                                  : scenario.duration_s() + options.extra_duration_s;
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
-  AssistOperator assist_operator(config.control.rate_hz);
-  Mode last_mode = Mode::kBoot;
-  bool drives_on = false;
-  bool bus_off_sent = false;
-  std::array<double, kSideCount> command{};
-  double next_progress = 0.02;
+  runtime::SimulatedClock clock(start_ns, period_ns, total_ticks);
+  RecordingObserver record(recording);
+  SimObserver observer(result, options, *cycle, *plant, start_ns, std::max<std::uint64_t>(1, total_ticks));
+  runtime::TickObserver* observers[] = {&record, &observer};
+  runtime::LoopParts parts;
+  parts.clock = &clock;
+  parts.source = &source;
+  parts.actuators = &drives;
+  parts.op = &op;
+  parts.hook = &hook;
+  parts.observers = observers;
+  runtime::LoopDriver driver(*cycle, parts);
+  driver.run();
 
-  for (std::uint64_t k = 0; k < total_ticks; ++k) {
-    const std::int64_t now_ns = plant->stamp_ns();
-    const double t_s = static_cast<double>(k) * dt_s;
-    const sim::HardwareFaults hw = injector.hardware(t_s);
-    if (hw.bus_off && !bus_off_sent) {
-      plant->inject_bus_off();
-      bus_off_sent = true;
-    }
-    const sim::TickSamples& samples = plant->step(hw, dt_s);
-
-    *in = TickInput{};
-    in->stamp_ns = now_ns;
-    for (std::size_t i = 0; i < samples.count; ++i) {
-      DeviceSample sample = samples.samples[i];
-      if (!config.devices.device[index(sample.device)].present) continue;
-      if (!injector.apply_sample(sample, t_s)) continue;
-      DeviceBatch& b = in->devices[index(sample.device)];
-      if (b.count < kMaxSamplesPerTick) b.samples[b.count++] = sample;
-      if (raw_writer) {
-        try {
-          raw_writer->write(sample);
-        } catch (const std::invalid_argument& e) {
-          // A timestamp-jump fault puts a device's samples out of time order: raw-log v1
-          // cannot hold that, so the raw log (and its tick log) end here.
-          result.notes +=
-              "raw log and tick log end at t = " + std::to_string(t_s) + " s: " + e.what() + "\n";
-          raw_writer->flush();
-          raw_writer.reset();
-          if (tick_writer) {
-            tick_writer->flush();
-            tick_writer.reset();
-          }
-        }
-      }
-    }
-    actuators.feedback(in->actuators, now_ns);
-    in->bus = actuators.state();
-    in->op.link_alive = true;
-    in->op.assist = options.assist && assist_operator.step(last_mode);
-    in->op.reset = options.reset_at_s >= 0.0 && t_s >= options.reset_at_s &&
-                   t_s < options.reset_at_s + dt_s;
-    injector.apply_tick(*in, t_s);
-    if (tick_writer) tick_writer->write(log::make_tick_record(*in));
-
-    cycle->step(*in, *out);
-
-    // Command stage.
-    if (out->drives_enabled && !drives_on) actuators.enable_all(now_ns);
-    if (!out->drives_enabled && drives_on) actuators.disable_all(now_ns);
-    drives_on = out->drives_enabled;
-    for (std::size_t s = 0; s < kSideCount; ++s) command[s] = out->legs[s].torque_command_nm;
-    actuators.command(command, now_ns);
-
-    // Bookkeeping and outputs.
-    last_mode = out->mode;
-    result.faults_seen.merge(out->faults);
-    result.final_mode = out->mode;
-    if (out->mode == Mode::kAssist) ++result.assist_ticks;
-    for (std::size_t s = 0; s < kSideCount; ++s) {
-      result.peak_abs_torque_nm = std::max(result.peak_abs_torque_nm, std::abs(command[s]));
-    }
-    result.events += out->event_count;
-    for (std::uint8_t e = 0; e < out->event_count; ++e) {
-      if (out->events[e].kind == EventKind::kRefused && result.first_refusal.empty()) {
-        const auto failures = cycle->pre_assist_failures();
-        result.first_refusal = "at t = " + std::to_string(t_s) + " s:";
-        for (std::size_t c = 0; c < safety::kPreAssistCheckCount; ++c) {
-          if (failures.test(static_cast<safety::PreAssistCheck>(1u << c))) {
-            result.first_refusal += " " + std::string(safety::kPreAssistCheckNames[c]);
-          }
-        }
-      }
-    }
-    if (out_writer) out_writer->write(*out);
-    if (event_writer) event_writer->write(*out);
-    if (options.on_tick) options.on_tick(*out, plant->generator().truth());
-    ++result.ticks;
-    if (options.progress &&
-        static_cast<double>(k + 1) / static_cast<double>(total_ticks) >= next_progress) {
-      options.progress(static_cast<double>(k + 1) / static_cast<double>(total_ticks));
-      next_progress += 0.02;
-    }
-  }
+  recording.finish(result.ticks);
+  result.notes += recording.notes();
   result.duration_s = static_cast<double>(result.ticks) * dt_s;
-  if (raw_writer) raw_writer->flush();
-  if (tick_writer) tick_writer->flush();
-  if (out_writer) out_writer->flush();
-  if (event_writer) event_writer->flush();
   return result;
 }
 

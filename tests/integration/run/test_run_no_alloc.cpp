@@ -1,4 +1,4 @@
-// After start-up the control thread's loop body (ControlLoop::tick: simulated wearer and
+// After start-up the control thread's loop body (the loop driver's tick: simulated wearer and
 // drives, the Cycle, the command stage, the snapshot push) makes no heap allocation. Counted
 // with the replaced global operator new of tests/support/allocation_counter.hpp over many ticks
 // in simulated time (no clock, no threads).
@@ -15,7 +15,6 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
   auto loop = std::make_unique<hesa::ControlLoop>(config, options);
   loop->start_devices();
   const std::int64_t period_ns = 2'000'000;
-  hesa::dds::LoopStatsValues stats;
   hesa::RunSnapshot s;
   std::int64_t now = 1'000'000'000;
   bool standby = false;
@@ -25,7 +24,7 @@ TEST(RunLoop, TickMakesNoHeapAllocationAfterStartUp) {
       // With `overrun`, every 97th tick: the previous tick is flagged overran and a period
       // was missed (S11: latches deadline_overrun).
       const bool late = k % 97 == 0;
-      loop->tick(now, overrun && late, release, stats);
+      loop->tick(now, overrun && late, release);
       while (loop->queue().try_pop(s)) {
         standby = standby || s.out.mode == hesa::Mode::kStandby;
         torque = torque || s.out.legs[0].torque_command_nm != 0.0 ||
