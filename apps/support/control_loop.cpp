@@ -99,8 +99,8 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
       make_cycle_config(config, SampleUnits::kRaw, std::nullopt, &notes);
   p.cycle = std::make_unique<controller::Cycle>(cc);
   if (const std::string problem = p.cycle->config_problem(); !problem.empty()) {
-    throw std::runtime_error(options.config_path + ": the controller refuses this config: " +
-                             problem);
+    throw std::runtime_error(options.config_path +
+                             ": the controller refuses this config: " + problem);
   }
   p.dt_s = cc.period_s;
   p.period_ns = s_to_ns(cc.period_s);
@@ -159,11 +159,10 @@ void ControlLoop::build_simulated(const HesaConfig& config, const RunOptions& op
   description_ = "simulated wearer (scenario " + options.scenario + ", seed " +
                  std::to_string(options.seed) + ") and " + std::to_string(sim_drives) +
                  " emulated AK drive(s) on an in-process CAN bus";
-
 }
 
-void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options,
-                             int sim_drives, int real_drives) {
+void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options, int sim_drives,
+                             int real_drives) {
   Parts& p = *parts_;
   // Real yIMUs: check every device node exists before any thread starts.
   p.devices = std::make_unique<imu::DeviceManager>();
@@ -175,10 +174,10 @@ void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options
     const bool serial = d.source() == ImuSource::kSerial;
     const std::string& node = serial ? d.serial_port : d.i2c_bus;
     if (::access(node.c_str(), R_OK | W_OK) != 0) {
-      throw std::runtime_error(options.config_path + ": " + key + (serial ? ".serial_port" : ".i2c_bus") + ": " +
-                               node + ": " + std::strerror(errno) + ": connect the " +
-                               std::string(device_name(id)) + " yIMU (or fix the path), or set " +
-                               key + ".source: simulated");
+      throw std::runtime_error(
+          options.config_path + ": " + key + (serial ? ".serial_port" : ".i2c_bus") + ": " + node +
+          ": " + std::strerror(errno) + ": connect the " + std::string(device_name(id)) +
+          " yIMU (or fix the path), or set " + key + ".source: simulated");
     }
   }
   // Adds them (apps/imu_devices.hpp, as `hesa record`): one range pair for all devices.
@@ -265,7 +264,9 @@ void ControlLoop::start_clock(std::int64_t first_deadline_ns) noexcept {
   if (p.plant) static_cast<SimWearerSource&>(*p.source).start_at(first_deadline_ns - p.period_ns);
 }
 
-runtime::LoopEnd ControlLoop::run(const runtime::StopRule& stop) { return parts_->driver->run(stop); }
+runtime::LoopEnd ControlLoop::run(const runtime::StopRule& stop) {
+  return parts_->driver->run(stop);
+}
 
 // rt-safe
 void ControlLoop::tick(std::int64_t now_ns, bool previous_overran, bool release) noexcept {

@@ -139,8 +139,8 @@ void Recording::finish(std::uint64_t tick) {
 namespace {
 
 /// A tick's samples across devices in stamp order (stable: a device's own keep their order).
-std::size_t tick_samples_in_order(const TickInput& in,
-                                  std::array<DeviceSample, kDeviceCount * kMaxSamplesPerTick>& buf) {
+std::size_t tick_samples_in_order(
+    const TickInput& in, std::array<DeviceSample, kDeviceCount * kMaxSamplesPerTick>& buf) {
   std::size_t n = 0;
   for (const DeviceBatch& b : in.devices) {
     for (std::size_t i = 0; i < b.count; ++i) {

@@ -37,8 +37,7 @@ class ScriptedOperator final : public runtime::OperatorSource {
   };
   explicit ScriptedOperator(const Options& options) noexcept
       : options_(options), assist_(options.ticks_per_s) {}
-  void command(std::int64_t now_ns, const TickOutput& last,
-               OperatorCommand& op) noexcept override;
+  void command(std::int64_t now_ns, const TickOutput& last, OperatorCommand& op) noexcept override;
 
  private:
   Options options_;
@@ -60,8 +59,7 @@ class NoActuators final : public runtime::ActuatorSink {
 /// reading back the previous tick's torque, so a replay shows what the controller commands.
 class IdealDrives final : public runtime::ActuatorSink {
  public:
-  explicit IdealDrives(const std::array<bool, kSideCount>& present) noexcept
-      : present_(present) {}
+  explicit IdealDrives(const std::array<bool, kSideCount>& present) noexcept : present_(present) {}
   void feedback(TickInput& in) noexcept override;
   void enable(std::int64_t) noexcept override { enabled_ = true; }
   void disable(std::int64_t) noexcept override { enabled_ = false; }
@@ -108,8 +106,7 @@ class Recording {
   /// `reorder`: a live run's batches, put into time order through a hold buffer; without it
   /// (simulated time, where each tick's samples are exactly those that arrived since the
   /// previous tick) each tick's samples are written at once in stamp order.
-  Recording(const RecordingPaths& paths, const log::RawLogWriterConfig& raw_config,
-            bool reorder);
+  Recording(const RecordingPaths& paths, const log::RawLogWriterConfig& raw_config, bool reorder);
   void write(const TickInput& in, const TickOutput& out);
   /// At least once a second on a live run (S32).
   void flush();

@@ -18,8 +18,8 @@ namespace {
 /// The summary, the replay-out file, the caller's callbacks.
 class ReplayObserver final : public runtime::TickObserver {
  public:
-  ReplayObserver(ReplaySummary& summary, const ReplayOptions& options,
-                 log::ReplayOutWriter* writer, const RawLogSource& raw)
+  ReplayObserver(ReplaySummary& summary, const ReplayOptions& options, log::ReplayOutWriter* writer,
+                 const RawLogSource& raw)
       : summary_(summary), options_(options), writer_(writer), raw_(raw) {}
 
   void on_tick(const TickInput&, const TickOutput& out) override {

@@ -15,9 +15,9 @@
 #include "apps/support/operator_script.hpp"
 #include "common/spsc_queue.hpp"
 #include "common/tick.hpp"
-#include "drivers/dds/telemetry.hpp"
 #include "controller/runtime/loop_driver.hpp"
 #include "controller/runtime/real_time_clock.hpp"
+#include "drivers/dds/telemetry.hpp"
 #include "drivers/imu/device_health.hpp"
 
 namespace hesa {

@@ -35,8 +35,8 @@ class SimObserver final : public runtime::TickObserver {
     result_.final_mode = out.mode;
     if (out.mode == Mode::kAssist) ++result_.assist_ticks;
     for (const LegState& leg : out.legs) {
-      result_.peak_abs_torque_nm = std::max(result_.peak_abs_torque_nm,
-                                            std::abs(leg.torque_command_nm));
+      result_.peak_abs_torque_nm =
+          std::max(result_.peak_abs_torque_nm, std::abs(leg.torque_command_nm));
     }
     result_.events += out.event_count;
     for (std::uint8_t e = 0; e < out.event_count; ++e) {
@@ -124,7 +124,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
   runtime::SimulatedClock clock(start_ns, period_ns, total_ticks);
   RecordingObserver record(recording);
-  SimObserver observer(result, options, *cycle, *plant, start_ns, std::max<std::uint64_t>(1, total_ticks));
+  SimObserver observer(result, options, *cycle, *plant, start_ns,
+                       std::max<std::uint64_t>(1, total_ticks));
   runtime::TickObserver* observers[] = {&record, &observer};
   runtime::LoopParts parts;
   parts.clock = &clock;

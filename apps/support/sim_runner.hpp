@@ -1,8 +1,9 @@
-// The closed-loop simulated HESA: the scenario drives the simulated wearer (sim/), the
-// simulated yIMUs feed the same Cycle as the live controller, its torques go through the real
-// AK MIT codecs over an in-process CAN bus to drive emulators, whose torque (after the drive
-// dynamics: bandwidth, saturation, heat) pushes the wearer's thighs through the hip plant.
-// Faults are injected at chosen times (sim/fault_injection.hpp).
+// The closed-loop simulated HESA: the scenario drives the simulated wearer (sim/), the simulated
+// yIMUs feed the same Cycle as the live controller through the same loop driver
+// (controller/runtime/loop_driver.hpp) in simulated time, its torques go through the real AK MIT
+// codecs over an in-process CAN bus to drive emulators, whose torque (after the drive dynamics:
+// bandwidth, saturation, heat) pushes the wearer's thighs through the hip plant. Faults are
+// injected at chosen times (sim/fault_injection.hpp).
 #pragma once
 
 #include <cstdint>
@@ -20,11 +21,11 @@
 namespace hesa {
 
 struct SimOptions {
-  std::string scenario = "default_30s";  ///< preset name or scenario file
+  std::string scenario = "default_30s";         ///< preset name or scenario file
   std::optional<sim::Scenario> scenario_value;  ///< used instead of `scenario` when set
   double stop_at_s = -1.0;  ///< end the run early at this time (< 0: at the scenario end)
   std::uint64_t seed = 1;
-  bool assist = true;   ///< the operator asks for assistance once the controller is in standby
+  bool assist = true;        ///< the operator asks for assistance once the controller is in standby
   double reset_at_s = -1.0;  ///< an operator reset edge at this time (< 0: never)
   std::vector<sim::FaultSpec> faults;
   double extra_duration_s = 0.0;  ///< keep going after the scenario's end

@@ -107,9 +107,9 @@ struct LoopParts {
 
 /// How run() ended.
 enum class LoopEnd : std::uint8_t {
-  kClockEnded,   ///< the clock had no more ticks (end of a simulation or a tick log)
-  kSourceEnded,  ///< the sample source had nothing more (end of a raw log)
-  kWoundDown,    ///< stop requested: assistance released, torque zero, drives disabled
+  kClockEnded,        ///< the clock had no more ticks (end of a simulation or a tick log)
+  kSourceEnded,       ///< the sample source had nothing more (end of a raw log)
+  kWoundDown,         ///< stop requested: assistance released, torque zero, drives disabled
   kWindDownTimedOut,  ///< stop requested: the wind-down time passed, drives disabled
 };
 

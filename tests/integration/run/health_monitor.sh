@@ -29,10 +29,15 @@ awk -F, -v state_rows="$state_rows" '
   {
     d = $3; n[d]++
     if ($4 != 1) { printf "FAIL: %s not connected at tick %s\n", d, $1; bad++ }
-    if ($6 != $1 + 1) { printf "FAIL: %s samples %s at tick %s (one per tick expected)\n", d, $6, $1; bad++ }
-    if (n[d] > 1 && ($5 < 499.999 || $5 > 500.001)) { printf "FAIL: %s rate %s Hz at tick %s\n", d, $5, $1; bad++ }
+    # One sample per period of the run (ticks follow the real clock: a missed period is caught
+    # up with two samples in one tick); the latest one may still be in flight (it arrives after
+    # its period boundary and waits for the next tick).
+    if ($6 < $1) { printf "FAIL: %s samples %s at tick %s (one per period expected)\n", d, $6, $1; bad++ }
+    # Over the ~100 ms between health samples on the real clock: 500 Hz within two samples.
+    if (n[d] > 1 && ($5 < 480 || $5 > 520)) { printf "FAIL: %s rate %s Hz at tick %s\n", d, $5, $1; bad++ }
     if ($7 != 0 || $8 != 0 || $9 != 0) { printf "FAIL: %s lost/dropped/crc %s/%s/%s\n", d, $7, $8, $9; bad++ }
-    if ($10 < -2.5 || $10 > 2.5) { printf "FAIL: %s last sample age %s ms\n", d, $10; bad++ }
+    # Never negative: a tick only takes samples stamped at or before its own time.
+    if ($10 < 0 || $10 > 4.5) { printf "FAIL: %s last sample age %s ms\n", d, $10; bad++ }
     if ($11 != 0) { printf "FAIL: %s stale at tick %s\n", d, $1; bad++ }
     if (n[d] > 1 && $1 <= last[d]) { printf "FAIL: %s ticks not increasing\n", d; bad++ }
     last[d] = $1
