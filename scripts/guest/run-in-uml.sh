@@ -11,7 +11,10 @@
 # directory, creates the vcan interfaces, runs --setup commands, then COMMAND in the current
 # directory. COMMAND's stdout/stderr are printed on the host and its exit code is this script's
 # exit code. If the guest cannot boot or set up, this script FAILS (exit 1) and says why; it never
-# reports a skip.
+# reports a skip. The guest's writable scratch space is a tmpfs at /dev/hesa-guest (inside the
+# guest's own devtmpfs, so it hides nothing of the host: /tmp, /run and any checkout stay
+# visible); TMPDIR and HOME point there, and $HESA_GUEST_MODROOT is the module root for
+# `modprobe -d` in --setup commands.
 set -euo pipefail
 
 die() { echo "run-in-uml: FAIL: $*" >&2; exit 1; }
@@ -31,7 +34,7 @@ while [ $# -gt 0 ]; do
     --mem) mem="${2:?}"; shift 2 ;;
     --timeout) timeout_s="${2:?}"; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     -*) echo "run-in-uml: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) break ;;
   esac
@@ -55,35 +58,44 @@ fi
 command -v ip >/dev/null || [ ${#vcans[@]} -eq 0 ] || die "ip (iproute2) not found: the guest needs it to create ${vcans[*]}"
 command -v timeout >/dev/null || die "timeout (coreutils) not found"
 
-work=$(mktemp -d "${TMPDIR:-/tmp}/hesa-uml.XXXXXX")
+# The run directory holds the init script and is named on the kernel command line, which
+# cannot quote: if $TMPDIR has a space or a comma, use /tmp.
+tmp_base=${TMPDIR:-/tmp}
+[[ "$tmp_base" =~ ^[^[:space:],]+$ ]] || tmp_base=/tmp
+work=$(mktemp -d "$tmp_base/hesa-uml.XXXXXX")
 [ -n "${HESA_UML_KEEP:-}" ] || trap 'rm -rf "$work"' EXIT
 chmod 755 "$work"
-guest_out=/tmp/hesa-guest-out
+mkdir "$work/out"
+scratch=/dev/hesa-guest
 
 # The guest's init: bash from the host root (read-only).
 {
   echo '#!/bin/bash'
-  echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/tmp'
-  echo "out=$guest_out"
+  echo "scratch=$scratch"
+  printf 'out=%q\n' "$work/out"
   cat <<'INIT'
+export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 halt() { sync; /bin/systemctl poweroff -ff >/dev/null 2>&1; echo o > /proc/sysrq-trigger; sleep 5; }
-mount -t proc proc /proc && mount -t sysfs sysfs /sys && mount -t tmpfs -o mode=1777 tmpfs /tmp &&
-  mount -t tmpfs tmpfs /run 2>/dev/null; mkdir -p /tmp/hesa-guest-out /dev/shm 2>/dev/null
-INIT
-  printf 'mount -t hostfs -o %q none "$out" || { echo "cannot mount the host result dir" >&2; halt; }\n' "$work"
-  cat <<'INIT'
+mount -t proc proc /proc && mount -t sysfs sysfs /sys
+mountpoint -q /dev || mount -t devtmpfs devtmpfs /dev
+mkdir -p "$scratch" /dev/shm && mount -t tmpfs -o mode=755 tmpfs "$scratch" &&
+  mount -t tmpfs -o mode=1777 tmpfs /dev/shm
+# The host's run directory, read-write, at its own path (a mount point that hides nothing else).
+mount -t hostfs -o "$out" none "$out" || { echo "cannot mount the host result dir" >&2; halt; }
 fail() { echo "$*" > "$out/guest-error"; halt; }
-mount -t tmpfs tmpfs /dev/shm 2>/dev/null
+[ -d "$scratch" ] && [ -w "$scratch" ] || fail "cannot mount a tmpfs at $scratch"
+mkdir -p "$scratch/tmp" "$scratch/home" "$scratch/modroot/lib" && chmod 1777 "$scratch/tmp" &&
+  ln -s /usr/lib/uml/modules "$scratch/modroot/lib/modules" || fail "cannot prepare $scratch"
+export TMPDIR=$scratch/tmp HOME=$scratch/home HESA_GUEST_MODROOT=$scratch/modroot
 # No network device but loopback: UML gets one only from an eth= option, which is never given.
 for dev in /sys/class/net/*; do
   name=${dev##*/}
   [ "$name" = lo ] || fail "the guest has a network device '$name'; refusing to run (no packet may leave this machine)"
 done
 ip link set up lo 2>/dev/null
-mkdir -p /tmp/modroot/lib && ln -s /usr/lib/uml/modules /tmp/modroot/lib/modules
 INIT
   for m in "${modules[@]}"; do
-    printf 'modprobe -d /tmp/modroot %q 2>"$out/modprobe.err" || fail "modprobe %q failed: $(cat "$out/modprobe.err") (modules of $(uname -r) in /usr/lib/uml/modules)"\n' "$m" "$m"
+    printf 'modprobe -d "$HESA_GUEST_MODROOT" %q 2>"$out/modprobe.err" || fail "modprobe %q failed: $(cat "$out/modprobe.err") (modules of $(uname -r) in /usr/lib/uml/modules)"\n' "$m" "$m"
   done
   for v in "${vcans[@]}"; do
     printf 'ip link add dev %q type vcan 2>"$out/ip.err" && ip link set up %q 2>>"$out/ip.err" || fail "creating vcan %q failed: $(cat "$out/ip.err")"\n' "$v" "$v" "$v"
@@ -112,18 +124,18 @@ timeout --kill-after=10 "$timeout_s" "$kernel" mem="$mem" rootfstype=hostfs root
 uml_rc=$?
 set -e
 
-if [ -f "$work/guest-error" ]; then
-  die "guest set-up: $(cat "$work/guest-error")"
+if [ -f "$work/out/guest-error" ]; then
+  die "guest set-up: $(cat "$work/out/guest-error")"
 fi
-if [ ! -f "$work/rc" ]; then
+if [ ! -f "$work/out/rc" ]; then
   reason="the guest did not finish"
   [ $uml_rc -eq 124 ] && reason="the guest did not finish within ${timeout_s} s (timeout)"
   echo "run-in-uml: FAIL: $reason (kernel $kernel, exit $uml_rc). Last console lines:" >&2
   tail -n 25 "$work/console.log" >&2
   exit 1
 fi
-cat "$work/stdout"
-cat "$work/stderr" >&2
-rc=$(cat "$work/rc")
+cat "$work/out/stdout"
+cat "$work/out/stderr" >&2
+rc=$(cat "$work/out/rc")
 [[ "$rc" =~ ^[0-9]+$ ]] || die "unreadable exit code '$rc' from the guest"
 exit "$rc"

@@ -92,8 +92,11 @@ TEST(BroadOrientation, HesaOrientationCommandWritesTheSameEstimate) {
   const std::string name = kBroadTrials[3];
   const std::string input = require_data_file("broad/" + name + ".imu.csv");
   const std::string output = std::string(HESA_BINARY_DIR) + "/test_broad_orientation_25.csv";
-  const std::string command = std::string(HESA_BINARY_DIR) + "/apps/hesa orientation --input " +
-                              input + " --output " + output + " > /dev/null";
+  // Single-quoted words: the build and data paths may hold spaces.
+  const auto quoted = [](const std::string& word) { return "'" + word + "'"; };
+  const std::string command = quoted(std::string(HESA_BINARY_DIR) + "/apps/hesa") +
+                              " orientation --input " + quoted(input) + " --output " +
+                              quoted(output) + " > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const log::OrientationCsv out = log::read_orientation_csv(output);
   const BroadTrial trial = load_broad_trial(name);

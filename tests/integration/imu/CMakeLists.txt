@@ -8,8 +8,11 @@ add_executable(test_imu_i2c_stub test_i2c_stub.cpp)
 target_link_libraries(test_imu_i2c_stub PRIVATE hesa::warnings GTest::gtest GTest::gtest_main
   hesa::drivers)
 add_test(NAME imu_i2c_stub_in_uml
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_i2c_stub_in_uml.sh $<TARGET_FILE:test_imu_i2c_stub>)
-set_tests_properties(imu_i2c_stub_in_uml PROPERTIES LABELS "kernel" TIMEOUT 300)
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/guest/run-in-uml.sh --modules i2c-dev
+          --setup "modprobe -d $HESA_GUEST_MODROOT i2c-stub chip_addr=0x68,0x69" --timeout 240 --
+          $<TARGET_FILE:test_imu_i2c_stub> --gtest_color=no)
+set_tests_properties(imu_i2c_stub_in_uml PROPERTIES LABELS "kernel" TIMEOUT 300
+  FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]|run-in-uml: FAIL|0 tests from")
 # hesa record / imu status / imu emulate end to end on a pty.
 add_test(NAME imu_record_smoke
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_smoke.sh $<TARGET_FILE:hesa> ${PROJECT_SOURCE_DIR})

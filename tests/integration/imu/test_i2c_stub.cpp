@@ -1,5 +1,5 @@
 // The MPU-6050 driver against the kernel's i2c-stub through /dev/i2c-N: run inside the guest
-// kernel by run_i2c_stub_in_uml.sh (i2c-core, i2c-dev, i2c-stub chip_addr=0x68,0x69). The
+// kernel by scripts/guest/run-in-uml.sh (i2c-dev, i2c-stub chip_addr=0x68,0x69). The
 // stub emulates SMBus register chips (256 byte registers each, SMBus byte/word and I2C block
 // transfers), so the registers are filled through i2c-dev first, then read through the driver.
 #include <gtest/gtest.h>
@@ -60,7 +60,7 @@ class I2cStub : public ::testing::Test {
   void SetUp() override {
     path_ = stub_bus();
     ASSERT_FALSE(path_.empty()) << "no i2c-stub adapter: run this binary through "
-                                   "tests/integration/imu/run_i2c_stub_in_uml.sh";
+                                   "scripts/guest/run-in-uml.sh (ctest -R imu_i2c_stub_in_uml)";
     ASSERT_EQ(bus_.open(path_), 0);
     fill_chip(bus_, 0x68, 0x68, kChip1);
     fill_chip(bus_, 0x69, 0x68, kChip2);

@@ -1,26 +1,19 @@
-// `hesa phase` end to end: the `hesa` binary is run on angle files
-// written here, and its output file is read back and scored.
+// `hesa phase` end to end on generated angles: the `hesa` binary is run on angle files written
+// here, and its output file is read back and scored.
 //   - generated angles with known truth phase: a 1 Hz sinusoid (velocity its exact derivative)
 //     and the sim/ wearer's normative hip curve (walking at changing speed, a stop, a restart),
 //     for both estimators: walking detected, the phase increasing within each stride, and the
 //     phase RMSE against the truth <= 3 % of the gait cycle once converged (the requirement);
-//   - standing (constant angle; slow sway) gives walking 0 and an empty phase on every row;
-//   - every malformed input gives exit 1, a message naming FILE:LINE, and no output file;
-//   - `hesa phase --help` exits 0; `hesa --help` lists phase with its description.
+//   - standing (constant angle; slow sway) gives walking 0 and an empty phase on every row.
 // Truth and estimate share the zero convention: gait phase 0 at heel strike, maximum hip flexion
 // at gait.max_flexion_phase (docs/gait.md). For the sinusoid the truth phase is defined with the
 // device file's calibrated max_flexion_phase; for the wearer's curve (lag-free angles, so the
 // calibrated value, which includes the controller's filter lag, does not apply) the config is
 // the device file with max_flexion_phase set to the curve's own phase of maximum flexion.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,134 +23,10 @@
 #include "sim/gait_model.hpp"
 #include "sim/scenario.hpp"
 #include "sim/wearer.hpp"
+#include "tests/integration/phase/hesa_phase_support.hpp"
 
 namespace hesa::test {
 namespace {
-
-const std::string kHesa = std::string(HESA_BINARY_DIR) + "/apps/hesa";
-const std::string kDeviceFile = std::string(HESA_SOURCE_DIR) + "/config/hesa.yaml";
-
-std::string scratch(const std::string& name) {
-  return std::string(HESA_BINARY_DIR) + "/test_hesa_phase_" + name;
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << text;
-  ASSERT_TRUE(f.good()) << path;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-bool exists(const std::string& path) { return std::ifstream(path).good(); }
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs `hesa <args>` (stdout and stderr captured).
-CommandResult hesa(const std::string& args) {
-  // Per test (ctest may run the tests of this file in parallel).
-  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::string out = scratch(test + ".stdout.txt");
-  const std::string err = scratch(test + ".stderr.txt");
-  const std::string command = kHesa + " " + args + " > " + out + " 2> " + err;
-  const int status = std::system(command.c_str());
-  CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
-
-struct Truth {
-  double phase = 0.0;
-  bool walking = false;
-  bool heel_strike = false;
-};
-
-std::string angle_row(double t_s, double deg, double deg_s) {
-  char line[128];
-  std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", t_s, deg, deg_s);
-  return line;
-}
-
-double wrap01(double x) { return x - std::floor(x); }
-double wrap_half(double x) { return x - std::round(x); }
-
-struct Score {
-  std::size_t rows = 0;
-  double first_walking_s = -1.0;
-  std::size_t converged_rows = 0;
-  std::size_t converged_with_phase = 0;
-  double sum_err2 = 0.0;
-  double sum_err = 0.0;
-  std::size_t backward_steps = 0;  ///< the phase decreased without wrapping (within a stride)
-  double largest_backward_step = 0.0;
-  std::size_t wraps = 0;  ///< estimated heel strikes (phase wrapped from > 0.5 to < 0.5)
-  double rmse() const { return std::sqrt(sum_err2 / static_cast<double>(converged_with_phase)); }
-  double mean() const { return sum_err / static_cast<double>(converged_with_phase); }
-  double coverage() const {
-    return static_cast<double>(converged_with_phase) / static_cast<double>(converged_rows);
-  }
-};
-
-/// Scores an output against the truth. Converged: from the 3rd truth heel strike after the
-/// onset of each truth walking bout on (required: converged within 3 strides), while walking.
-Score score(const log::PhaseCsv& out, const std::vector<double>& t_s,
-            const std::vector<Truth>& truth) {
-  Score s;
-  s.rows = out.rows.size();
-  EXPECT_EQ(out.rows.size(), truth.size());
-  if (out.rows.size() != truth.size()) return s;
-  int strikes_in_bout = 0;
-  bool in_bout = false;
-  bool have_last = false;
-  double last = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const auto& r = out.rows[i];
-    EXPECT_EQ(r.t_s, t_s[i]) << "row " << i;  // exactly the input's time (round-trip decimals)
-    if (r.walking && s.first_walking_s < 0.0) s.first_walking_s = r.t_s;
-    const Truth& tr = truth[i];
-    if (tr.walking && !in_bout) strikes_in_bout = 0;
-    in_bout = tr.walking;
-    if (tr.walking && tr.heel_strike) ++strikes_in_bout;
-    if (r.gait_phase) {
-      if (have_last) {
-        const double step = *r.gait_phase - last;
-        if (step < -0.5) {
-          ++s.wraps;
-        } else if (step < 0.0) {
-          ++s.backward_steps;
-          s.largest_backward_step = std::max(s.largest_backward_step, -step);
-        }
-      }
-      have_last = true;
-      last = *r.gait_phase;
-    } else {
-      have_last = false;
-    }
-    if (tr.walking && strikes_in_bout >= 3) {
-      ++s.converged_rows;
-      if (r.gait_phase) {
-        ++s.converged_with_phase;
-        const double e = wrap_half(*r.gait_phase - tr.phase);
-        s.sum_err += e;
-        s.sum_err2 += e * e;
-      }
-    }
-  }
-  return s;
-}
-
-const char* const kEstimators[] = {"phase_portrait", "adaptive_oscillator"};
 
 // ---- generated walking with known truth ------------------------------------------------------
 
@@ -190,8 +59,8 @@ TEST(HesaPhase, Sinusoid1Hz30sBothEstimators) {
   write_file(input, text);
   for (const char* estimator : kEstimators) {
     const std::string output = scratch(std::string("sinusoid_") + estimator + ".out.csv");
-    const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " +
-                                 estimator + " --input " + input + " --output " + output);
+    const CommandResult r = hesa({"phase", "--quiet", "--config", kDeviceFile, "--estimator",
+                                  estimator, "--input", input, "--output", output});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const log::PhaseCsv out = log::read_phase_csv(output);
     ASSERT_NE(out.metadata.find("estimator"), nullptr);
@@ -286,8 +155,8 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
   write_file(input, text);
   for (const char* estimator : kEstimators) {
     const std::string output = scratch(std::string("wearer_") + estimator + ".out.csv");
-    const CommandResult r = hesa("phase --quiet --config " + config + " --estimator " + estimator +
-                                 " --input " + input + " --output " + output);
+    const CommandResult r = hesa({"phase", "--quiet", "--config", config, "--estimator", estimator,
+                                  "--input", input, "--output", output});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const log::PhaseCsv out = log::read_phase_csv(output);
     const Score s = score(out, t_s, truth);
@@ -344,8 +213,8 @@ TEST(HesaPhase, StandingGivesWalkingZeroAndNoPhase) {
     const std::string output = scratch(std::string("standing_") + c.name + ".out.csv");
     write_file(input, text);
     for (const char* estimator : kEstimators) {
-      const CommandResult r = hesa("phase --quiet --config " + kDeviceFile + " --estimator " +
-                                   estimator + " --input " + input + " --output " + output);
+      const CommandResult r = hesa({"phase", "--quiet", "--config", kDeviceFile, "--estimator",
+                                    estimator, "--input", input, "--output", output});
       ASSERT_EQ(r.exit_code, 0) << r.err;
       const log::PhaseCsv out = log::read_phase_csv(output);
       ASSERT_EQ(out.rows.size(), 30000u) << c.name;
@@ -365,103 +234,6 @@ TEST(HesaPhase, StandingGivesWalkingZeroAndNoPhase) {
     std::remove(input.c_str());
     std::remove(output.c_str());
   }
-}
-
-// ---- malformed input ------------------------------------------------------------------------
-
-TEST(HesaPhase, MalformedInputIsRefusedNamingTheLine) {
-  const std::string header = "t_s,hip_flexion_deg,hip_flexion_velocity_deg_s\n";
-  struct Case {
-    const char* name;
-    std::string text;
-    int line;             ///< the line the message must name
-    const char* message;  ///< a fragment of it
-  };
-  const std::vector<Case> cases = {
-      {"wrong_header", "t_s,hip_flexion_deg,velocity\n0,1,2\n", 1,
-       "expected 'hip_flexion_velocity_deg_s'"},
-      {"extra_header_column", "t_s,hip_flexion_deg,hip_flexion_velocity_deg_s,x\n0,1,2,3\n", 1,
-       "expected exactly 't_s,hip_flexion_deg,hip_flexion_velocity_deg_s'"},
-      {"no_header", "0,1,2\n0.002,1,2\n", 1, "the header line seems to be missing"},
-      {"non_numeric", "# comment\n" + header + "0,1,2\n0.002,abc,2\n", 4, "'abc' is not a number"},
-      {"non_finite", header + "0,1,2\n0.002,1,2\n0.004,1,inf\n", 4, "not finite"},
-      {"nan", header + "0,1,2\n0.002,nan,2\n", 3, "not finite"},
-      {"too_few_columns", header + "0,1,2\n0.002,1\n", 3, "truncated row"},
-      {"too_many_columns", header + "0,1,2\n0.002,1,2,3\n", 3, "extra column"},
-      {"time_repeats", header + "0,1,2\n0.002,1,2\n0.002,1,2\n", 4, "strictly increasing time"},
-      {"time_backwards", header + "0,1,2\n0.002,1,2\n0.001,1,2\n", 4, "strictly increasing time"},
-      {"time_step_too_large", header + "0,1,2\n0.002,1,2\n0.1,1,2\n", 4,
-       "longer than the estimator's longest step 0.078125 s"},
-      {"blank_line", header + "0,1,2\n\n0.004,1,2\n", 3, "empty line"},
-  };
-  for (const Case& c : cases) {
-    const std::string input = scratch(std::string("bad_") + c.name + ".csv");
-    const std::string output = scratch(std::string("bad_") + c.name + ".out.csv");
-    write_file(input, c.text);
-    std::remove(output.c_str());
-    const CommandResult r =
-        hesa("phase --quiet --config " + kDeviceFile + " --input " + input + " --output " + output);
-    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.err;
-    const std::string where = input + ":" + std::to_string(c.line) + ":";
-    EXPECT_NE(r.err.find(where), std::string::npos) << c.name << ": " << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.name << ": " << r.err;
-    EXPECT_FALSE(exists(output)) << c.name << ": a refused input left " << output;
-    std::remove(input.c_str());
-  }
-}
-
-TEST(HesaPhase, MissingInputOrConfigAndBadArgumentsAreRefused) {
-  const std::string output = scratch("missing.out.csv");
-  const std::string missing = scratch("does_not_exist.csv");
-  std::remove(missing.c_str());
-  CommandResult r =
-      hesa("phase --quiet --config " + kDeviceFile + " --input " + missing + " --output " + output);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find(missing + ": cannot open"), std::string::npos) << r.err;
-  EXPECT_FALSE(exists(output));
-
-  const std::string input = scratch("ok.csv");
-  write_file(input, "t_s,hip_flexion_deg,hip_flexion_velocity_deg_s\n0,1,2\n");
-  r = hesa("phase --quiet --config " + scratch("no_config.yaml") + " --input " + input +
-           " --output " + output);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("no_config.yaml"), std::string::npos) << r.err;
-
-  r = hesa("phase --quiet --config " + kDeviceFile + " --estimator kalman --input " + input +
-           " --output " + output);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("not one of phase_portrait, adaptive_oscillator"), std::string::npos)
-      << r.err;
-
-  r = hesa("phase --input " + input);  // --output missing
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("--output is required"), std::string::npos) << r.err;
-
-  // The well-formed one-row file itself is accepted (the refusals above are about what they say).
-  r = hesa("phase --quiet --config " + kDeviceFile + " --input " + input + " --output " + output);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(read_text(output), "# source: hesa phase\n# input: " + input +
-                                   "\n# config: " + kDeviceFile +
-                                   "\n# estimator: phase_portrait\nt_s,gait_phase,walking\n0,,0\n");
-  std::remove(input.c_str());
-  std::remove(output.c_str());
-}
-
-// ---- help -----------------------------------------------------------------------------------
-
-TEST(HesaPhase, HelpDescribesTheBuiltCommand) {
-  CommandResult r = hesa("phase --help");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("--input"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("--estimator"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("t_s,gait_phase,walking"), std::string::npos) << r.out;
-
-  r = hesa("--help");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  const auto at = r.out.find("\n  phase ");
-  ASSERT_NE(at, std::string::npos) << r.out;
-  const std::string line = r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1);
-  EXPECT_NE(line.find("gait phase estimator"), std::string::npos) << line;
 }
 
 }  // namespace
