@@ -28,26 +28,26 @@ enum class BusState : std::uint8_t { kActive = 0, kWarning, kPassive, kBusOff, k
 
 /// One hip drive's latest feedback, in joint coordinates (after the transmission).
 struct ActuatorFeedback {
-  bool present = false;        ///< this side has a configured drive
-  bool fresh = false;          ///< a new reply arrived since the previous tick
-  std::int64_t stamp_ns = 0;   ///< when the last reply arrived
-  double position_rad = 0.0;   ///< joint angle, + flexion
+  bool present = false;       ///< this side has a configured drive
+  bool fresh = false;         ///< a new reply arrived since the previous tick
+  std::int64_t stamp_ns = 0;  ///< when the last reply arrived
+  double position_rad = 0.0;  ///< joint angle, + flexion
   double velocity_rad_s = 0.0;
-  double torque_nm = 0.0;      ///< measured joint torque, + flexion
+  double torque_nm = 0.0;  ///< measured joint torque, + flexion
   double temperature_c = 0.0;
-  bool enabled = false;        ///< drive reports its power stage enabled
-  bool drive_fault = false;    ///< drive reports a fault or sent an EMCY
-  std::uint32_t error_code = 0;  ///< drive's own error code (AK error byte, CiA 301 EMCY code)
+  bool enabled = false;               ///< drive reports its power stage enabled
+  bool drive_fault = false;           ///< drive reports a fault or sent an EMCY
+  std::uint32_t error_code = 0;       ///< drive's own error code (AK error byte, CiA 301 EMCY code)
   std::uint32_t rejected_frames = 0;  ///< frames rejected since the previous tick (S29)
 };
 
 /// Operator inputs (start/stop button, GUI, remote).
 struct OperatorCommand {
-  bool emergency_stop = false;   ///< S16: level, held while pressed
-  bool reset = false;            ///< edge: request leaving `fault` (S14)
-  bool assist = false;           ///< level: operator wants assistance
-  bool calibrate = false;        ///< edge: request a new standing calibration
-  bool link_alive = true;        ///< an operator heartbeat arrived within its period (S18)
+  bool emergency_stop = false;  ///< S16: level, held while pressed
+  bool reset = false;           ///< edge: request leaving `fault` (S14)
+  bool assist = false;          ///< level: operator wants assistance
+  bool calibrate = false;       ///< edge: request a new standing calibration
+  bool link_alive = true;       ///< an operator heartbeat arrived within its period (S18)
 };
 
 struct TickInput {
@@ -59,20 +59,33 @@ struct TickInput {
   bool previous_tick_overran = false;  ///< the runner missed the previous deadline (S11)
 };
 
-/// Per-leg part of the state snapshot. Angles are hip angles in the ISB joint system.
+/// One leg through the stages of a tick: estimate fills the hip angles, phase the gait figures,
+/// control the torques it asks for, safety what may be sent; it is also the per-leg part of the
+/// state snapshot. Angles are hip angles in the ISB joint system.
 struct LegState {
+  // estimate
   bool present = false;  ///< the side has a thigh device
   bool angles_valid = false;
-  double hip_flexion_rad = 0.0;
+  double hip_flexion_rad = 0.0;  ///< + flexion, - extension
   double hip_adduction_rad = 0.0;
   double hip_internal_rotation_rad = 0.0;
   double hip_flexion_velocity_rad_s = 0.0;
+  // phase
   bool phase_valid = false;
   double gait_phase = 0.0;  ///< [0, 1), 0 at heel strike
   double stride_frequency_hz = 0.0;
-  double phase_confidence = 0.0;  ///< [0, 1]
-  bool walking = false;
-  double torque_desired_nm = 0.0;  ///< strategy output before safety
+  double phase_confidence = 0.0;          ///< [0, 1]
+  bool walking = false;                   ///< S26
+  bool heel_strike = false;               ///< this tick is this leg's stride boundary
+  double stride_period_s = 0.0;           ///< last stride
+  double stride_period_estimate_s = 0.0;  ///< running estimate (0 = none yet)
+  // control
+  double torque_desired_nm = 0.0;  ///< strategy output before safety (0 when not running)
+  /// S10: torque the sign-check procedure asks for; honoured only in standby, clamped to
+  /// sign_check_torque_nm and passed through every other limit. 0 when no check runs.
+  double sign_check_torque_nm = 0.0;
+  bool sign_check_passed = false;  ///< S10 result for this joint
+  // safety
   double torque_command_nm = 0.0;  ///< after safety: what is sent
   double torque_measured_nm = 0.0;
   double drive_temperature_c = 0.0;
@@ -84,11 +97,11 @@ struct Event {
   std::uint64_t tick = 0;
   std::int64_t stamp_ns = 0;
   EventKind kind = EventKind::kFault;
-  std::uint64_t code = 0;  ///< Fault bit, Limit bit, or (from << 8 | to) for a mode change
-  std::int8_t side = -1;   ///< -1 for none, else Side index
-  std::int8_t device = -1; ///< -1 for none, else DeviceId index
-  double value = 0.0;      ///< the value that caused it
-  double threshold = 0.0;  ///< the limit it was compared with
+  std::uint64_t code = 0;   ///< Fault bit, Limit bit, or (from << 8 | to) for a mode change
+  std::int8_t side = -1;    ///< -1 for none, else Side index
+  std::int8_t device = -1;  ///< -1 for none, else DeviceId index
+  double value = 0.0;       ///< the value that caused it
+  double threshold = 0.0;   ///< the limit it was compared with
 };
 inline constexpr std::size_t kMaxEventsPerTick = 64;  // ≥ safety::kMaxSupervisorEvents
 
@@ -96,8 +109,8 @@ struct TickOutput {
   std::uint64_t tick = 0;
   std::int64_t stamp_ns = 0;
   Mode mode = Mode::kBoot;
-  FaultSet faults;   ///< latched faults
-  LimitSet limits;   ///< limits active this tick
+  FaultSet faults;  ///< latched faults
+  LimitSet limits;  ///< limits active this tick
   std::array<LegState, kSideCount> legs{};
   bool drives_enabled = false;  ///< the command stage should keep the drives enabled
   std::array<Event, kMaxEventsPerTick> events{};

@@ -16,16 +16,14 @@ void describe(schema::Section& s, AssistConfig& c) {
            "unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass", 1);
   s.real("ramp_in_s", c.ramp_in_s, 0.5, 10.0,
          "S5: ramp from zero on every entry to assist and every parameter change", 1.0);
-  s.real("ramp_out_s", c.ramp_out_s, 0.05, 5.0, "ramp to zero when assistance is withdrawn",
-         0.3);
+  s.real("ramp_out_s", c.ramp_out_s, 0.05, 5.0, "ramp to zero when assistance is withdrawn", 0.3);
   s.real("min_phase_confidence", c.min_phase_confidence, 0.0, 1.0,
          "gait phase confidence below which phase strategies give zero torque", 0.6);
   s.boolean("bench_mode", c.bench_mode,
             "allow bench profiles (constant, sine, chirp); never on a wearer", false);
 
   auto& h = s.section("hesa_phase", "tau = peak * (sin 2pi(phase - shift) + r2 sin 4pi(...))");
-  h.real("peak_torque", c.hesa_phase.peak_torque, 0.0, 30.0, "peak torque, in torque_unit",
-         0.08);
+  h.real("peak_torque", c.hesa_phase.peak_torque, 0.0, 30.0, "peak torque, in torque_unit", 0.08);
   h.real("phase_shift", c.hesa_phase.phase_shift, 0.0, 1.0,
          "cycle fraction: flexion torque peaks at phase_shift + 0.25", 0.35);
   h.real("second_harmonic_ratio", c.hesa_phase.second_harmonic_ratio, -1.0, 1.0,
@@ -85,9 +83,8 @@ AssistController::AssistController(const AssistConfig& config, double mass_kg, d
 }
 
 std::size_t AssistController::delay_ticks(const AssistConfig& c) const noexcept {
-  return static_cast<std::size_t>(
-      std::clamp(std::lround(c.delayed_feedback.delay_s / dt_s_), 0L,
-                 static_cast<long>(AssistState::kDelayCapacity - 1)));
+  return static_cast<std::size_t>(std::clamp(std::lround(c.delayed_feedback.delay_s / dt_s_), 0L,
+                                             static_cast<long>(AssistState::kDelayCapacity - 1)));
 }
 
 double AssistController::max_delay_s() const noexcept {
@@ -127,7 +124,7 @@ namespace {
 }  // namespace
 
 AssistController::RawTorque AssistController::raw_torque(
-    Side side, const std::array<LegAssistInput, kSideCount>& legs, double delayed_y) const noexcept {
+    Side side, const std::array<LegState, kSideCount>& legs, double delayed_y) const noexcept {
   const auto& c = active_[index(side)];
   const auto& leg = legs[index(side)];
   const double k = active_scale_[index(side)];
@@ -140,16 +137,16 @@ AssistController::RawTorque AssistController::raw_torque(
     case StrategyKind::kHesaPhase: {
       if (!phase_ok) return {0.0, false};
       const auto& h = c.hesa_phase;
-      return {k * h.peak_torque * phase_oscillator_shape(leg.gait_phase, h.phase_shift,
-                                                         h.second_harmonic_ratio,
-                                                         h.second_harmonic_shift),
+      return {k * h.peak_torque *
+                  phase_oscillator_shape(leg.gait_phase, h.phase_shift, h.second_harmonic_ratio,
+                                         h.second_harmonic_shift),
               true};
     }
     case StrategyKind::kSplineProfile: {
       if (!phase_ok) return {0.0, false};
       const auto& sp = c.spline_profile;
-      const double ext = burst_shape(leg.gait_phase, sp.extension_onset, sp.extension_peak,
-                                     sp.extension_offset);
+      const double ext =
+          burst_shape(leg.gait_phase, sp.extension_onset, sp.extension_peak, sp.extension_offset);
       const double flex =
           burst_shape(leg.gait_phase, sp.flexion_onset, sp.flexion_peak, sp.flexion_offset);
       return {k * (flex * sp.flexion_peak_torque - ext * sp.extension_peak_torque), true};
@@ -157,8 +154,8 @@ AssistController::RawTorque AssistController::raw_torque(
     case StrategyKind::kDelayedFeedback: {
       const auto& l = legs[index(Side::kLeft)];
       const auto& r = legs[index(Side::kRight)];
-      const bool ok = l.present && r.present && l.angles_valid && r.angles_valid &&
-                      (l.walking || r.walking);
+      const bool ok =
+          l.present && r.present && l.angles_valid && r.angles_valid && (l.walking || r.walking);
       if (!ok) return {0.0, false};
       const double tau = k * c.delayed_feedback.gain * delayed_y;
       return {side == Side::kRight ? tau : -tau, true};
@@ -170,7 +167,7 @@ AssistController::RawTorque AssistController::raw_torque(
   return {0.0, false};
 }
 
-void AssistController::step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
+void AssistController::step(const std::array<LegState, kSideCount>& legs, bool enabled,
                             std::array<double, kSideCount>& torque_nm) noexcept {
   begin_tick(legs, enabled);
   for (std::size_t i = 0; i < kSideCount; ++i) {
@@ -178,7 +175,7 @@ void AssistController::step(const std::array<LegAssistInput, kSideCount>& legs, 
   }
 }
 
-void AssistController::begin_tick(const std::array<LegAssistInput, kSideCount>& legs,
+void AssistController::begin_tick(const std::array<LegState, kSideCount>& legs,
                                   bool enabled) noexcept {
   // Delayed-feedback history (always recorded, so a switch to it has a filled delay line).
   const auto& l = legs[index(Side::kLeft)];
@@ -205,13 +202,13 @@ void AssistController::take_pending(std::size_t i) noexcept {
 
 double AssistController::delayed_output(std::size_t delay) const noexcept {
   if (state_.delay_filled <= delay) return 0.0;
-  const std::size_t at = (state_.delay_head + AssistState::kDelayCapacity - 1 - delay) %
-                         AssistState::kDelayCapacity;
+  const std::size_t at =
+      (state_.delay_head + AssistState::kDelayCapacity - 1 - delay) % AssistState::kDelayCapacity;
   if (!state_.delay_valid[at]) return 0.0;
   return std::sin(state_.delay_right_rad[at]) - std::sin(state_.delay_left_rad[at]);
 }
 
-double AssistController::step_leg(Side side, const std::array<LegAssistInput, kSideCount>& legs,
+double AssistController::step_leg(Side side, const std::array<LegState, kSideCount>& legs,
                                   bool enabled) noexcept {
   const std::size_t i = index(side);
   // New parameters at this leg's stride boundary, or at once while its gain is zero.

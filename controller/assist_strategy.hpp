@@ -19,6 +19,7 @@
 
 #include "common/body.hpp"
 #include "common/schema.hpp"
+#include "common/tick.hpp"
 
 namespace hesa::controller {
 
@@ -33,8 +34,8 @@ enum class TorqueUnit : std::size_t { kNm = 0, kNmPerKg = 1 };
 enum class BenchProfile : std::size_t { kConstant = 0, kSine = 1, kChirp = 2 };
 
 struct HesaPhaseConfig {
-  double peak_torque = 0.08;        ///< in torque_unit
-  double phase_shift = 0.35;        ///< cycle fraction: + torque peaks at shift + 0.25
+  double peak_torque = 0.08;  ///< in torque_unit
+  double phase_shift = 0.35;  ///< cycle fraction: + torque peaks at shift + 0.25
   double second_harmonic_ratio = 0.0;
   double second_harmonic_shift = 0.0;
 };
@@ -47,29 +48,29 @@ struct SplineProfileConfig {
   double flexion_onset = 0.45;
   double flexion_peak = 0.60;
   double flexion_offset = 0.80;
-  double flexion_peak_torque = 0.08;    ///< magnitude, applied in the flexion direction
+  double flexion_peak_torque = 0.08;  ///< magnitude, applied in the flexion direction
 };
 
 struct DelayedFeedbackConfig {
-  double gain = 0.15;    ///< κ, in torque_unit
-  double delay_s = 0.25; ///< Δt
+  double gain = 0.15;     ///< κ, in torque_unit
+  double delay_s = 0.25;  ///< Δt
 };
 
 struct BenchConfig {
   std::size_t profile = 0;  ///< BenchProfile
   double amplitude_nm = 1.0;
   double offset_nm = 0.0;
-  double frequency_hz = 1.0;       ///< sine; chirp start
+  double frequency_hz = 1.0;  ///< sine; chirp start
   double chirp_end_frequency_hz = 10.0;
   double chirp_duration_s = 10.0;
-  double torque_max_nm = 3.0;      ///< bench mode's own lower limit
+  double torque_max_nm = 3.0;  ///< bench mode's own lower limit
 };
 
 struct AssistConfig {
-  std::size_t strategy = 0;  ///< StrategyKind
+  std::size_t strategy = 0;     ///< StrategyKind
   std::size_t torque_unit = 1;  ///< TorqueUnit
-  double ramp_in_s = 1.0;    ///< S5: ramp from zero on every entry and parameter change
-  double ramp_out_s = 0.3;   ///< ramp to zero when assistance is withdrawn
+  double ramp_in_s = 1.0;       ///< S5: ramp from zero on every entry and parameter change
+  double ramp_out_s = 0.3;      ///< ramp to zero when assistance is withdrawn
   double min_phase_confidence = 0.6;
   bool bench_mode = false;
   HesaPhaseConfig hesa_phase;
@@ -83,20 +84,8 @@ void describe(schema::Section& section, AssistConfig& config);
 /// message naming the keys (start-up only).
 std::string validate(const AssistConfig& config, double safety_ramp_time_s);
 
-/// What the strategy needs of one leg each tick.
-struct LegAssistInput {
-  bool present = false;
-  bool angles_valid = false;
-  double hip_flexion_rad = 0.0;
-  bool phase_valid = false;
-  double gait_phase = 0.0;
-  double phase_confidence = 0.0;
-  bool walking = false;
-  bool heel_strike = false;  ///< this tick is that leg's stride boundary
-};
-
 struct AssistState {
-  std::array<double, kSideCount> gain{};  ///< ramp factors [0, 1]
+  std::array<double, kSideCount> gain{};   ///< ramp factors [0, 1]
   std::array<bool, kSideCount> pending{};  ///< a parameter change waits for this leg's stride
   double bench_time_s = 0.0;
   static constexpr std::size_t kDelayCapacity = 2048;
@@ -116,15 +105,14 @@ class AssistController {
 
   /// rt-safe. `enabled`: the mode is assist (the supervisor's decision of the previous tick
   /// and the operator's request). Writes the desired torque per side (Nm, + flexion).
-  void step(const std::array<LegAssistInput, kSideCount>& legs, bool enabled,
+  void step(const std::array<LegState, kSideCount>& legs, bool enabled,
             std::array<double, kSideCount>& torque_nm) noexcept;
 
   /// The two halves of step(), for per-leg measurement: begin_tick() records what the tick
   /// shares between the legs (delayed-feedback history, bench time); step_leg() is one leg.
   /// step() is begin_tick() then step_leg() for the left and the right leg. rt-safe.
-  void begin_tick(const std::array<LegAssistInput, kSideCount>& legs, bool enabled) noexcept;
-  double step_leg(Side side, const std::array<LegAssistInput, kSideCount>& legs,
-                  bool enabled) noexcept;
+  void begin_tick(const std::array<LegState, kSideCount>& legs, bool enabled) noexcept;
+  double step_leg(Side side, const std::array<LegState, kSideCount>& legs, bool enabled) noexcept;
 
   /// Queues new parameters; each leg takes them at its next stride boundary (or at once while
   /// it assists with zero gain), then ramps in again (S5). Not rt-safe on a different strategy
@@ -143,9 +131,9 @@ class AssistController {
   };
   /// Inline in step_leg(): the call, its register saves and the switch's setup are a large
   /// part of a strategy tick.
-  [[gnu::always_inline]] inline RawTorque raw_torque(
-      Side side, const std::array<LegAssistInput, kSideCount>& legs,
-      double delayed_y) const noexcept;
+  [[gnu::always_inline]] inline RawTorque raw_torque(Side side,
+                                                     const std::array<LegState, kSideCount>& legs,
+                                                     double delayed_y) const noexcept;
   double scale(const AssistConfig& c) const noexcept;
   /// Leg i takes the pending parameters (at its stride boundary) and ramps in again.
   [[gnu::noinline]] void take_pending(std::size_t i) noexcept;

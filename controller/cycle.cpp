@@ -35,14 +35,31 @@ void Cycle::request_assist_parameters(const AssistConfig& next) noexcept {
   assist_.request_parameters(next);
 }
 
+// rt-safe
 void Cycle::step(const TickInput& in, TickOutput& out) noexcept {
-  const double dt_s = state_.has_stamp
-                          ? std::clamp(ns_to_s(in.stamp_ns - state_.last_stamp_ns), 1e-6, 1.0)
-                          : config_.period_s;
-  state_.last_stamp_ns = in.stamp_ns;
-  state_.has_stamp = true;
+  const double dt_s = advance_clock(in.stamp_ns);
+  out.tick = state_.tick;
+  out.stamp_ns = in.stamp_ns;
+  follow_calibration_mode();
+  estimate(in, out);
+  phase(dt_s, out.legs);
+  control(in, dt_s, out.legs);
+  safety(in, out);
+  ++state_.tick;
+}
 
-  // Calibration follows the supervisor's mode of the previous tick.
+// rt-safe. The time since the previous tick (the period on the first).
+double Cycle::advance_clock(std::int64_t stamp_ns) noexcept {
+  const double dt_s = state_.has_stamp
+                          ? std::clamp(ns_to_s(stamp_ns - state_.last_stamp_ns), 1e-6, 1.0)
+                          : config_.period_s;
+  state_.last_stamp_ns = stamp_ns;
+  state_.has_stamp = true;
+  return dt_s;
+}
+
+// rt-safe. Calibration follows the supervisor's mode of the previous tick.
+void Cycle::follow_calibration_mode() noexcept {
   if (state_.mode == Mode::kCalibrating && !state_.calibration_started) {
     if (static_cast<AlignmentMode>(config_.alignment_mode) == AlignmentMode::kWalking) {
       body_.begin_walking_alignment();
@@ -54,65 +71,52 @@ void Cycle::step(const TickInput& in, TickOutput& out) noexcept {
   } else if (state_.mode != Mode::kCalibrating) {
     state_.calibration_started = false;
   }
+}
 
-  // 1. estimate
-  sin_ = safety::SupervisorInput{};
-  sin_.tick = state_.tick;
+bool Cycle::calibrated() const noexcept {
+  const auto calibration = body_.state().phase;
+  return calibration == estimation::CalibrationPhase::kLearningFlexionAxis ||
+         calibration == estimation::CalibrationPhase::kAligned;
+}
+
+// rt-safe. 1. estimate: every sample of every present device, then the body (hip angles).
+void Cycle::estimate(const TickInput& in, TickOutput& out) noexcept {
   for (std::size_t d = 0; d < kDeviceCount; ++d) {
-    auto& health = sin_.devices[d];
-    health.present = config_.devices_present[d];
-    if (!health.present) continue;
-    const auto id = static_cast<DeviceId>(d);
-    const DeviceBatch& batch = in.devices[d];
-    double accel_dis = 0.0;
-    double gyro_dis = 0.0;
-    std::uint16_t saturated = 0;
-    for (std::uint8_t k = 0; k < batch.count && k < kMaxSamplesPerTick; ++k) {
-      body_.update_device(batch.samples[k], config_.units);
-      const auto& ds = body_.device(id).state();
-      if (ds.flags.test(estimation::DeviceFlag::kSaturated)) ++saturated;
-      accel_dis = std::max(accel_dis, ds.accel_disagreement_m_s2);
-      gyro_dis = std::max(gyro_dis, ds.gyro_disagreement_rad_s);
-      // S23: a dead chip of a dual-chip device is the extreme disagreement — the redundancy
-      // the design buys is gone — not a reason to carry on quietly on the other chip.
-      if (batch.samples[k].has_chip2 && (ds.flags.test(estimation::DeviceFlag::kChip1Dead) ||
-                                         ds.flags.test(estimation::DeviceFlag::kChip2Dead))) {
-        accel_dis = std::numeric_limits<double>::infinity();
-        gyro_dis = std::numeric_limits<double>::infinity();
-      }
-    }
-    const auto& ds = body_.device(id).state();
-    health.saturated_samples = saturated;
-    health.chip_disagreement_accel_m_s2 = accel_dis;
-    health.chip_disagreement_gyro_rad_s = gyro_dis;
-    health.orientation_initialised =
-        ds.accepted_samples > 0 && !ds.flags.test(estimation::DeviceFlag::kOrientationInvalid);
-    health.orientation_wxyz = {ds.sensor_to_world.w(), ds.sensor_to_world.x(),
-                               ds.sensor_to_world.y(), ds.sensor_to_world.z()};
-    health.orientation_plausible = true;
+    if (config_.devices_present[d]) estimate_device(static_cast<DeviceId>(d), in.devices[d]);
   }
   body_.update(in.stamp_ns);
-
-  out.tick = state_.tick;
-  out.stamp_ns = in.stamp_ns;
   body_.fill(out.legs);
-  const auto phase = body_.state().phase;
-  const bool calibrated = phase == estimation::CalibrationPhase::kLearningFlexionAxis ||
-                          phase == estimation::CalibrationPhase::kAligned;
-  sin_.calibration_done = calibrated;
-  if (config_.devices_present[index(DeviceId::kTorso)] && calibrated) {
-    const auto& torso = body_.device(DeviceId::kTorso).state();
-    sin_.trunk_valid = true;
-    sin_.trunk_rate_rad_s = torso.measurement.gyro_rad_s.norm();
-    // Tilt: angle between the torso's superior axis (segment y) and world up.
-    const Vec3 up_in_world = body_.segment_to_world(DeviceId::kTorso) * Vec3::UnitY();
-    sin_.trunk_tilt_rad = std::acos(std::clamp(up_in_world.z(), -1.0, 1.0));
-  }
+}
 
-  // 2. phase
-  std::array<LegAssistInput, kSideCount> legs{};
+// rt-safe. One device's batch, oldest first, and what safety needs to know of it.
+void Cycle::estimate_device(DeviceId id, const DeviceBatch& batch) noexcept {
+  DeviceBatchFigures& f = batch_figures_[index(id)];
+  f = DeviceBatchFigures{};
+  for (std::uint8_t k = 0; k < batch.count && k < kMaxSamplesPerTick; ++k) {
+    body_.update_device(batch.samples[k], config_.units);
+    const auto& ds = body_.device(id).state();
+    if (ds.flags.test(estimation::DeviceFlag::kSaturated)) ++f.saturated_samples;
+    f.accel_disagreement_m_s2 = std::max(f.accel_disagreement_m_s2, ds.accel_disagreement_m_s2);
+    f.gyro_disagreement_rad_s = std::max(f.gyro_disagreement_rad_s, ds.gyro_disagreement_rad_s);
+    // S23: a dead chip of a dual-chip device is the extreme disagreement — the redundancy
+    // the design buys is gone — not a reason to carry on quietly on the other chip.
+    if (batch.samples[k].has_chip2 && (ds.flags.test(estimation::DeviceFlag::kChip1Dead) ||
+                                       ds.flags.test(estimation::DeviceFlag::kChip2Dead))) {
+      f.accel_disagreement_m_s2 = std::numeric_limits<double>::infinity();
+      f.gyro_disagreement_rad_s = std::numeric_limits<double>::infinity();
+    }
+  }
+  const auto& ds = body_.device(id).state();
+  f.orientation_initialised =
+      ds.accepted_samples > 0 && !ds.flags.test(estimation::DeviceFlag::kOrientationInvalid);
+  f.orientation_wxyz = {ds.sensor_to_world.w(), ds.sensor_to_world.x(), ds.sensor_to_world.y(),
+                        ds.sensor_to_world.z()};
+}
+
+// rt-safe. 2. phase, per leg with valid hip angles (a leg without restarts its estimator).
+void Cycle::phase(double dt_s, std::array<LegState, kSideCount>& legs) noexcept {
   for (std::size_t i = 0; i < kSideCount; ++i) {
-    LegState& leg = out.legs[i];
+    LegState& leg = legs[i];
     auto& g = gait_[i];
     if (leg.present && leg.angles_valid) {
       const auto& p = g.update(leg.hip_flexion_rad, leg.hip_flexion_velocity_rad_s, dt_s);
@@ -121,60 +125,77 @@ void Cycle::step(const TickInput& in, TickOutput& out) noexcept {
       leg.stride_frequency_hz = p.frequency_hz;
       leg.phase_confidence = p.confidence;
       leg.walking = p.walking;
-      legs[i].heel_strike = (p.events & static_cast<std::uint8_t>(
-                                            estimation::GaitEvent::kHeelStrike)) != 0;
+      leg.heel_strike =
+          (p.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
     } else {
       g.reset();
       leg.phase_valid = false;
       leg.gait_phase = 0.0;
       leg.walking = false;
+      leg.heel_strike = false;
       leg.phase_confidence = 0.0;
       leg.stride_frequency_hz = 0.0;
     }
-    legs[i].present = leg.present;
-    legs[i].angles_valid = leg.angles_valid;
-    legs[i].hip_flexion_rad = leg.hip_flexion_rad;
-    legs[i].phase_valid = leg.phase_valid;
-    legs[i].gait_phase = leg.gait_phase;
-    legs[i].phase_confidence = leg.phase_confidence;
-    legs[i].walking = leg.walking;
+    const auto& es = g.events().state();
+    leg.stride_period_s = es.last_stride_period_s;
+    leg.stride_period_estimate_s = es.stride_period_s;
   }
+}
 
-  // 3. control
+// rt-safe. 3. control: the strategy's torque per leg and the sign check's request.
+void Cycle::control(const TickInput& in, double dt_s,
+                    std::array<LegState, kSideCount>& legs) noexcept {
   std::array<double, kSideCount> desired{};
   assist_.step(legs, state_.mode == Mode::kAssist, desired);
   std::array<double, kSideCount> sign_request{};
-  sign_check_.step(state_.mode == Mode::kStandby && calibrated, in.actuators, dt_s,
-                   sign_request);
-
-  // 4. safety
+  sign_check_.step(state_.mode == Mode::kStandby && calibrated(), in.actuators, dt_s, sign_request);
   for (std::size_t i = 0; i < kSideCount; ++i) {
-    auto& si = sin_.sides[i];
-    const LegState& leg = out.legs[i];
-    const auto& es = gait_[i].events().state();
-    si.angles_valid = leg.angles_valid;
-    si.hip_flexion_rad = leg.hip_flexion_rad;
-    si.hip_flexion_velocity_rad_s = leg.hip_flexion_velocity_rad_s;
-    si.walking = leg.walking;
-    si.phase_confidence = leg.phase_confidence;
-    si.stride_period_s = es.last_stride_period_s;
-    si.stride_period_estimate_s = es.stride_period_s;
-    si.torque_desired_nm = desired[i];
-    si.sign_check_torque_nm = sign_request[i];
-    si.sign_check_passed = sign_check_.passed(static_cast<Side>(i));
+    legs[i].torque_desired_nm = desired[i];
+    legs[i].sign_check_torque_nm = sign_request[i];
+    legs[i].sign_check_passed = sign_check_.passed(static_cast<Side>(i));
   }
-  supervisor_.step(in, sin_, sout_);
+}
+
+// rt-safe. 4. safety: the supervisor reads the legs and decides what may be sent.
+void Cycle::safety(const TickInput& in, TickOutput& out) noexcept {
+  build_safety_input();
+  supervisor_.step(in, sin_, out.legs, sout_);
   safety::publish(sout_, out);
   last_failures_ = sout_.pre_assist_failures;
   for (std::size_t i = 0; i < kSideCount; ++i) {
-    out.legs[i].torque_desired_nm = desired[i];
     out.legs[i].torque_command_nm = sout_.torque_command_nm[i];
     out.legs[i].torque_measured_nm = in.actuators[i].torque_nm;
     out.legs[i].drive_temperature_c = in.actuators[i].temperature_c;
     state_.torque_command_nm[i] = sout_.torque_command_nm[i];
   }
   state_.mode = sout_.mode;
-  ++state_.tick;
+}
+
+// rt-safe. The per-device and trunk figures the supervisor checks (S22–S24, S27).
+void Cycle::build_safety_input() noexcept {
+  sin_ = safety::SupervisorInput{};
+  sin_.tick = state_.tick;
+  for (std::size_t d = 0; d < kDeviceCount; ++d) {
+    auto& health = sin_.devices[d];
+    health.present = config_.devices_present[d];
+    if (!health.present) continue;
+    const DeviceBatchFigures& f = batch_figures_[d];
+    health.saturated_samples = f.saturated_samples;
+    health.chip_disagreement_accel_m_s2 = f.accel_disagreement_m_s2;
+    health.chip_disagreement_gyro_rad_s = f.gyro_disagreement_rad_s;
+    health.orientation_initialised = f.orientation_initialised;
+    health.orientation_wxyz = f.orientation_wxyz;
+    health.orientation_plausible = true;
+  }
+  sin_.calibration_done = calibrated();
+  if (config_.devices_present[index(DeviceId::kTorso)] && sin_.calibration_done) {
+    const auto& torso = body_.device(DeviceId::kTorso).state();
+    sin_.trunk_valid = true;
+    sin_.trunk_rate_rad_s = torso.measurement.gyro_rad_s.norm();
+    // Tilt: angle between the torso's superior axis (segment y) and world up.
+    const Vec3 up_in_world = body_.segment_to_world(DeviceId::kTorso) * Vec3::UnitY();
+    sin_.trunk_tilt_rad = std::acos(std::clamp(up_in_world.z(), -1.0, 1.0));
+  }
 }
 
 }  // namespace hesa::controller

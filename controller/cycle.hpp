@@ -73,6 +73,26 @@ class Cycle {
   void request_assist_parameters(const AssistConfig& next) noexcept;
 
  private:
+  /// What the estimate stage saw of one device's batch this tick (S22–S24 figures).
+  struct DeviceBatchFigures {
+    std::uint16_t saturated_samples = 0;
+    double accel_disagreement_m_s2 = 0.0;
+    double gyro_disagreement_rad_s = 0.0;
+    bool orientation_initialised = false;
+    std::array<double, 4> orientation_wxyz{1.0, 0.0, 0.0, 0.0};
+  };
+
+  // The stages of step(), in DESIGN.md's order.
+  double advance_clock(std::int64_t stamp_ns) noexcept;
+  void follow_calibration_mode() noexcept;
+  void estimate(const TickInput& in, TickOutput& out) noexcept;
+  void estimate_device(DeviceId id, const DeviceBatch& batch) noexcept;
+  void phase(double dt_s, std::array<LegState, kSideCount>& legs) noexcept;
+  void control(const TickInput& in, double dt_s, std::array<LegState, kSideCount>& legs) noexcept;
+  void safety(const TickInput& in, TickOutput& out) noexcept;
+  void build_safety_input() noexcept;
+  bool calibrated() const noexcept;
+
   CycleConfig config_;
   estimation::BodyEstimator body_;
   std::array<estimation::GaitPhaseEstimator, kSideCount> gait_;
@@ -83,6 +103,7 @@ class Cycle {
   CycleState state_;
   safety::PreAssistFailures last_failures_;
   // Scratch reused every tick (no allocation, no large stack frames on the tick).
+  std::array<DeviceBatchFigures, kDeviceCount> batch_figures_{};
   safety::SupervisorInput sin_{};
   safety::SupervisorOutput sout_{};
 };

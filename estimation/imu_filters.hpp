@@ -7,8 +7,9 @@
 // sample rate.
 #pragma once
 
-#include <array>
 #include <cmath>
+
+#include <array>
 
 #include "common/schema.hpp"
 #include "estimation/biquad.hpp"
@@ -44,7 +45,7 @@ class ImuFilters {
     Vec3 z1 = Vec3::Zero();
     Vec3 z2 = Vec3::Zero();
     Vec3 step(const Vec3& x) noexcept {  // rt-safe
-      Vec3 y = c.b0 * x + z1;
+      const Vec3 y = c.b0 * x + z1;
       z1 = c.b1 * x - c.a1 * y + z2;
       z2 = c.b2 * x - c.a2 * y;
       return y;

@@ -19,6 +19,49 @@ std::array<double, 12> values_of(const DeviceSample& s) noexcept {
   return v;
 }
 
+// S19, S20, S21 and validity of one sample, against the previous one.
+void check_sample(const DeviceSample& s, std::int64_t tick_stamp_ns, std::int64_t jump_limit_ns,
+                  std::uint32_t burst_limit, DeviceMonitorState& st, DeviceVerdict& v) noexcept {
+  const auto values = values_of(s);
+  bool finite = true;
+  for (double x : values) finite = finite && std::isfinite(x);
+  bool stamp_ok = true;
+  // S19: against the previous sample, or for the first one against the tick's own time.
+  const std::int64_t reference = st.have_previous ? st.previous_stamp_ns : tick_stamp_ns;
+  const std::int64_t step_ns = s.stamp_ns - reference;
+  if ((st.have_previous && step_ns < 0) || step_ns > jump_limit_ns ||
+      (!st.have_previous && -step_ns > jump_limit_ns)) {
+    stamp_ok = false;
+    v.bad_timestamp = true;
+    v.bad_timestamp_step_s = ns_to_s(step_ns);
+    ++st.invalid_stamps_total;
+  }
+  if (st.have_previous) {
+    // S20: seq wraps 65535 -> 0; a repeated or backward seq shows as a huge gap.
+    const auto gap = static_cast<std::uint16_t>(s.seq - st.previous_seq - 1u);
+    st.lost_samples_total += gap;
+    if (gap > v.largest_gap) v.largest_gap = gap;
+    if (gap > burst_limit) v.sample_loss = true;
+    // S21: every axis of every chip equal to the previous sample.
+    if (values == st.previous_values) {
+      ++st.stuck_run;
+    } else {
+      st.stuck_run = 1;
+    }
+  } else {
+    st.stuck_run = 1;
+  }
+  if (!finite) v.non_finite = true;
+  st.have_previous = true;
+  st.previous_stamp_ns = s.stamp_ns;
+  st.previous_seq = s.seq;
+  st.previous_values = values;
+  if (stamp_ok && finite) {
+    st.seen = true;
+    st.last_valid_stamp_ns = s.stamp_ns;
+  }
+}
+
 }  // namespace
 
 DeviceMonitor::DeviceMonitor(const SafetyConfig& c, double period_s) noexcept
@@ -42,45 +85,7 @@ void DeviceMonitor::update(const DeviceBatch& batch, const DeviceHealth& health,
   const std::size_t count = batch.count <= kMaxSamplesPerTick ? batch.count : kMaxSamplesPerTick;
   st.lost_samples_total += batch.dropped;
   for (std::size_t k = 0; k < count; ++k) {
-    const DeviceSample& s = batch.samples[k];
-    const auto values = values_of(s);
-    bool finite = true;
-    for (double x : values) finite = finite && std::isfinite(x);
-    bool stamp_ok = true;
-    // S19: against the previous sample, or for the first one against the tick's own time.
-    const std::int64_t reference = st.have_previous ? st.previous_stamp_ns : tick_stamp_ns;
-    const std::int64_t step_ns = s.stamp_ns - reference;
-    if ((st.have_previous && step_ns < 0) || step_ns > jump_limit_ns_ ||
-        (!st.have_previous && -step_ns > jump_limit_ns_)) {
-      stamp_ok = false;
-      v.bad_timestamp = true;
-      v.bad_timestamp_step_s = ns_to_s(step_ns);
-      ++st.invalid_stamps_total;
-    }
-    if (st.have_previous) {
-      // S20: seq wraps 65535 -> 0; a repeated or backward seq shows as a huge gap.
-      const auto gap = static_cast<std::uint16_t>(s.seq - st.previous_seq - 1u);
-      st.lost_samples_total += gap;
-      if (gap > v.largest_gap) v.largest_gap = gap;
-      if (gap > burst_limit_) v.sample_loss = true;
-      // S21: every axis of every chip equal to the previous sample.
-      if (values == st.previous_values) {
-        ++st.stuck_run;
-      } else {
-        st.stuck_run = 1;
-      }
-    } else {
-      st.stuck_run = 1;
-    }
-    if (!finite) v.non_finite = true;
-    st.have_previous = true;
-    st.previous_stamp_ns = s.stamp_ns;
-    st.previous_seq = s.seq;
-    st.previous_values = values;
-    if (stamp_ok && finite) {
-      st.seen = true;
-      st.last_valid_stamp_ns = s.stamp_ns;
-    }
+    check_sample(batch.samples[k], tick_stamp_ns, jump_limit_ns_, burst_limit_, st, v);
   }
   v.stuck = st.stuck_run >= stuck_limit_;
 

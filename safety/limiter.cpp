@@ -41,37 +41,37 @@ void Limiter::check(const LimiterInput& in, LimiterState& st, LimiterChecks& c) 
   if (!std::isfinite(in.desired_nm)) {
     c.non_finite = true;
     c.non_finite_value = in.desired_nm;
-  } else if (in.angles_valid && (!std::isfinite(in.hip_flexion_rad) ||
-                                 !std::isfinite(in.hip_flexion_velocity_rad_s))) {
+  } else if (in.leg.angles_valid && (!std::isfinite(in.leg.hip_flexion_rad) ||
+                                     !std::isfinite(in.leg.hip_flexion_velocity_rad_s))) {
     c.non_finite = true;
-    c.non_finite_value =
-        std::isfinite(in.hip_flexion_rad) ? in.hip_flexion_velocity_rad_s : in.hip_flexion_rad;
+    c.non_finite_value = std::isfinite(in.leg.hip_flexion_rad) ? in.leg.hip_flexion_velocity_rad_s
+                                                               : in.leg.hip_flexion_rad;
   }
   // S7: overshoot by more than the margin (the supervisor decides whether it latches).
-  if (in.angles_valid && std::isfinite(in.hip_flexion_rad)) {
-    if (in.hip_flexion_rad > flexion_limit_rad_ + margin_rad_) {
+  if (in.leg.angles_valid && std::isfinite(in.leg.hip_flexion_rad)) {
+    if (in.leg.hip_flexion_rad > flexion_limit_rad_ + margin_rad_) {
       c.range_of_motion = true;
-      c.range_of_motion_rad = in.hip_flexion_rad;
+      c.range_of_motion_rad = in.leg.hip_flexion_rad;
       c.range_of_motion_limit_rad = flexion_limit_rad_ + margin_rad_;
-    } else if (in.hip_flexion_rad < -(extension_limit_rad_ + margin_rad_)) {
+    } else if (in.leg.hip_flexion_rad < -(extension_limit_rad_ + margin_rad_)) {
       c.range_of_motion = true;
-      c.range_of_motion_rad = in.hip_flexion_rad;
+      c.range_of_motion_rad = in.leg.hip_flexion_rad;
       c.range_of_motion_limit_rad = -(extension_limit_rad_ + margin_rad_);
     }
   }
-  if (in.drive_present) {
+  if (in.drive.present) {
     // S9 hard limit; a non-finite temperature is treated as too hot.
-    if (!(in.drive_temperature_c < temperature_limit_c_)) {
+    if (!(in.drive.temperature_c < temperature_limit_c_)) {
       c.over_temperature = true;
-      c.temperature_c = in.drive_temperature_c;
+      c.temperature_c = in.drive.temperature_c;
     }
     // S2: the latest measured torque, counted per tick; non-finite counts as above.
-    if (!(std::fabs(in.measured_torque_nm) <= over_torque_nm_)) {
+    if (!(std::fabs(in.drive.torque_nm) <= over_torque_nm_)) {
       ++st.over_torque_ticks;
     } else {
       st.over_torque_ticks = 0;
     }
-    c.measured_torque_nm = in.measured_torque_nm;
+    c.measured_torque_nm = in.drive.torque_nm;
     c.over_torque = st.over_torque_ticks >= over_torque_ticks_;
   } else {
     st.over_torque_ticks = 0;
@@ -95,18 +95,18 @@ void Limiter::shape(const LimiterInput& in, const LimiterSettings& s, LimiterSta
   bool removed = false;  // S6/S8 removal: immediate
 
   // S6: beyond a soft limit, no torque that moves the hip further out.
-  if (in.angles_valid) {
-    if (in.hip_flexion_rad > flexion_limit_rad_ && target > 0.0) {
-      flag(r, Limit::kRangeOfMotion, in.hip_flexion_rad, flexion_limit_rad_);
+  if (in.leg.angles_valid) {
+    if (in.leg.hip_flexion_rad > flexion_limit_rad_ && target > 0.0) {
+      flag(r, Limit::kRangeOfMotion, in.leg.hip_flexion_rad, flexion_limit_rad_);
       target = 0.0;
       removed = true;
-    } else if (in.hip_flexion_rad < -extension_limit_rad_ && target < 0.0) {
-      flag(r, Limit::kRangeOfMotion, in.hip_flexion_rad, -extension_limit_rad_);
+    } else if (in.leg.hip_flexion_rad < -extension_limit_rad_ && target < 0.0) {
+      flag(r, Limit::kRangeOfMotion, in.leg.hip_flexion_rad, -extension_limit_rad_);
       target = 0.0;
       removed = true;
     }
     // S8: above the speed limit, no torque in the direction of motion.
-    const double w = in.hip_flexion_velocity_rad_s;
+    const double w = in.leg.hip_flexion_velocity_rad_s;
     if (std::fabs(w) > speed_limit_rad_s_ && target * w > 0.0) {
       flag(r, Limit::kSpeed, w, w > 0.0 ? speed_limit_rad_s_ : -speed_limit_rad_s_);
       target = 0.0;
@@ -114,11 +114,11 @@ void Limiter::shape(const LimiterInput& in, const LimiterSettings& s, LimiterSta
     }
   }
   // S9: linear derate across the soft band (check() latches at the hard limit).
-  if (in.drive_present && in.drive_temperature_c > derate_start_c_) {
+  if (in.drive.present && in.drive.temperature_c > derate_start_c_) {
     const double factor = std::clamp(
-        (temperature_limit_c_ - in.drive_temperature_c) / (temperature_limit_c_ - derate_start_c_),
+        (temperature_limit_c_ - in.drive.temperature_c) / (temperature_limit_c_ - derate_start_c_),
         0.0, 1.0);
-    if (target != 0.0) flag(r, Limit::kTemperatureDerate, in.drive_temperature_c, derate_start_c_);
+    if (target != 0.0) flag(r, Limit::kTemperatureDerate, in.drive.temperature_c, derate_start_c_);
     target *= factor;
   }
   // S1: magnitude.

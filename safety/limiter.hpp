@@ -24,19 +24,17 @@
 #include <cstdint>
 
 #include "common/fault.hpp"
+#include "common/tick.hpp"
 #include "safety/safety_config.hpp"
 
 namespace hesa::safety {
 
+/// One side as the limiter sees it: the leg's hip angle and velocity, its drive's feedback and
+/// the torque asked for (the strategy's, or the sign check's in standby).
 struct LimiterInput {
-  double desired_nm = 0.0;  ///< what the strategy (or the sign check) asks for
-  bool angles_valid = false;
-  double hip_flexion_rad = 0.0;
-  double hip_flexion_velocity_rad_s = 0.0;
-  bool drive_present = false;
-  double drive_temperature_c = 0.0;
-  bool feedback_fresh = false;
-  double measured_torque_nm = 0.0;
+  const LegState& leg;
+  const ActuatorFeedback& drive;
+  double desired_nm = 0.0;
 };
 
 /// Set by the supervisor for this tick.

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -68,8 +69,10 @@ class Supervisor {
   /// not throw: it latches Fault::kConfigInvalid forever and config_problem() says why.
   Supervisor(const SafetyConfig& config, double period_s);
 
-  /// One tick, called after estimation, phase and control. rt-safe.
-  void step(const TickInput& tick, const SupervisorInput& in, SupervisorOutput& out) noexcept;
+  /// One tick, called after estimation, phase and control: `legs` are the tick's legs as
+  /// control left them (angles, gait figures, desired and sign-check torques). rt-safe.
+  void step(const TickInput& tick, const SupervisorInput& in,
+            const std::array<LegState, kSideCount>& legs, SupervisorOutput& out) noexcept;
 
   /// S5: new strategy parameters were applied; assistance ramps in again from zero. rt-safe.
   void notify_parameter_change() noexcept;
@@ -83,7 +86,30 @@ class Supervisor {
   const Limiter& limiter() const noexcept { return limiter_; }
 
  private:
-  struct Tick;  // per-step scratch (events, conditions)
+  struct Tick;  // per-step scratch: events, conditions, what the checks found
+
+  // The stages of step(), in order (supervisor_checks.cpp holds the checks).
+  void check_config_and_stop(const TickInput& raw, Tick& t) noexcept;
+  void check_imus(const TickInput& raw, const SupervisorInput& in, Tick& t) noexcept;
+  void check_drives(const TickInput& raw, Tick& t) noexcept;
+  void check_bus(const TickInput& raw, Tick& t) noexcept;
+  void check_overruns(const TickInput& raw, Tick& t) noexcept;
+  void check_trunk(const SupervisorInput& in, Tick& t) noexcept;
+  void check_sides(const TickInput& raw, const std::array<LegState, kSideCount>& legs,
+                   Tick& t) noexcept;
+  void check_pre_assist(const TickInput& raw, const SupervisorInput& in, Tick& t) noexcept;
+  void run_mode_machine(const TickInput& raw, const SupervisorInput& in, Tick& t) noexcept;
+  void hold_or_clear_fault(Tick& t) noexcept;
+  void advance_mode(const TickInput& raw, const SupervisorInput& in, Tick& t) noexcept;
+  void gate_assistance(const TickInput& raw, const SupervisorInput& in,
+                       const std::array<LegState, kSideCount>& legs, Tick& t) noexcept;
+  bool gate_gait(std::size_t side, const LegState& leg, bool trunk_valid, Tick& t) noexcept;
+  void shape_torques(const TickInput& raw, const std::array<LegState, kSideCount>& legs,
+                     Tick& t) noexcept;
+  void emit_limit_edges(std::size_t side, const LimitSet& limits, const LimiterResult& r,
+                        Tick& t) noexcept;
+  void finish(Tick& t) noexcept;
+
   void transition(Tick& t, Mode to, double value) noexcept;
   void refuse(Tick& t, Mode to, double value) noexcept;
 

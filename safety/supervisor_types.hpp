@@ -1,8 +1,9 @@
 // What the safety supervisor reads and writes every tick (SAFETY.md is its contract).
 //
 // The supervisor reads the raw TickInput itself (device batches, actuator feedback, operator
-// command, bus state, overrun flag) and, in addition, a SupervisorInput with what the earlier
-// stages of the tick computed (estimation, phase, control). Split of the work:
+// command, bus state, overrun flag), the tick's LegStates (common/tick.hpp: what estimation,
+// phase and control found and asked for per leg) and a SupervisorInput with the per-device and
+// trunk figures of estimation. Split of the work:
 //
 //   computed by the supervisor from the raw TickInput (independent of estimation):
 //     S11 overrun counting and share, S12 stream age of every IMU and drive, S19 timestamp
@@ -16,7 +17,8 @@
 //     own gravity-plausibility flag (the supervisor checks finiteness and the norm), hip angles
 //     and velocities, S26 walking flag, confidence and stride periods, S27 trunk rate and tilt,
 //     calibration done, S10 sign-check result.
-//   handed over by control: the desired torque per side, and the sign-check torque request.
+//   handed over by control (in the LegStates): the desired torque per side, and the sign-check
+//     torque request.
 #pragma once
 
 #include <array>
@@ -46,26 +48,9 @@ struct DeviceHealth {
   bool orientation_plausible = true;  ///< estimator's gravity-consistency check passed
 };
 
-/// Per-side figures from estimation, phase and control for this tick.
-struct SideInput {
-  bool angles_valid = false;
-  double hip_flexion_rad = 0.0;  ///< + flexion, - extension
-  double hip_flexion_velocity_rad_s = 0.0;
-  bool walking = false;                   ///< S26
-  double phase_confidence = 0.0;          ///< [0, 1]
-  double stride_period_s = 0.0;           ///< last stride
-  double stride_period_estimate_s = 0.0;  ///< running estimate (0 = none yet)
-  double torque_desired_nm = 0.0;         ///< strategy output; pass 0 when not running
-  /// S10: torque the sign-check procedure asks for; honoured only in standby, clamped to
-  /// sign_check_torque_nm and passed through every other limit. 0 when no check runs.
-  double sign_check_torque_nm = 0.0;
-  bool sign_check_passed = false;  ///< S10 result for this joint
-};
-
 struct SupervisorInput {
   std::uint64_t tick = 0;  ///< tick index, copied into events
   std::array<DeviceHealth, kDeviceCount> devices{};
-  std::array<SideInput, kSideCount> sides{};
   bool calibration_done = false;  ///< standing calibration finished (see Supervisor)
   bool trunk_valid = false;       ///< S27 figures below are meaningful
   double trunk_rate_rad_s = 0.0;  ///< norm of the torso angular rate

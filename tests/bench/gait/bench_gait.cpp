@@ -49,8 +49,7 @@ controller::AssistConfig hesa_phase_config() {
   return ac;
 }
 
-void fill_leg(controller::LegAssistInput& l, const Sample& s,
-              const estimation::GaitPhaseOutput& out) {
+void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOutput& out) {
   l.present = true;
   l.angles_valid = true;
   l.hip_flexion_rad = s.q;
@@ -71,10 +70,17 @@ void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
   gc.method = static_cast<std::size_t>(method);
   estimation::GaitPhaseEstimator est(gc);
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
-  std::array<controller::LegAssistInput, kSideCount> legs{};
+  std::array<LegState, kSideCount> legs{};
   // The other leg is present with valid angles (begin_tick's shared work is then complete:
   // both legs' delayed-feedback input) but is not stepped: not part of this measurement.
-  legs[1] = {true, true, 0.1, false, 0.0, 0.0, false, false};
+  legs[1] = {.present = true,
+             .angles_valid = true,
+             .hip_flexion_rad = 0.1,
+             .phase_valid = false,
+             .gait_phase = 0.0,
+             .phase_confidence = 0.0,
+             .walking = false,
+             .heel_strike = false};
   std::size_t k = 0;
   for (; k < kWarmupTicks; ++k) {
     fill_leg(legs[0], traj[k], est.update(traj[k].q, traj[k].v, kDt));
@@ -103,7 +109,7 @@ void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
   std::array<estimation::GaitPhaseEstimator, kSideCount> est{estimation::GaitPhaseEstimator(gc),
                                                              estimation::GaitPhaseEstimator(gc)};
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
-  std::array<controller::LegAssistInput, kSideCount> legs{};
+  std::array<LegState, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
   std::size_t k = 0;
   auto tick = [&] {
@@ -158,9 +164,23 @@ void BM_Component_AdaptiveOscillator(benchmark::State& state) {
 
 void BM_Component_StrategyLeg(benchmark::State& state) {
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
-  std::array<controller::LegAssistInput, kSideCount> legs{};
-  legs[0] = {true, true, 0.2, true, 0.0, 1.0, true, false};
-  legs[1] = {true, true, 0.1, false, 0.0, 0.0, false, false};
+  std::array<LegState, kSideCount> legs{};
+  legs[0] = {.present = true,
+             .angles_valid = true,
+             .hip_flexion_rad = 0.2,
+             .phase_valid = true,
+             .gait_phase = 0.0,
+             .phase_confidence = 1.0,
+             .walking = true,
+             .heel_strike = false};
+  legs[1] = {.present = true,
+             .angles_valid = true,
+             .hip_flexion_rad = 0.1,
+             .phase_valid = false,
+             .gait_phase = 0.0,
+             .phase_confidence = 0.0,
+             .walking = false,
+             .heel_strike = false};
   double phase = 0.0;
   for (auto _ : state) {
     phase += 0.0018;

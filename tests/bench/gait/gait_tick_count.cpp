@@ -11,31 +11,42 @@
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
+
 #include "common/units.hpp"
 #include "controller/assist_strategy.hpp"
 #include "estimation/gait_phase.hpp"
 using namespace hesa;
 constexpr double kDt = 0.002;
-struct Sample { double q, v; };
+struct Sample {
+  double q, v;
+};
 static std::vector<Sample> trajectory(double phase0) {
-  std::vector<Sample> s; double phase = phase0;
+  std::vector<Sample> s;
+  double phase = phase0;
   for (int i = 0; i < 30000; ++i) {
     const double w = 2.0 * kPi * phase;
     s.push_back({deg_to_rad(8.0 + 22.0 * std::cos(w - 5.65) + 4.0 * std::cos(2.0 * w - 1.2)),
-                 deg_to_rad(-0.9 * 2.0 * kPi * (22.0 * std::sin(w - 5.65) + 8.0 * std::sin(2.0 * w - 1.2)))});
-    phase += 0.9 * kDt; phase -= std::floor(phase);
+                 deg_to_rad(-0.9 * 2.0 * kPi *
+                            (22.0 * std::sin(w - 5.65) + 8.0 * std::sin(2.0 * w - 1.2)))});
+    phase += 0.9 * kDt;
+    phase -= std::floor(phase);
   }
   return s;
 }
-static void fill_leg(controller::LegAssistInput& l, const Sample& s, const estimation::GaitPhaseOutput& out) {
-  l.present = true; l.angles_valid = true; l.hip_flexion_rad = s.q; l.phase_valid = out.valid;
-  l.gait_phase = out.phase; l.phase_confidence = out.confidence; l.walking = out.walking;
+static void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOutput& out) {
+  l.present = true;
+  l.angles_valid = true;
+  l.hip_flexion_rad = s.q;
+  l.phase_valid = out.valid;
+  l.gait_phase = out.phase;
+  l.phase_confidence = out.confidence;
+  l.walking = out.walking;
   l.heel_strike = (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
 }
 struct Rig {
   estimation::GaitPhaseEstimator est;
   controller::AssistController assist;
-  std::array<controller::LegAssistInput, kSideCount> legs{};
+  std::array<LegState, kSideCount> legs{};
 };
 __attribute__((noinline)) double measured_tick(Rig& r, const Sample& s) {
   const auto& out = r.est.update(s.q, s.v, kDt);
@@ -47,11 +58,22 @@ int main(int argc, char** argv) {
   const int method = argc > 1 ? std::atoi(argv[1]) : 0;
   const std::size_t n = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
   const auto traj = trajectory(0.0);
-  estimation::GaitPhaseConfig gc; gc.method = static_cast<std::size_t>(method);
-  controller::AssistConfig ac; ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  estimation::GaitPhaseConfig gc;
+  gc.method = static_cast<std::size_t>(method);
+  controller::AssistConfig ac;
+  ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
   Rig r{estimation::GaitPhaseEstimator(gc), controller::AssistController(ac, 75.0, kDt), {}};
-  r.legs[1] = {true, true, 0.1, false, 0.0, 0.0, false, false};
-  std::size_t k = 0; double sum = 0.0; std::size_t valid = 0;
+  r.legs[1] = {.present = true,
+               .angles_valid = true,
+               .hip_flexion_rad = 0.1,
+               .phase_valid = false,
+               .gait_phase = 0.0,
+               .phase_confidence = 0.0,
+               .walking = false,
+               .heel_strike = false};
+  std::size_t k = 0;
+  double sum = 0.0;
+  std::size_t valid = 0;
   for (; k < 10000; ++k) {
     fill_leg(r.legs[0], traj[k], r.est.update(traj[k].q, traj[k].v, kDt));
     r.assist.begin_tick(r.legs, true);

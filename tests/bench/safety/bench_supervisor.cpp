@@ -14,7 +14,7 @@ void BM_SupervisorStepAssist(benchmark::State& state) {
   }
   int i = 0;
   for (auto _ : state) {
-    h.in.sides[0].torque_desired_nm = 5.0 + 0.001 * (i++ % 1000);
+    h.legs[0].torque_desired_nm = 5.0 + 0.001 * (i++ % 1000);
     h.step();
     benchmark::DoNotOptimize(h.out.torque_command_nm);
   }

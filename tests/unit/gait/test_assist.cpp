@@ -12,8 +12,8 @@ namespace {
 constexpr double kDt = 0.002;
 constexpr double kMass = 80.0;
 
-std::array<LegAssistInput, kSideCount> walking_legs(double phase_left, double phase_right) {
-  std::array<LegAssistInput, kSideCount> legs{};
+std::array<LegState, kSideCount> walking_legs(double phase_left, double phase_right) {
+  std::array<LegState, kSideCount> legs{};
   for (auto& l : legs) {
     l.present = true;
     l.angles_valid = true;
@@ -228,7 +228,7 @@ std::vector<StrategyCase> torque_strategies() {
   return cases;
 }
 
-std::array<LegAssistInput, kSideCount> steady_legs() {
+std::array<LegState, kSideCount> steady_legs() {
   auto legs = walking_legs(0.6, 0.6);
   legs[1].hip_flexion_rad = 20.0 * kRadPerDeg;
   legs[0].hip_flexion_rad = -10.0 * kRadPerDeg;

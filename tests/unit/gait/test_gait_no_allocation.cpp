@@ -45,20 +45,28 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
   ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";
 
   const hesa::test::AllocationCounter allocations;
-  std::array<controller::LegAssistInput, kSideCount> legs{};
+  std::array<LegState, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
   int valid_ticks = 0;
   double torque_abs_sum = 0.0;
   for (std::size_t k = 0; k < gait.size(); ++k) {
     const auto& g = gait[k];
     // A burst of non-finite input at 50 s resets the estimators.
-    const double q = (k % 25000 == 24999) ? std::numeric_limits<double>::quiet_NaN() : g.flexion_rad;
+    const double q =
+        (k % 25000 == 24999) ? std::numeric_limits<double>::quiet_NaN() : g.flexion_rad;
     for (std::size_t i = 0; i < kSideCount; ++i) {
       const auto& out = est[i].update(q, g.velocity_rad_s, kDt);
       valid_ticks += out.valid ? 1 : 0;
-      legs[i] = {true, std::isfinite(q), g.flexion_rad * (i == 0 ? 1.0 : -1.0), out.valid,
-                 out.phase, out.confidence, out.walking,
-                 (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0};
+      legs[i] = {
+          .present = true,
+          .angles_valid = std::isfinite(q),
+          .hip_flexion_rad = g.flexion_rad * (i == 0 ? 1.0 : -1.0),
+          .phase_valid = out.valid,
+          .gait_phase = out.phase,
+          .phase_confidence = out.confidence,
+          .walking = out.walking,
+          .heel_strike =
+              (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0};
     }
     if (k % 5000 == 0) assist.request_parameters(configs[(k / 5000) % 4]);
     if (k % 2 == 0) {

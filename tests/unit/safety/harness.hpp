@@ -60,7 +60,7 @@ struct Harness {
     for (std::size_t s = 0; s < kSideCount; ++s) {
       raw.actuators[s].present = true;
       raw.actuators[s].temperature_c = 30.0;
-      SideInput& si = in.sides[s];
+      LegState& si = legs[s];
       si.angles_valid = true;
       si.hip_flexion_rad = 0.2;
       si.hip_flexion_velocity_rad_s = 1.0;
@@ -119,7 +119,7 @@ struct Harness {
       ticks_calibrating = 0;
     }
     in.tick = tick++;
-    sup.step(raw, in, out);
+    sup.step(raw, in, legs, out);
   }
 
   void steps(int n) {
@@ -166,6 +166,7 @@ struct Harness {
   Supervisor sup;
   TickInput raw;
   SupervisorInput in;
+  std::array<LegState, kSideCount> legs{};  ///< the legs as control leaves them
   SupervisorOutput out;
   std::int64_t now_ns = 1'000'000'000;
   std::uint64_t tick = 0;

@@ -13,7 +13,7 @@ constexpr double kEps = 1e-9;
 
 TEST(Safety, S1_torque_never_exceeds_max) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 50.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 50.0;
   ASSERT_TRUE(h.to_full_assist());
   for (int i = 0; i < 200; ++i) {
     h.step();
@@ -21,7 +21,7 @@ TEST(Safety, S1_torque_never_exceeds_max) {
   }
   EXPECT_NEAR(h.out.torque_command_nm[0], 12.0, kEps);  // clamped, not zeroed
   EXPECT_TRUE(h.out.side_limits[0].test(Limit::kTorqueMagnitude));
-  for (auto& si : h.in.sides) si.torque_desired_nm = -50.0;
+  for (auto& si : h.legs) si.torque_desired_nm = -50.0;
   h.step_s(0.5);
   EXPECT_NEAR(h.out.torque_command_nm[1], -12.0, kEps);
 }
@@ -29,7 +29,7 @@ TEST(Safety, S1_torque_never_exceeds_max) {
 TEST(Safety, S1_magnitude_limit_activation_is_an_event) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  for (auto& si : h.in.sides) si.torque_desired_nm = 13.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 13.0;
   h.step();
   const Event* e = h.find_event(EventKind::kLimit, code(Limit::kTorqueMagnitude));
   ASSERT_NE(e, nullptr);
@@ -73,7 +73,7 @@ TEST(Safety, S3_non_finite_desired_torque_latches_and_zeroes_in_the_same_tick) {
     Harness h;
     ASSERT_TRUE(h.to_full_assist());
     ASSERT_NE(h.out.torque_command_nm[0], 0.0);
-    h.in.sides[1].torque_desired_nm = bad;
+    h.legs[1].torque_desired_nm = bad;
     h.step();
     EXPECT_TRUE(h.out.faults.test(Fault::kTorqueNonFinite));
     EXPECT_EQ(h.out.torque_command_nm[0], 0.0);
@@ -85,7 +85,7 @@ TEST(Safety, S3_non_finite_desired_torque_latches_and_zeroes_in_the_same_tick) {
 TEST(Safety, S3_non_finite_hip_angle_latches) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  h.in.sides[0].hip_flexion_velocity_rad_s = std::numeric_limits<double>::quiet_NaN();
+  h.legs[0].hip_flexion_velocity_rad_s = std::numeric_limits<double>::quiet_NaN();
   h.step();
   EXPECT_TRUE(h.out.faults.test(Fault::kTorqueNonFinite));
   EXPECT_TRUE(std::isfinite(h.out.torque_command_nm[0]));
@@ -94,9 +94,9 @@ TEST(Safety, S3_non_finite_hip_angle_latches) {
 
 TEST(Safety, S4_torque_rate_never_exceeds_limit) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 0.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 0.0;
   ASSERT_TRUE(h.to_full_assist());
-  for (auto& si : h.in.sides) si.torque_desired_nm = 12.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 12.0;
   const double step_nm = 150.0 * h.T;
   double previous = h.out.torque_command_nm[0];
   int ticks = 0;
@@ -109,7 +109,7 @@ TEST(Safety, S4_torque_rate_never_exceeds_limit) {
   EXPECT_EQ(ticks, 80);  // 12 Nm at 150 Nm/s and T = 1 ms
   EXPECT_TRUE(h.has_event(EventKind::kLimit, code(Limit::kTorqueRate)) || ticks == 80);
   // Reversal: the output follows the desired sign, never pushing the old direction.
-  for (auto& si : h.in.sides) si.torque_desired_nm = -12.0;
+  for (auto& si : h.legs) si.torque_desired_nm = -12.0;
   h.step();
   EXPECT_LE(h.out.torque_command_nm[0], 0.0);
   previous = h.out.torque_command_nm[0];
@@ -123,7 +123,7 @@ TEST(Safety, S4_torque_rate_never_exceeds_limit) {
 
 TEST(Safety, S4_rate_limit_does_not_delay_the_fault_reaction) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 12.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 12.0;
   ASSERT_TRUE(h.to_full_assist());
   ASSERT_NEAR(h.out.torque_command_nm[0], 12.0, kEps);
   h.raw.actuators[1].drive_fault = true;
@@ -134,7 +134,7 @@ TEST(Safety, S4_rate_limit_does_not_delay_the_fault_reaction) {
 
 TEST(Safety, S5_assist_ramps_in_from_zero_on_entry) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 10.0;
   ASSERT_TRUE(h.to_assist());
   EXPECT_EQ(h.out.torque_command_nm[0], 0.0);  // the entry tick
   EXPECT_TRUE(h.out.limits.test(Limit::kRamp) || h.out.torque_command_nm[0] == 0.0);
@@ -148,7 +148,7 @@ TEST(Safety, S5_assist_ramps_in_from_zero_on_entry) {
 
 TEST(Safety, S5_parameter_change_ramps_in_again) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 10.0;
   ASSERT_TRUE(h.to_full_assist());
   h.sup.notify_parameter_change();
   h.step();
@@ -163,7 +163,7 @@ TEST(Safety, S5_parameter_change_ramps_in_again) {
 TEST(Safety, S6_beyond_soft_limit_outward_torque_is_removed) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  auto& si = h.in.sides[0];
+  auto& si = h.legs[0];
   si.hip_flexion_velocity_rad_s = 0.0;
   si.hip_flexion_rad = deg_to_rad(101.0);
   si.torque_desired_nm = 5.0;  // would flex further
@@ -188,10 +188,10 @@ TEST(Safety, S6_beyond_soft_limit_outward_torque_is_removed) {
 TEST(Safety, S7_overshoot_beyond_margin_latches) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  h.in.sides[1].hip_flexion_rad = deg_to_rad(104.9);
+  h.legs[1].hip_flexion_rad = deg_to_rad(104.9);
   h.step();
   EXPECT_TRUE(h.out.faults.none());
-  h.in.sides[1].hip_flexion_rad = deg_to_rad(105.1);
+  h.legs[1].hip_flexion_rad = deg_to_rad(105.1);
   h.step();
   EXPECT_TRUE(h.out.faults.test(Fault::kRangeOfMotion));
   EXPECT_EQ(h.out.torque_command_nm[0], 0.0);
@@ -202,7 +202,7 @@ TEST(Safety, S7_overshoot_beyond_margin_latches) {
 
   Harness ext;
   ASSERT_TRUE(ext.to_full_assist());
-  ext.in.sides[0].hip_flexion_rad = -deg_to_rad(45.1);
+  ext.legs[0].hip_flexion_rad = -deg_to_rad(45.1);
   ext.step();
   EXPECT_TRUE(ext.out.faults.test(Fault::kRangeOfMotion));
 }
@@ -210,7 +210,7 @@ TEST(Safety, S7_overshoot_beyond_margin_latches) {
 TEST(Safety, S7_deep_flexion_outside_assist_does_not_latch_but_blocks_reset) {
   Harness h;
   ASSERT_TRUE(h.to_standby());
-  h.in.sides[0].hip_flexion_rad = deg_to_rad(120.0);  // squatting in standby
+  h.legs[0].hip_flexion_rad = deg_to_rad(120.0);  // squatting in standby
   h.step();
   EXPECT_TRUE(h.out.faults.none());
   EXPECT_TRUE(h.out.conditions.test(Fault::kRangeOfMotion));
@@ -220,7 +220,7 @@ TEST(Safety, S7_deep_flexion_outside_assist_does_not_latch_but_blocks_reset) {
 TEST(Safety, S8_above_speed_limit_torque_in_direction_of_motion_is_removed) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  auto& si = h.in.sides[0];
+  auto& si = h.legs[0];
   si.hip_flexion_velocity_rad_s = deg_to_rad(460.0);
   si.torque_desired_nm = 5.0;
   h.step();
@@ -238,7 +238,7 @@ TEST(Safety, S8_above_speed_limit_torque_in_direction_of_motion_is_removed) {
 
 TEST(Safety, S9_temperature_derates_linearly_and_latches_at_hard_limit) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 10.0;
   ASSERT_TRUE(h.to_full_assist());
   h.raw.actuators[0].temperature_c = 70.0;  // half way through [60, 80]
   h.step_s(0.2);
@@ -270,12 +270,12 @@ TEST(Safety, S9_non_finite_temperature_is_treated_as_too_hot) {
 TEST(Safety, S10_sign_check_torque_in_standby_is_bounded) {
   Harness h;
   ASSERT_TRUE(h.to_standby());
-  h.in.sides[0].sign_check_torque_nm = 3.0;  // asks more than sign_check_torque_nm = 1
+  h.legs[0].sign_check_torque_nm = 3.0;  // asks more than sign_check_torque_nm = 1
   h.step_s(0.1);
   EXPECT_NEAR(h.out.torque_command_nm[0], 1.0, kEps);
   EXPECT_EQ(h.out.torque_command_nm[1], 0.0);
-  h.in.sides[0].sign_check_passed = false;
-  h.in.sides[0].sign_check_torque_nm = 0.0;
+  h.legs[0].sign_check_passed = false;
+  h.legs[0].sign_check_torque_nm = 0.0;
   h.raw.op.assist = false;
   h.step();
   h.raw.op.assist = true;
@@ -287,10 +287,10 @@ TEST(Safety, S10_sign_check_torque_in_standby_is_bounded) {
 TEST(Safety, Output_is_never_larger_than_or_opposite_to_the_desired_torque) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 10.0;
   h.step_s(0.2);
-  h.in.sides[0].torque_desired_nm = 2.0;   // drops faster than the rate limit
-  h.in.sides[1].torque_desired_nm = -3.0;  // reverses
+  h.legs[0].torque_desired_nm = 2.0;   // drops faster than the rate limit
+  h.legs[1].torque_desired_nm = -3.0;  // reverses
   h.step();
   EXPECT_NEAR(h.out.torque_command_nm[0], 2.0, kEps);
   EXPECT_LE(h.out.torque_command_nm[1], 0.0);

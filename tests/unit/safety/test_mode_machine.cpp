@@ -246,7 +246,7 @@ TEST(Safety, S14_calibration_must_restart_after_reset) {
 
 TEST(Safety, S31_every_fault_limit_and_mode_change_is_an_event_never_decimated) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 40.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 40.0;
   ASSERT_TRUE(h.to_full_assist());
   // Many things at once: all must be logged in this tick.
   h.raw.op.emergency_stop = true;
@@ -254,8 +254,8 @@ TEST(Safety, S31_every_fault_limit_and_mode_change_is_an_event_never_decimated) 
   h.raw.actuators[1].temperature_c = 95.0;
   h.raw.bus = BusState::kBusOff;
   h.raw.previous_tick_overran = true;
-  h.in.sides[0].torque_desired_nm = std::numeric_limits<double>::quiet_NaN();
-  h.in.sides[1].hip_flexion_rad = deg_to_rad(120.0);
+  h.legs[0].torque_desired_nm = std::numeric_limits<double>::quiet_NaN();
+  h.legs[1].hip_flexion_rad = deg_to_rad(120.0);
   h.in.devices[0].orientation_wxyz = {2.0, 0.0, 0.0, 0.0};
   h.in.trunk_rate_rad_s = 3.0;
   h.step();
@@ -289,8 +289,8 @@ TEST(Supervisor, state_split_and_restore_gives_the_same_outputs) {
   Harness b = a;  // copies the supervisor and the harness; then diverge nothing
   b.sup.set_state(a.sup.state());
   for (int i = 0; i < 500; ++i) {
-    a.in.sides[0].torque_desired_nm = 6.0 * std::sin(0.01 * i);
-    b.in.sides[0].torque_desired_nm = a.in.sides[0].torque_desired_nm;
+    a.legs[0].torque_desired_nm = 6.0 * std::sin(0.01 * i);
+    b.legs[0].torque_desired_nm = a.legs[0].torque_desired_nm;
     a.step();
     b.step();
     ASSERT_EQ(a.out.torque_command_nm[0], b.out.torque_command_nm[0]);
@@ -302,8 +302,8 @@ TEST(Supervisor, state_split_and_restore_gives_the_same_outputs) {
   SupervisorOutput o1, o2;
   a.now_ns += 1'000'000;
   a.raw.stamp_ns = a.now_ns;
-  a.sup.step(a.raw, a.in, o1);
-  fresh.step(a.raw, a.in, o2);
+  a.sup.step(a.raw, a.in, a.legs, o1);
+  fresh.step(a.raw, a.in, a.legs, o2);
   EXPECT_EQ(o1.torque_command_nm, o2.torque_command_nm);
   EXPECT_EQ(o1.faults, o2.faults);
 }

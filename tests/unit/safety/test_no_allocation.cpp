@@ -20,7 +20,7 @@ TEST(Supervisor, step_does_not_allocate_over_1e5_ticks_with_faults_and_resets) {
     h.raw.op.emergency_stop = phase == 1000;
     h.raw.op.reset = phase == 1100;
     h.raw.op.assist = phase < 1500 || phase > 1600;
-    h.in.sides[0].torque_desired_nm = phase < 3000 ? 8.0 : -20.0;
+    h.legs[0].torque_desired_nm = phase < 3000 ? 8.0 : -20.0;
     h.step();
   }
   EXPECT_EQ(allocations.count(), 0u);

@@ -171,7 +171,7 @@ TEST(Safety, S24_quaternion_norm_error_or_non_finite_orientation_faults) {
 TEST(Safety, S24_invalid_hip_angles_while_assisting_fault) {
   Harness h;
   ASSERT_TRUE(h.to_full_assist());
-  h.in.sides[1].angles_valid = false;
+  h.legs[1].angles_valid = false;
   h.step();
   EXPECT_TRUE(h.out.faults.test(Fault::kOrientationInvalid));
   EXPECT_EQ(h.out.torque_command_nm[0], 0.0);
@@ -208,9 +208,9 @@ TEST(Safety, S25_pre_assist_checks_are_reported_by_name) {
   expect_refused_naming(PreAssistCheck::kDrivesNoFault,
                         [](Harness& h) { h.raw.bus = BusState::kPassive; });
   expect_refused_naming(PreAssistCheck::kSignCheckPassed,
-                        [](Harness& h) { h.in.sides[0].sign_check_passed = false; });
+                        [](Harness& h) { h.legs[0].sign_check_passed = false; });
   expect_refused_naming(PreAssistCheck::kAnglesValid,
-                        [](Harness& h) { h.in.sides[1].angles_valid = false; });
+                        [](Harness& h) { h.legs[1].angles_valid = false; });
   expect_refused_naming(PreAssistCheck::kOperatorLink,
                         [](Harness& h) { h.raw.op.link_alive = false; });
   expect_refused_naming(PreAssistCheck::kTrunkUpright,
@@ -262,10 +262,10 @@ TEST(Safety, S25_config_invalid_is_a_named_failure_and_a_permanent_fault) {
 
 TEST(Safety, S26_no_assist_without_confident_walking) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 8.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 8.0;
   ASSERT_TRUE(h.to_full_assist());
   ASSERT_NEAR(h.out.torque_command_nm[0], 8.0, 1e-9);
-  h.in.sides[0].phase_confidence = 0.4;
+  h.legs[0].phase_confidence = 0.4;
   h.step();
   EXPECT_TRUE(h.out.side_limits[0].test(Limit::kNotWalking));
   EXPECT_TRUE(h.has_event(EventKind::kLimit, code(Limit::kNotWalking)));
@@ -273,12 +273,12 @@ TEST(Safety, S26_no_assist_without_confident_walking) {
   EXPECT_EQ(h.out.torque_command_nm[0], 0.0);
   EXPECT_NEAR(h.out.torque_command_nm[1], 8.0, 1e-9);
   // Implausible stride period (1.4 × the running estimate).
-  h.in.sides[1].stride_period_s = 1.4;
+  h.legs[1].stride_period_s = 1.4;
   h.step_s(0.06);
   EXPECT_EQ(h.out.torque_command_nm[1], 0.0);
   // Walking again: ramps in from zero, no jump.
-  h.in.sides[0].phase_confidence = 0.9;
-  h.in.sides[1].stride_period_s = 1.25;
+  h.legs[0].phase_confidence = 0.9;
+  h.legs[1].stride_period_s = 1.25;
   h.step();
   EXPECT_LT(h.out.torque_command_nm[0], 0.1);
   h.step_s(0.6);
@@ -296,7 +296,7 @@ TEST(Safety, S26_sixty_seconds_of_standing_and_weight_shifting_produce_no_assist
   std::uniform_real_distribution<double> confidence(0.0, 1.0);
   int pulses = 0;
   for (int i = 0; i < 60000; ++i) {
-    for (auto& si : h.in.sides) {
+    for (auto& si : h.legs) {
       si.walking = false;  // the gait detector says standing; its confidence flickers
       si.phase_confidence = confidence(rng);
       si.hip_flexion_rad = angle(rng);

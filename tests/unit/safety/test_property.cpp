@@ -113,7 +113,7 @@ class Episode {
     init();
     for (std::int64_t k = 0; k < ticks; ++k) {
       drive_inputs(k);
-      sup.step(raw_, in_, out_);
+      sup.step(raw_, in_, legs_, out_);
       check(k);
       if (::testing::Test::HasFatalFailure()) return;
       stats_.ticks++;
@@ -226,7 +226,7 @@ class Episode {
     in_.trunk_tilt_rad = rng_.uniform(-0.2, 0.2);
     phase_ += 2.0 * kPi * T_;
     for (std::size_t s = 0; s < kSideCount; ++s) {
-      SideInput& si = in_.sides[s];
+      LegState& si = legs_[s];
       if (rng_.chance(0.0005)) walking_[s] = !walking_[s];
       si.walking = walking_[s];
       si.phase_confidence = rng_.chance(0.002) ? rng_.uniform() : rng_.uniform(0.6, 1.0);
@@ -249,7 +249,7 @@ class Episode {
   }
 
   bool gait_ok(std::size_t s) const {
-    const SideInput& si = in_.sides[s];
+    const LegState& si = legs_[s];
     const double ratio = si.stride_period_estimate_s > 0.0
                              ? si.stride_period_s / si.stride_period_estimate_s
                              : std::numeric_limits<double>::quiet_NaN();
@@ -296,13 +296,13 @@ class Episode {
       double asked = 0.0;
       double bound = 0.0;
       if (out_.mode == Mode::kAssist) {
-        asked = in_.sides[s].torque_desired_nm;
+        asked = legs_[s].torque_desired_nm;
         bound = cfg_.torque_max_nm;
       } else if (out_.mode == Mode::kStandby) {
-        asked = in_.sides[s].sign_check_torque_nm;
+        asked = legs_[s].sign_check_torque_nm;
         bound = std::fmin(cfg_.sign_check_torque_nm, cfg_.torque_max_nm);
         if (previous_mode_ == Mode::kAssist)
-          asked = in_.sides[s].torque_desired_nm;  // wind-down tick ends at 0
+          asked = legs_[s].torque_desired_nm;  // wind-down tick ends at 0
       }
       const double dc = std::isfinite(asked) ? std::fmax(-bound, std::fmin(bound, asked)) : 0.0;
       if (out_.mode == Mode::kAssist || out_.mode == Mode::kStandby) {
@@ -348,6 +348,7 @@ class Episode {
   double fault_rate_ = 0.0;
   TickInput raw_;
   SupervisorInput in_;
+  std::array<LegState, kSideCount> legs_{};
   SupervisorOutput out_;
   std::int64_t now_ns_ = 5'000'000'000;
   std::array<std::uint16_t, kDeviceCount> seq_{};

@@ -116,15 +116,15 @@ TEST(Safety, S12_boot_waits_for_every_device_then_arms_the_watchdog) {
 
 TEST(Safety, S13_fault_tick_commands_zero_on_both_hips_and_disables_drives) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 12.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 12.0;
   ASSERT_TRUE(h.to_full_assist());
   ASSERT_TRUE(h.out.drives_enabled);
-  h.in.sides[0].hip_flexion_rad = deg_to_rad(110.0);  // one side: both stop
+  h.legs[0].hip_flexion_rad = deg_to_rad(110.0);  // one side: both stop
   h.step();
   expect_zero_and_disabled(h);
   EXPECT_TRUE(h.has_event(EventKind::kModeChange, code(Mode::kAssist, Mode::kFault)));
   // Latched: stays zero while the inputs are nominal again.
-  h.in.sides[0].hip_flexion_rad = 0.2;
+  h.legs[0].hip_flexion_rad = 0.2;
   h.step_s(1.0);
   expect_zero_and_disabled(h);
 }
@@ -138,7 +138,7 @@ TEST(Safety, S16_estop_zero_within_the_same_tick_from_any_mode) {
     } else if (target == Mode::kCalibrating) {
       h.step();
     } else if (target == Mode::kStandby) {
-      h.in.sides[0].sign_check_torque_nm = 1.0;
+      h.legs[0].sign_check_torque_nm = 1.0;
       ASSERT_TRUE(h.to_standby());
       h.step_s(0.1);
       ASSERT_GT(h.out.torque_command_nm[0], 0.0);
@@ -168,7 +168,7 @@ TEST(Safety, S16_estop_zero_within_the_same_tick_from_any_mode) {
 
 TEST(Safety, S18_link_loss_never_raises_assistance_then_ramps_to_zero) {
   Harness h;
-  for (auto& si : h.in.sides) si.torque_desired_nm = 10.0;
+  for (auto& si : h.legs) si.torque_desired_nm = 10.0;
   ASSERT_TRUE(h.to_assist());
   h.step_s(0.25);  // half way up the ramp
   const double at_loss = h.out.torque_command_nm[0];
