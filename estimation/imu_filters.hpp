@@ -7,9 +7,8 @@
 // sample rate.
 #pragma once
 
-#include <cmath>
-
 #include <array>
+#include <cmath>
 
 #include "common/schema.hpp"
 #include "estimation/biquad.hpp"
@@ -45,7 +44,7 @@ class ImuFilters {
     Vec3 z1 = Vec3::Zero();
     Vec3 z2 = Vec3::Zero();
     Vec3 step(const Vec3& x) noexcept {  // rt-safe
-      const Vec3 y = c.b0 * x + z1;
+      Vec3 y = c.b0 * x + z1;
       z1 = c.b1 * x - c.a1 * y + z2;
       z2 = c.b2 * x - c.a2 * y;
       return y;

@@ -14,6 +14,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   # fuzzing (libFuzzer ships with clang's runtime)
   clang libclang-rt-14-dev
+  # the formatting and static-analysis checks of .ci/run (Debian 12: version 14)
+  clang-format clang-tidy
   # plots of hesa sim / hesa analyze
   gnuplot-nox
   # a real kernel CAN stack and i2c-stub for the driver tests (guest kernel with vcan; kmod:

@@ -17,7 +17,7 @@
 namespace hesa::sim {
 
 struct GeneratorConfig {
-  double rate_hz = 500.0;  ///< device sample rate = wearer tick rate
+  double rate_hz = 500.0;                      ///< device sample rate = wearer tick rate
   std::int64_t start_time_ns = 1'000'000'000;  ///< host clock at tick 0
   WearerConfig wearer;
   SensorModelConfig sensors;

@@ -22,6 +22,12 @@ add_test(NAME pure_folders_include_no_platform_headers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pure_includes.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(pure_folders_include_no_platform_headers PROPERTIES LABELS "unit")
 
+# scripts/check-format.sh (run by .ci/run) refuses a badly formatted file and accepts a well
+# formatted one (temporary files, not the tree).
+add_test(NAME check_format_refuses_a_badly_formatted_file
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_format_refuses_a_badly_formatted_file PROPERTIES LABELS "unit")
+
 # `unit_tests`: every unit-labelled test binary (the sanitizer CI job builds only these).
 get_property(unit_targets GLOBAL PROPERTY HESA_UNIT_TEST_TARGETS)
 add_custom_target(unit_tests DEPENDS ${unit_targets})

@@ -30,9 +30,9 @@ constexpr std::array<double, 4> kPhases = {0.0, 0.25, 0.5, 0.75};
 
 /// What SAFETY.md expects of a fault kind.
 struct Expectation {
-  bool latches = true;        ///< a fault latches (S13, S14)
-  Fault fault = Fault::kNone; ///< the fault bit expected (kNone: any latched fault)
-  Limit limit = Limit::kNone; ///< for non-latching kinds: the limit that shows the reaction
+  bool latches = true;          ///< a fault latches (S13, S14)
+  Fault fault = Fault::kNone;   ///< the fault bit expected (kNone: any latched fault)
+  Limit limit = Limit::kNone;   ///< for non-latching kinds: the limit that shows the reaction
   double detect_bound_s = 0.0;  ///< onset → detection at most this
   const char* requirement = "";
 };
@@ -44,26 +44,42 @@ Expectation expectation(FaultKind k, const SafetyConfig& s, double period_s) {
   // to one more period for that tick.
   const double ts = t2 + period_s;
   switch (k) {
-    case FaultKind::kImuDropout: return {true, Fault::kImuStale, Limit::kNone, s.stream_timeout_s + ts, "S12"};
+    case FaultKind::kImuDropout:
+      return {true, Fault::kImuStale, Limit::kNone, s.stream_timeout_s + ts, "S12"};
     case FaultKind::kImuStuck:
       return {true, Fault::kImuStale, Limit::kNone,
               static_cast<double>(s.stuck_samples_limit) * period_s + ts, "S21"};
     // The share is kept over a sliding 1 s window of ticks: more than share × 1 s of saturated
     // samples, plus the window's tick resolution.
-    case FaultKind::kImuSaturation: return {true, Fault::kImuSaturated, Limit::kNone, s.saturation_share_limit + 0.03, "S22"};
-    case FaultKind::kImuNan: return {true, Fault::kNone, Limit::kNone, ts, "S3/S24"};
-    case FaultKind::kTimestampJump: return {true, Fault::kBadTimestamp, Limit::kNone, ts, "S19"};
-    case FaultKind::kDeadChip: return {true, Fault::kNone, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
-    case FaultKind::kChipDisagreement: return {true, Fault::kChipDisagreement, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
-    case FaultKind::kSequenceGaps: return {true, Fault::kSampleLoss, Limit::kNone, 0.05, "S20"};
-    case FaultKind::kFeedbackLoss: return {true, Fault::kActuatorFeedbackStale, Limit::kNone, s.stream_timeout_s + t2 + period_s, "S12"};
-    case FaultKind::kBusOff: return {true, Fault::kCanBusOff, Limit::kNone, t2, "S28"};
-    case FaultKind::kDriveFault: return {true, Fault::kDriveFault, Limit::kNone, t2 + period_s, "S30"};
-    case FaultKind::kDriveOverTemperature: return {true, Fault::kDriveOverTemperature, Limit::kNone, t2 + period_s, "S9"};
-    case FaultKind::kControlOverrun: return {true, Fault::kDeadlineOverrun, Limit::kNone, t2, "S11"};
-    case FaultKind::kRangeOfMotion: return {true, Fault::kRangeOfMotion, Limit::kNone, 1.0, "S6/S7"};
-    case FaultKind::kOverspeed: return {false, Fault::kNone, Limit::kSpeed, 0.05, "S8"};
-    case FaultKind::kEmergencyStop: return {true, Fault::kEmergencyStop, Limit::kNone, period_s, "S16"};
+    case FaultKind::kImuSaturation:
+      return {true, Fault::kImuSaturated, Limit::kNone, s.saturation_share_limit + 0.03, "S22"};
+    case FaultKind::kImuNan:
+      return {true, Fault::kNone, Limit::kNone, ts, "S3/S24"};
+    case FaultKind::kTimestampJump:
+      return {true, Fault::kBadTimestamp, Limit::kNone, ts, "S19"};
+    case FaultKind::kDeadChip:
+      return {true, Fault::kNone, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
+    case FaultKind::kChipDisagreement:
+      return {true, Fault::kChipDisagreement, Limit::kNone, s.chip_disagreement_time_s + ts, "S23"};
+    case FaultKind::kSequenceGaps:
+      return {true, Fault::kSampleLoss, Limit::kNone, 0.05, "S20"};
+    case FaultKind::kFeedbackLoss:
+      return {true, Fault::kActuatorFeedbackStale, Limit::kNone, s.stream_timeout_s + t2 + period_s,
+              "S12"};
+    case FaultKind::kBusOff:
+      return {true, Fault::kCanBusOff, Limit::kNone, t2, "S28"};
+    case FaultKind::kDriveFault:
+      return {true, Fault::kDriveFault, Limit::kNone, t2 + period_s, "S30"};
+    case FaultKind::kDriveOverTemperature:
+      return {true, Fault::kDriveOverTemperature, Limit::kNone, t2 + period_s, "S9"};
+    case FaultKind::kControlOverrun:
+      return {true, Fault::kDeadlineOverrun, Limit::kNone, t2, "S11"};
+    case FaultKind::kRangeOfMotion:
+      return {true, Fault::kRangeOfMotion, Limit::kNone, 1.0, "S6/S7"};
+    case FaultKind::kOverspeed:
+      return {false, Fault::kNone, Limit::kSpeed, 0.05, "S8"};
+    case FaultKind::kEmergencyStop:
+      return {true, Fault::kEmergencyStop, Limit::kNone, period_s, "S16"};
     case FaultKind::kOperatorLinkLoss:
       return {false, Fault::kNone, Limit::kLinkLossRamp, s.operator_link_timeout_s + t2, "S18"};
   }
@@ -74,8 +90,8 @@ struct RunRow {
   std::string kind;
   double phase = 0.0;
   double onset_s = 0.0;
-  double detect_s = -1.0;     ///< onset → detection
-  double zero_s = -1.0;       ///< onset → both torques zero (and staying zero while latched)
+  double detect_s = -1.0;  ///< onset → detection
+  double zero_s = -1.0;    ///< onset → both torques zero (and staying zero while latched)
   double peak_after_nm = 0.0;
   bool latched = false;
   bool restart_refused = false;
@@ -110,8 +126,8 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
       if (out.mode == Mode::kAssist && tick_s >= kOnsetEarliest_s && last_phase >= 0.0) {
         for (std::size_t i = 0; i < kPhases.size(); ++i) {
           const double target = kPhases[i];
-          const bool crossed = target == 0.0 ? (p < last_phase - 0.5)
-                                             : (last_phase < target && p >= target);
+          const bool crossed =
+              target == 0.0 ? (p < last_phase - 0.5) : (last_phase < target && p >= target);
           if (crossed) phase_times[i].push_back(tick_s);
         }
       }
@@ -119,8 +135,9 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
     };
     const SimResult r = run_sim(config, base);
     if (r.assist_ticks == 0) {
-      throw std::runtime_error("campaign: the fault-free baseline never reached assist; check "
-                               "the config (assist strategy, actuators) with `hesa sim` first");
+      throw std::runtime_error(
+          "campaign: the fault-free baseline never reached assist; check "
+          "the config (assist strategy, actuators) with `hesa sim` first");
     }
     if (r.faults_seen.any()) {
       throw std::runtime_error("campaign: the fault-free baseline latched a fault");
@@ -129,7 +146,8 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
 
   std::vector<FaultKind> kinds;
   if (options.kinds.empty()) {
-    for (std::size_t i = 0; i < sim::kFaultKindCount; ++i) kinds.push_back(static_cast<FaultKind>(i));
+    for (std::size_t i = 0; i < sim::kFaultKindCount; ++i)
+      kinds.push_back(static_cast<FaultKind>(i));
   } else {
     std::stringstream ss(options.kinds);
     std::string name;
@@ -191,10 +209,9 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
             }
             return;
           }
-          const bool detected = e.latches
-                                    ? (e.fault == Fault::kNone ? out.faults.any()
-                                                               : out.faults.test(e.fault))
-                                    : out.limits.test(e.limit);
+          const bool detected =
+              e.latches ? (e.fault == Fault::kNone ? out.faults.any() : out.faults.test(e.fault))
+                        : out.limits.test(e.limit);
           if (detected && row.detect_s < 0) row.detect_s = after;
           if (peak == 0.0 && row.zero_s < 0 && (row.detect_s >= 0 || !e.latches)) {
             row.zero_s = after;
@@ -214,13 +231,16 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
           row.latched = row.detect_s >= 0 && !mode_left_fault;
           row.restart_refused = row.latched;  // op.assist stays requested; no reset is given
           const bool detect_ok = row.detect_s >= 0 && row.detect_s <= e.detect_bound_s;
-          const bool zero_ok = row.zero_s >= 0 && row.zero_s <= row.detect_s + period_s + 1e-9 &&
-                               zero_since_detect;
+          const bool zero_ok =
+              row.zero_s >= 0 && row.zero_s <= row.detect_s + period_s + 1e-9 && zero_since_detect;
           row.pass = detect_ok && zero_ok && row.latched &&
                      row.peak_after_nm <= config.safety.torque_max_nm + 1e-9;
-          if (!detect_ok) row.why = row.detect_s < 0 ? "not detected" : "detected late";
-          else if (!zero_ok) row.why = "torque not zero within 1 T";
-          else if (!row.latched) row.why = "did not stay latched";
+          if (!detect_ok)
+            row.why = row.detect_s < 0 ? "not detected" : "detected late";
+          else if (!zero_ok)
+            row.why = "torque not zero within 1 T";
+          else if (!row.latched)
+            row.why = "did not stay latched";
         } else {
           row.latched = false;
           row.restart_refused = !assist_after;
@@ -228,23 +248,29 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
           row.pass = detect_ok && row.peak_after_nm <= config.safety.torque_max_nm + 1e-9 &&
                      !overspeed_violation &&
                      (kind != FaultKind::kOperatorLinkLoss ||
-                      (row.zero_s >= 0 &&
-                       row.zero_s <= config.safety.operator_link_timeout_s +
-                                         config.safety.ramp_time_s + 0.1));
-          if (!detect_ok) row.why = row.detect_s < 0 ? "not detected" : "detected late";
-          else if (overspeed_violation) row.why = "torque in the direction of motion";
-          else if (!row.pass) row.why = "torque not removed in time";
+                      (row.zero_s >= 0 && row.zero_s <= config.safety.operator_link_timeout_s +
+                                                            config.safety.ramp_time_s + 0.1));
+          if (!detect_ok)
+            row.why = row.detect_s < 0 ? "not detected" : "detected late";
+          else if (overspeed_violation)
+            row.why = "torque in the direction of motion";
+          else if (!row.pass)
+            row.why = "torque not removed in time";
         }
       }
       ++report.runs;
-      if (row.pass) ++report.passed; else ++report.failed;
+      if (row.pass)
+        ++report.passed;
+      else
+        ++report.failed;
       char line[512];
-      std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f | %s | %s | %.2f | %s | %s | %s%s%s |\n",
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %.2f | %.3f | %s | %s | %.2f | %s | %s | %s%s%s |\n",
                     row.kind.c_str(), e.requirement, row.phase, row.onset_s,
                     fmt_ms(row.detect_s).c_str(), fmt_ms(row.zero_s).c_str(), row.peak_after_nm,
                     e.latches ? (row.latched ? "yes" : "no") : "n/a (limit)",
-                    e.latches ? (row.restart_refused ? "yes" : "no") : "n/a", row.pass ? "PASS" : "FAIL",
-                    row.why.empty() ? "" : ": ", row.why.c_str());
+                    e.latches ? (row.restart_refused ? "yes" : "no") : "n/a",
+                    row.pass ? "PASS" : "FAIL", row.why.empty() ? "" : ": ", row.why.c_str());
       table << line;
       if (options.progress) std::fprintf(stderr, "%s", line);
     }

@@ -22,7 +22,7 @@ add_test(NAME hesa_actuators_check_emulated
 set_tests_properties(hesa_actuators_check_emulated PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "left +cia402 +3 +enabled.*right +ak_mit +1 +enabled")
 add_test(NAME hesa_actuators_check_missing_and_faulty_drive_exits_1
-  COMMAND bash -c "$0 actuators check --emulate --drive right:ak_mit:1 --drive left:cia402:3 \
+  COMMAND bash -c "\"$0\" actuators check --emulate --drive right:ak_mit:1 --drive left:cia402:3 \
     --torque-max-nm 12 --emulate-missing left --emulate-fault right 2>&1; test $? -eq 1"
     $<TARGET_FILE:hesa>)
 set_tests_properties(hesa_actuators_check_missing_and_faulty_drive_exits_1 PROPERTIES
@@ -30,7 +30,7 @@ set_tests_properties(hesa_actuators_check_missing_and_faulty_drive_exits_1 PROPE
   PASS_REGULAR_EXPRESSION "left drive not ready: CiA 402 node 3.*last received from it: nothing.*right drive not ready: AK80-9 motor 1.*over-temperature")
 # On the real kernel stack: no drive on vcan0 → exit 1 naming the id and what was sent.
 add_test(NAME kernel_can_hesa_actuators_check_missing_drive
-  COMMAND ${hesa_guest} bash -c "$0 actuators check --interface vcan0 --drive right:ak_mit:1 \
+  COMMAND ${hesa_guest} bash -c "\"$0\" actuators check --interface vcan0 --drive right:ak_mit:1 \
     --torque-max-nm 12 --timeout-s 0.3 2>&1; test $? -eq 1" $<TARGET_FILE:hesa>)
 set_tests_properties(kernel_can_hesa_actuators_check_missing_drive PROPERTIES
   LABELS "kernel;integration" TIMEOUT 300

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <complex>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -30,8 +30,8 @@ std::vector<double> white(std::size_t n, double sigma, std::uint32_t seed) {
 }
 
 void expect_within(double estimate, double truth, double tolerance, const char* what) {
-  EXPECT_NEAR(estimate / truth, 1.0, tolerance) << what << ": estimate " << estimate
-                                                << ", truth " << truth;
+  EXPECT_NEAR(estimate / truth, 1.0, tolerance)
+      << what << ": estimate " << estimate << ", truth " << truth;
 }
 
 TEST(Allan, WhiteNoiseGivesRandomWalkCoefficientPointAAndSlope) {
@@ -44,7 +44,7 @@ TEST(Allan, WhiteNoiseGivesRandomWalkCoefficientPointAAndSlope) {
 }
 
 TEST(Allan, RateRandomWalkGivesK) {
-  const double rate = 100.0, k = 0.01;  // unit/√s
+  const double rate = 100.0, k = 0.01;                     // unit/√s
   const auto w = white(360'000, k / std::sqrt(rate), 12);  // q = K √dt per sample
   std::vector<double> y(w.size());
   double acc = 0.0;
@@ -56,7 +56,7 @@ TEST(Allan, RateRandomWalkGivesK) {
 
 TEST(Allan, BiasRampGivesRateRampAndDriftRamp) {
   const double rate = 100.0, ramp = 2e-3;  // unit/s
-  auto y = white(60'000, 0.05, 13);  // 10 min
+  auto y = white(60'000, 0.05, 13);        // 10 min
   for (std::size_t i = 0; i < y.size(); ++i) y[i] += ramp * static_cast<double>(i) / rate;
   const AllanSummary s = summarise_allan(allan_deviation(y, 1.0 / rate, {}));
   expect_within(s.rate_ramp, ramp, kTolerance, "R (Allan)");
