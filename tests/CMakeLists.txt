@@ -28,6 +28,11 @@ add_test(NAME check_format_refuses_a_badly_formatted_file
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_format_refuses_a_badly_formatted_file PROPERTIES LABELS "unit")
 
+# No C++ source file over 400 lines (CONVENTIONS.md).
+add_test(NAME source_files_at_most_400_lines
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_file_length.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(source_files_at_most_400_lines PROPERTIES LABELS "unit")
+
 # `unit_tests`: every unit-labelled test binary (the sanitizer CI job builds only these).
 get_property(unit_targets GLOBAL PROPERTY HESA_UNIT_TEST_TARGETS)
 add_custom_target(unit_tests DEPENDS ${unit_targets})

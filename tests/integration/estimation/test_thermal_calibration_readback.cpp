@@ -13,8 +13,7 @@
 // the temperature's share of gyro and accel: the difference to the same log (same seed: same
 // noise and drift) at constant temperature. The accelerometer's share is also checked with a
 // drift-free calibration ramp and against the ramp drift's own fit (see the test's comment).
-// Then the refusals: missing file, device not in the file, a missing or surplus coefficient,
-// a chip missing or surplus.
+// The refusals of bad calibration files: test_thermal_calibration_refusals.cpp.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -37,31 +36,18 @@
 #include "estimation/mpu6050_converter.hpp"
 #include "sim/generator.hpp"
 #include "sim/scenario.hpp"
+#include "tests/integration/estimation/thermal_readback_support.hpp"
 
 namespace hesa {
 namespace {
 
 namespace fs = std::filesystem;
+using test::device_file_with;
+using test::read_text;
+using test::temp_dir;
+using test::write_text;
 
 constexpr std::uint64_t kSeed = 7;
-
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / "hesa_estim_thermal_readback";
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-}
 
 /// The generator's Markov drift (truth) of each torso chip at each sample of a log, at the
 /// temperature the chip's sensor reported (the regressor of the fit); gyro and accel.
@@ -104,20 +90,6 @@ void write_generated_log(const std::string& scenario_text, const fs::path& path,
   wc.accel_range_g = static_cast<int>(config.sensors.accel_range_g);
   wc.gyro_range_dps = static_cast<int>(config.sensors.gyro_range_dps);
   log::write_raw_log(path.string(), wc, samples);
-}
-
-/// config/hesa.yaml with `extra` inserted under the torso device (and the torso's chip count).
-std::string device_file_with(const std::string& extra, int torso_chips = 2) {
-  std::string text = read_text(std::string(HESA_SOURCE_DIR) + "/config/hesa.yaml");
-  const std::string anchor = "  torso:\n";
-  const auto at = text.find(anchor);
-  EXPECT_NE(at, std::string::npos);
-  text.insert(at + anchor.size(), extra);
-  if (torso_chips == 1) {
-    const auto chips = text.find("    chips: 2", at);
-    text.replace(chips, 12, "    chips: 1");
-  }
-  return text;
 }
 
 /// Means of the fused, compensated measurement over the last 60 s of a log (device axes).
@@ -342,72 +314,5 @@ TEST(ThermalCalibrationReadback, FittedFileReducesTheBiasErrorOfAWarmingDevice) 
 }
 
 /// A calibration file of the torso (or `device`), two chips, from the emitter.
-std::string calibration_text(const char* device = "torso", std::size_t chips = 2) {
-  estimation::ThermalModelConfig c;
-  c.enabled = true;
-  for (auto& chip : c.chips) {
-    chip.temperature_min_c = 20.0;
-    chip.temperature_max_c = 45.0;
-    chip.channels[3].c = {1e-7, -2e-6, 3e-4, 1e-3};
-  }
-  return std::string(device) + ":\n" + estimation::emit_thermal_yaml(c, nullptr, chips, "  ");
-}
-
-/// The message of the refusal of a device file pointing at `calib_text` (or at no file).
-std::string refusal(const std::string& calib_text, int torso_chips = 2, bool write_calib = true) {
-  const fs::path dir = temp_dir() / "bad";
-  fs::create_directories(dir);
-  fs::remove(dir / "c.yaml");
-  if (write_calib) write_text(dir / "c.yaml", calib_text);
-  write_text(dir / "hesa.yaml", device_file_with("    calibration_file: c.yaml\n", torso_chips));
-  try {
-    load_hesa_config((dir / "hesa.yaml").string());
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
-TEST(ThermalCalibrationReadback, AGoodFileLoadsAndEveryDefectIsRefusedWithWhatToDo) {
-  EXPECT_EQ(refusal(calibration_text()), "(accepted)");
-  EXPECT_EQ(refusal(calibration_text("torso", 1), 1), "(accepted)");
-
-  std::string m = refusal("", 2, false);
-  EXPECT_NE(m.find("c.yaml"), std::string::npos) << m;
-  EXPECT_NE(m.find("hesa calibrate --thermal"), std::string::npos) << m;
-  EXPECT_NE(m.find("devices.torso.calibration_file"), std::string::npos) << m;
-
-  m = refusal(calibration_text("thigh_right"));
-  EXPECT_NE(m.find("no calibration for device 'torso'"), std::string::npos) << m;
-  EXPECT_NE(m.find("it calibrates: thigh_right"), std::string::npos) << m;
-
-  m = refusal(calibration_text("pelvis"));
-  EXPECT_NE(m.find("pelvis: unknown key"), std::string::npos) << m;
-
-  std::string text = calibration_text();
-  const auto c4 = text.find("      gyro_z_c4:");
-  text.erase(c4, text.find('\n', c4) - c4 + 1);  // chip1's gyro_z_c4 gone: a cubic of 3 terms
-  m = refusal(text);
-  EXPECT_NE(m.find("torso.thermal.chip1.gyro_z_c4"), std::string::npos) << m;
-  EXPECT_NE(m.find("missing required key"), std::string::npos) << m;
-
-  text = calibration_text();
-  text.insert(text.find("      gyro_z_c4:"), "      gyro_z_c5: 0\n");  // a quartic term
-  m = refusal(text);
-  EXPECT_NE(m.find("gyro_z_c5: unknown key"), std::string::npos) << m;
-
-  m = refusal(calibration_text("torso", 1));
-  EXPECT_NE(m.find("torso.thermal.chip2: missing"), std::string::npos) << m;
-  EXPECT_NE(m.find("has 2 chips"), std::string::npos) << m;
-
-  m = refusal(calibration_text("torso", 2), 1);
-  EXPECT_NE(m.find("has 1 chip"), std::string::npos) << m;
-
-  text = calibration_text();
-  text.replace(text.find("chip2:"), 6, "chip3:");
-  m = refusal(text);
-  EXPECT_NE(m.find("chip3: unknown key"), std::string::npos) << m;
-}
-
 }  // namespace
 }  // namespace hesa

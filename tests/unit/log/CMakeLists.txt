@@ -1,4 +1,4 @@
 hesa_test(test_log_formats
   SOURCES test_raw_log.cpp test_raw_log_parallel.cpp test_imu_csv.cpp test_replay_out.cpp test_bad_corpus.cpp
-          test_reference_data.cpp test_raw_reorder.cpp test_angle_csv.cpp
+          test_reference_data.cpp test_raw_reorder.cpp test_angle_csv.cpp test_phase_csv.cpp
   DEPS hesa::drivers LABELS unit)
