@@ -13,13 +13,6 @@ set -euo pipefail
 
 # The last commit before formatting was enforced: files changed since are checked.
 base=94ba59c
-# Changed since the base but not formatted yet; each is formatted, and removed from this list,
-# with its next change. Explicit file arguments are always checked.
-not_yet=(
-  apps/cmd_analyze.cpp
-  controller/assist_strategy.hpp
-  tests/unit/gait/test_gait_no_allocation.cpp
-)
 
 clang_format=${CLANG_FORMAT:-clang-format-14}
 command -v "$clang_format" >/dev/null || clang_format=clang-format
@@ -41,12 +34,7 @@ else
   mapfile -t files < <({ git diff --name-only --diff-filter=ACMR "$base" -- \
                            '*.cpp' '*.hpp' '*.h' '*.cc'
                          git ls-files --others --exclude-standard -- \
-                           '*.cpp' '*.hpp' '*.h' '*.cc'; } | sort -u |
-                       grep -v -x -F -f <(printf '%s\n' "${not_yet[@]}"))
-  for f in "${not_yet[@]}"; do
-    [ ! -f "$f" ] || "$clang_format" --dry-run --Werror "$f" >/dev/null 2>&1 ||
-      echo "check-format: not checked yet (listed in $0): $f"
-  done
+                           '*.cpp' '*.hpp' '*.h' '*.cc'; } | sort -u)
 fi
 
 bad=()

@@ -6,9 +6,7 @@ root=${1:?usage: check_file_length.sh REPO_ROOT}
 limit=400
 # Longer than the limit today; each is split, and removed from this list, with its next change.
 not_yet=(
-  apps/cmd_analyze.cpp
   estimation/orientation_filter.cpp
-  safety/supervisor.cpp
   tests/unit/orientation/test_orientation_filter.cpp
 )
 cd "$root" || exit 2
