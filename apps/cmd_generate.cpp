@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/command.hpp"
+#include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "sim/generator.hpp"
 #include "sim/scenario.hpp"
@@ -25,6 +26,7 @@ struct GenerateOptions {
   bool single_chip = false;
   bool quiet = false;
   bool list = false;
+  bool force = false;
   std::string print;
 };
 
@@ -49,17 +51,16 @@ int run_generate(const GenerateOptions& o) {
     std::fprintf(stderr, "hesa generate: --scenario and --output are required (or --list)\n");
     return kExitUsage;
   }
+  check_outputs({o.scenario}, {o.output, o.truth}, o.force);
   const sim::Scenario scenario = sim::resolve_scenario(o.scenario);
   sim::GeneratorConfig config;
   config.rate_hz = o.rate_hz;
   config.sensors.dual_chip = !o.single_chip;
   sim::Generator generator(config, scenario, o.seed);
 
-  std::ofstream raw_file(o.output, std::ios::binary);
-  if (!raw_file) {
-    std::fprintf(stderr, "hesa generate: cannot write %s\n", o.output.c_str());
-    return kExitFailure;
-  }
+  // Both files are written under temporary names and renamed once complete.
+  AtomicOutput raw_out(o.output);
+  std::ofstream& raw_file = raw_out.stream();
   log::RawLogWriterConfig raw_config;
   raw_config.units = SampleUnits::kRaw;
   raw_config.accel_range_g = static_cast<int>(generator.config().sensors.accel_range_g);
@@ -69,17 +70,13 @@ int run_generate(const GenerateOptions& o) {
                          {"seed", std::to_string(o.seed)}};
   log::RawLogWriter raw(raw_file, raw_config);
 
-  std::unique_ptr<std::ofstream> truth_file;
+  std::unique_ptr<AtomicOutput> truth_file;
   std::unique_ptr<sim::TruthCsvWriter> truth;
   if (!o.truth.empty()) {
-    truth_file = std::make_unique<std::ofstream>(o.truth, std::ios::binary);
-    if (!*truth_file) {
-      std::fprintf(stderr, "hesa generate: cannot write %s\n", o.truth.c_str());
-      return kExitFailure;
-    }
+    truth_file = std::make_unique<AtomicOutput>(o.truth);
     auto meta = sim::truth_metadata(generator, o.seed);
     meta.emplace_back("truth_every_ticks", std::to_string(o.truth_every));
-    truth = std::make_unique<sim::TruthCsvWriter>(*truth_file, meta);
+    truth = std::make_unique<sim::TruthCsvWriter>(truth_file->stream(), meta);
   }
 
   const auto wall_start = std::chrono::steady_clock::now();
@@ -104,7 +101,11 @@ int run_generate(const GenerateOptions& o) {
     }
   }
   raw.flush();
-  if (truth) truth->flush();
+  raw_out.commit();
+  if (truth) {
+    truth->flush();
+    truth_file->commit();
+  }
   std::uint64_t lost = 0;
   for (std::size_t i = 0; i < kDeviceCount; ++i) lost += generator.sensor(static_cast<DeviceId>(i)).lost_count();
   if (!o.quiet) std::fputc('\n', stderr);
@@ -122,6 +123,8 @@ void register_generate(CLI::App& root, Commands& commands) {
   cmd->add_option("--scenario", o->scenario, "a preset name (see --list) or a scenario file");
   cmd->add_option("--output", o->output, "raw-log v1 file to write (raw register units)");
   cmd->add_option("--truth", o->truth, "sim-truth v1 file to write");
+  cmd->add_flag("--force", o->force,
+                "replace existing output files (an output that is an input is always refused)");
   cmd->add_option("--seed", o->seed, "random seed (same seed, same files)")->capture_default_str();
   cmd->add_option("--rate-hz", o->rate_hz, "device sample rate")
       ->check(CLI::Range(50.0, 2000.0))

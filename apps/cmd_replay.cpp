@@ -5,6 +5,7 @@
 
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/output_files.hpp"
 #include "apps/support/replay.hpp"
 
 namespace hesa::app {
@@ -17,9 +18,11 @@ struct ReplayArgs {
   bool assist = false;
   std::string ticks;
   bool quiet = false;
+  bool force = false;
 };
 
 int run(const ReplayArgs& a) {
+  check_outputs({a.input, a.ticks, a.config}, {a.output}, a.force);
   const HesaConfig config = load_hesa_config(a.config);
   ReplayOptions options;
   options.assist = a.assist;
@@ -64,6 +67,8 @@ void register_replay(CLI::App& root, Commands& commands) {
                   "tick-log v1 recorded with the raw log (hesa sim, hesa run): reproduces the "
                   "recorded run's torques exactly");
   sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->add_flag("--force", a->force,
+                "replace an existing output file (an output that is an input is always refused)");
   commands.push_back({sub, [a]() { return run(*a); }});
 }
 

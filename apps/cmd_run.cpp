@@ -33,6 +33,7 @@ struct RunArgs {
   int cpu = -1;
   bool no_realtime = false;
   bool quiet = false;
+  bool force = false;
 };
 
 int run_run(const RunArgs& a) {
@@ -48,6 +49,7 @@ int run_run(const RunArgs& a) {
   o.cpu = a.cpu;
   o.realtime = !a.no_realtime;
   o.quiet = a.quiet;
+  o.force = a.force;
   o.stop = &g_stop;
   o.emergency_stop = &g_estop;
   o.reset = &g_reset;
@@ -104,6 +106,13 @@ int run_run(const RunArgs& a) {
         static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
   }
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
+  if (!r.storage_error.empty()) {
+    std::fprintf(stderr,
+                 "hesa run: the recording stopped early (%s): assistance was ramped out and the "
+                 "run ended; the files in %s hold the run up to that tick\n",
+                 r.storage_error.c_str(), r.recording_dir.c_str());
+    return kExitFailure;
+  }
   if (r.telemetry_dropped > 0 && !r.recording_dir.empty()) {
     std::fprintf(stderr,
                  "hesa run: the recording in %s misses %llu ticks (telemetry queue full): it "
@@ -132,6 +141,8 @@ void register_run(CLI::App& root, Commands& commands) {
   sub->add_option("--cpu", a->cpu, "pin the control thread to this CPU");
   sub->add_flag("--no-realtime", a->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   sub->add_flag("--quiet", a->quiet, "no start-up messages");
+  sub->add_flag("--force", a->force,
+                "record into an existing, non-empty --record directory (its files are replaced)");
   commands.push_back({sub, [a]() { return run_run(*a); }});
 }
 

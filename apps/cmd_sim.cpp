@@ -15,6 +15,7 @@
 #include "apps/command.hpp"
 #include "apps/support/campaign.hpp"
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/output_files.hpp"
 #include "apps/support/sim_runner.hpp"
 #include "common/units.hpp"
 #include "drivers/log/replay_out.hpp"
@@ -32,6 +33,7 @@ struct SimArgs {
   bool campaign = false;
   bool quiet = false;
   bool no_plot = false;
+  bool force = false;
   std::string campaign_kinds;
 };
 
@@ -76,6 +78,11 @@ bool plot(const std::string& replay_csv, const std::string& png, std::string& wh
 int run_one(const SimArgs& a) {
   const HesaConfig config = load_hesa_config(a.config);
   std::filesystem::create_directories(a.output_dir);
+  check_outputs({a.config, a.scenario},
+                {a.output_dir + "/raw.csv", a.output_dir + "/ticks.csv",
+                 a.output_dir + "/replay.csv", a.output_dir + "/events.csv",
+                 a.no_plot ? std::string() : a.output_dir + "/plot.png"},
+                a.force);
   SimOptions o;
   o.scenario = a.scenario;
   o.seed = a.seed;
@@ -119,6 +126,14 @@ int run_one(const SimArgs& a) {
               r.peak_abs_torque_nm, std::string(mode_name(r.final_mode)).c_str(),
               r.faults_seen.any() ? log::format_faults(r.faults_seen).c_str() : "none",
               static_cast<unsigned long long>(r.events));
+  if (!r.storage_error.empty()) {
+    std::fprintf(stderr,
+                 "hesa sim: the recording stopped early (%s): assistance was ramped out and the "
+                 "run ended; the files in %s/ hold the run up to that tick (free space or choose "
+                 "another --output-dir)\n",
+                 r.storage_error.c_str(), a.output_dir.c_str());
+    return kExitFailure;
+  }
   std::printf("outputs in %s/: raw.csv (raw-log v1), ticks.csv (tick-log v1), replay.csv "
               "(replay-out v1), events.csv (event-log v1)",
               a.output_dir.c_str());
@@ -170,6 +185,9 @@ void register_sim(CLI::App& root, Commands& commands) {
                   "with --campaign: only these fault kinds (comma-separated)");
   sub->add_flag("--no-plot", a->no_plot, "do not write plot.png");
   sub->add_flag("--quiet", a->quiet, "no status line");
+  sub->add_flag("--force", a->force,
+                "replace the outputs of an earlier run in --output-dir (raw.csv, ticks.csv, "
+                "replay.csv, events.csv, plot.png)");
   commands.push_back({sub, [a]() { return run(*a); }});
 }
 

@@ -92,7 +92,8 @@ struct LegState {
 };
 
 /// A fault, limit or mode-change event (S31). Values are what caused it.
-enum class EventKind : std::uint8_t { kFault = 0, kLimit, kModeChange, kRefused };
+/// kStorage: the recording stopped on a storage fault (S38); raised by the shell, value = errno.
+enum class EventKind : std::uint8_t { kFault = 0, kLimit, kModeChange, kRefused, kStorage };
 struct Event {
   std::uint64_t tick = 0;
   std::int64_t stamp_ns = 0;

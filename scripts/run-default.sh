@@ -8,4 +8,5 @@ cd "$(dirname "$0")/.."
 out=out/sim-default
 "$hesa" --version
 "$hesa" config check config/hesa.yaml
-"$hesa" sim --config config/hesa.yaml --scenario default_30s --output-dir "$out"
+# The make target's own folder: each `make run` replaces the previous one's outputs.
+"$hesa" sim --config config/hesa.yaml --scenario default_30s --output-dir "$out" --force

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <stdexcept>
 
@@ -61,7 +62,7 @@ std::ofstream open_output(const std::string& path) {
 
 Recording::Recording(const RecordingPaths& paths, const log::RawLogWriterConfig& raw_config,
                      bool reorder)
-    : reordering_(reorder) {
+    : paths_(paths), reordering_(reorder) {
   if (!paths.raw_log.empty()) {
     raw_file_ = open_output(paths.raw_log);
     raw_ = std::make_unique<log::RawLogWriter>(raw_file_, raw_config);
@@ -80,11 +81,66 @@ Recording::Recording(const RecordingPaths& paths, const log::RawLogWriterConfig&
   }
 }
 
-void Recording::flush() {
-  if (raw_) raw_->flush();
-  if (ticks_) ticks_->flush();
-  if (out_) out_->flush();
-  if (events_) events_->flush();
+void Recording::storage_failed(const std::string& path, std::uint64_t tick, const char* what,
+                               int error) noexcept {
+  if (!failure_.empty()) return;
+  try {
+    failure_ = path + ": " + what + " at tick " + std::to_string(tick) +
+               (error != 0 ? std::string(": ") + std::strerror(error) : std::string());
+  } catch (...) {  // NOLINT(bugprone-empty-catch): out of memory; the flag below still holds
+    failure_ = "recording failed";
+  }
+  failure_errno_ = error;
+  // Stop everything as it is: a writer's buffered rows would fail the same way.
+  for (std::ofstream* f : {&raw_file_, &tick_file_, &out_file_, &event_file_}) {
+    f->setstate(std::ios::badbit);
+  }
+  raw_.reset();
+  ticks_.reset();
+  out_.reset();
+  events_.reset();
+  for (std::ofstream* f : {&raw_file_, &tick_file_, &out_file_, &event_file_}) {
+    f->clear();
+    f->close();
+  }
+}
+
+template <typename Write>
+std::optional<std::string> Recording::guarded(const std::string& path, std::uint64_t tick,
+                                              Write&& write) noexcept {
+  errno = 0;
+  try {
+    write();
+  } catch (const std::invalid_argument& e) {
+    // A refused row, not storage: the caller's own handling.
+    try {
+      return std::string(e.what());
+    } catch (...) {  // NOLINT(bugprone-empty-catch): out of memory
+      return std::string();
+    }
+  } catch (const std::exception& e) {
+    const int error = errno;
+    storage_failed(path, tick, e.what(), error);
+  } catch (...) {
+    storage_failed(path, tick, "write failed", errno);
+  }
+  return std::nullopt;
+}
+
+void Recording::flush() noexcept {
+  if (failed()) return;
+  guarded(paths_.raw_log, rows_, [&] {
+    if (raw_) raw_->flush();
+  });
+  guarded(paths_.tick_log, rows_, [&] {
+    if (ticks_) ticks_->flush();
+  });
+  guarded(paths_.replay_out, rows_, [&] {
+    if (out_) out_->flush();
+  });
+  guarded(paths_.event_log, rows_, [&] {
+    if (events_) events_->flush();
+  });
 }
 
 void Recording::write_raw(std::uint64_t tick, bool all) {
@@ -107,23 +163,23 @@ void Recording::write_raw(std::uint64_t tick, bool all) {
   }
 }
 
-void Recording::raw_failed(std::uint64_t tick, const std::invalid_argument& e) {
-  notes_ += std::string("raw log and tick log end at tick ") + std::to_string(tick) + ": " +
-            e.what() + "\n";
-  raw_->flush();
+void Recording::raw_failed(std::uint64_t tick, const std::string& why) noexcept {
+  try {
+    notes_ += "raw log and tick log end at tick " + std::to_string(tick) + ": " + why + "\n";
+  } catch (...) {  // NOLINT(bugprone-empty-catch): out of memory; the logs still end
+  }
   raw_.reset();
   if (ticks_) {
-    ticks_->flush();
+    guarded(paths_.tick_log, tick, [&] { ticks_->flush(); });
     ticks_.reset();
   }
 }
 
-void Recording::finish(std::uint64_t tick) {
+void Recording::finish(std::uint64_t tick) noexcept {
+  if (failed()) return;
   if (raw_ && reordering_) {
-    try {
-      write_raw(tick, true);
-    } catch (const std::invalid_argument& e) {
-      raw_failed(tick, e);
+    if (auto refused = guarded(paths_.raw_log, tick, [&] { write_raw(tick, true); })) {
+      raw_failed(tick, *refused);
     }
     if (reorder_.late_samples() > 0) {
       notes_ += std::string("raw log: ") + std::to_string(reorder_.late_samples()) +
@@ -134,6 +190,16 @@ void Recording::finish(std::uint64_t tick) {
     }
   }
   flush();
+  if (failed()) return;
+  for (auto [f, path] : {std::pair{&raw_file_, &paths_.raw_log},
+                         {&tick_file_, &paths_.tick_log},
+                         {&out_file_, &paths_.replay_out},
+                         {&event_file_, &paths_.event_log}}) {
+    if (!f->is_open()) continue;
+    errno = 0;
+    f->close();
+    if (f->fail()) storage_failed(*path, tick, "close failed", errno);
+  }
 }
 
 namespace {
@@ -156,9 +222,10 @@ std::size_t tick_samples_in_order(
 
 }  // namespace
 
-void Recording::write(const TickInput& in, const TickOutput& out) {
+void Recording::write(const TickInput& in, const TickOutput& out) noexcept {
+  if (failed()) return;
   if (raw_) {
-    try {
+    const auto refused = guarded(paths_.raw_log, out.tick, [&] {
       if (reordering_) {
         for (const DeviceBatch& b : in.devices) {
           reorder_.add_tick(std::span<const DeviceSample>(b.samples.data(), b.count), in.stamp_ns);
@@ -169,19 +236,28 @@ void Recording::write(const TickInput& in, const TickOutput& out) {
         const std::size_t n = tick_samples_in_order(in, buf);
         for (std::size_t i = 0; i < n; ++i) raw_->write(buf[i]);
       }
-    } catch (const std::invalid_argument& e) {
-      raw_failed(out.tick, e);
-    }
+    });
+    if (refused) raw_failed(out.tick, *refused);
   }
-  if (ticks_) ticks_->write(log::make_tick_record(in));
-  if (out_) {
-    try {
-      out_->write(out);
-    } catch (const std::invalid_argument& e) {
-      notes_ += std::string("replay-out row skipped: ") + e.what() + "\n";
-    }
+  if (failed()) return;
+  if (auto refused = guarded(paths_.tick_log, out.tick, [&] {
+        if (ticks_) ticks_->write(log::make_tick_record(in));
+      })) {
+    storage_failed(paths_.tick_log, out.tick, refused->c_str(), 0);
   }
-  if (events_) events_->write(out);
+  if (failed()) return;
+  if (auto refused = guarded(paths_.replay_out, out.tick, [&] {
+        if (out_) out_->write(out);
+      })) {
+    notes_ += "replay-out row skipped: " + *refused + "\n";
+  }
+  if (failed()) return;
+  if (auto refused = guarded(paths_.event_log, out.tick, [&] {
+        if (events_) events_->write(out);
+      })) {
+    storage_failed(paths_.event_log, out.tick, refused->c_str(), 0);
+  }
+  if (failed()) return;
   ++rows_;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,11 @@ struct RecordingPaths {
 /// log, replay-out and the event log. A sample that arrives behind rows already written is left
 /// out and counted, and the tick log ends there; a raw-log write refused (out-of-order stamps
 /// of an injected time jump) ends the raw and tick logs; both are said in notes().
+///
+/// Storage faults (S38): no call throws after construction. A write or flush that fails (disk
+/// full, I/O error, a vanished file) stops the whole recording at once -- every file is closed
+/// as it is, what was written stays readable up to that row -- and failed() says which file,
+/// at which tick and why; the caller stops the run.
 class Recording {
  public:
   /// Opens every file (throws std::runtime_error naming the file that cannot be written).
@@ -107,18 +113,31 @@ class Recording {
   /// (simulated time, where each tick's samples are exactly those that arrived since the
   /// previous tick) each tick's samples are written at once in stamp order.
   Recording(const RecordingPaths& paths, const log::RawLogWriterConfig& raw_config, bool reorder);
-  void write(const TickInput& in, const TickOutput& out);
+  void write(const TickInput& in, const TickOutput& out) noexcept;
   /// At least once a second on a live run (S32).
-  void flush();
+  void flush() noexcept;
   /// End of the run: writes the samples still held, flushes.
-  void finish(std::uint64_t tick);
+  void finish(std::uint64_t tick) noexcept;
   std::uint64_t rows() const noexcept { return rows_; }
   const std::string& notes() const noexcept { return notes_; }
+  /// The recording stopped on a storage fault.
+  bool failed() const noexcept { return !failure_.empty(); }
+  /// "raw.csv: write failed at tick 5012: No space left on device" ("" while it works).
+  const std::string& failure() const noexcept { return failure_; }
+  int failure_errno() const noexcept { return failure_errno_; }
 
  private:
   void write_raw(std::uint64_t tick, bool all);
-  void raw_failed(std::uint64_t tick, const std::invalid_argument& e);
+  void raw_failed(std::uint64_t tick, const std::string& why) noexcept;
+  void storage_failed(const std::string& path, std::uint64_t tick, const char* what,
+                      int error) noexcept;
+  /// Runs `write`; a storage fault stops the recording. Returns the message of a refused row
+  /// (std::invalid_argument: not a storage fault), nullopt otherwise.
+  template <typename Write>
+  std::optional<std::string> guarded(const std::string& path, std::uint64_t tick,
+                                     Write&& write) noexcept;
 
+  RecordingPaths paths_;
   std::ofstream raw_file_, tick_file_, out_file_, event_file_;
   std::unique_ptr<log::RawLogWriter> raw_;
   std::unique_ptr<log::TickLogWriter> ticks_;
@@ -128,16 +147,24 @@ class Recording {
   bool reordering_;
   std::uint64_t rows_ = 0;
   std::string notes_;
+  std::string failure_;
+  int failure_errno_ = 0;
 };
 
-/// A Recording as a tick observer (simulated time: written on the loop's own thread).
+/// A Recording as a tick observer (simulated time: written on the loop's own thread). Sets
+/// `failed` when the recording stops on a storage fault (the loop's stop rule watches it).
 class RecordingObserver final : public runtime::TickObserver {
  public:
-  explicit RecordingObserver(Recording& recording) noexcept : recording_(recording) {}
-  void on_tick(const TickInput& in, const TickOutput& out) override { recording_.write(in, out); }
+  RecordingObserver(Recording& recording, std::atomic<bool>& failed) noexcept
+      : recording_(recording), failed_(failed) {}
+  void on_tick(const TickInput& in, const TickOutput& out) override {
+    recording_.write(in, out);
+    if (recording_.failed()) failed_.store(true, std::memory_order_relaxed);
+  }
 
  private:
   Recording& recording_;
+  std::atomic<bool>& failed_;
 };
 
 /// Opens `path` for writing, truncating it; throws std::runtime_error naming it.

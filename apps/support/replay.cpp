@@ -1,11 +1,14 @@
 #include "apps/support/replay.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 
 #include "apps/support/log_source.hpp"
 #include "apps/support/loop_parts.hpp"
+#include "apps/support/output_files.hpp"
 #include "apps/support/setup.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
@@ -19,11 +22,25 @@ namespace {
 class ReplayObserver final : public runtime::TickObserver {
  public:
   ReplayObserver(ReplaySummary& summary, const ReplayOptions& options, log::ReplayOutWriter* writer,
-                 const RawLogSource& raw)
-      : summary_(summary), options_(options), writer_(writer), raw_(raw) {}
+                 std::string output, const RawLogSource& raw)
+      : summary_(summary),
+        options_(options),
+        writer_(writer),
+        output_(std::move(output)),
+        raw_(raw) {}
 
   void on_tick(const TickInput&, const TickOutput& out) override {
-    if (writer_) writer_->write(out);
+    if (writer_) {
+      errno = 0;
+      try {
+        writer_->write(out);
+      } catch (const std::runtime_error& e) {
+        const int error = errno;
+        throw std::runtime_error("writing " + output_ + " failed: " + e.what() +
+                                 (error != 0 ? std::string(": ") + std::strerror(error) : "") +
+                                 "; nothing was written under that name");
+      }
+    }
     if (options_.on_tick) options_.on_tick(out);
     ++summary_.ticks;
     summary_.faults_seen.merge(out.faults);
@@ -42,6 +59,7 @@ class ReplayObserver final : public runtime::TickObserver {
   ReplaySummary& summary_;
   const ReplayOptions& options_;
   log::ReplayOutWriter* writer_;
+  std::string output_;
   const RawLogSource& raw_;
   double next_progress_ = 0.01;
 };
@@ -64,11 +82,13 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     throw std::runtime_error("the controller refuses this config: " + problem);
   }
 
-  std::ofstream out_file;
+  // Written under a temporary name, renamed once complete: a refused or failed replay leaves
+  // no half-written file under the output's name.
+  std::unique_ptr<AtomicOutput> out_file;
   std::unique_ptr<log::ReplayOutWriter> writer;
   if (!output.empty()) {
-    out_file = open_output(output);
-    writer = std::make_unique<log::ReplayOutWriter>(out_file);
+    out_file = std::make_unique<AtomicOutput>(output);
+    writer = std::make_unique<log::ReplayOutWriter>(out_file->stream());
   }
 
   // The parts: the log's clock at the control rate, or the recorded ticks.
@@ -95,7 +115,7 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     parts.actuators = options.assist ? static_cast<runtime::ActuatorSink*>(&ideal) : &none;
     parts.op = &scripted;
   }
-  ReplayObserver observer(summary, options, writer.get(), raw);
+  ReplayObserver observer(summary, options, writer.get(), output, raw);
   runtime::TickObserver* observers[] = {&observer};
   parts.observers = observers;
 
@@ -105,9 +125,14 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
   summary.samples = recorded_ticks ? recorded_ticks->samples() : raw.samples();
   summary.dropped_samples = raw.dropped();
   if (writer) {
-    writer->flush();
-    out_file.flush();
-    if (!out_file) throw std::runtime_error("writing " + output + " failed");
+    try {
+      writer->flush();
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("writing " + output + " failed: " + e.what() + ": " +
+                               std::strerror(errno) + "; nothing was written under that name");
+    }
+    writer.reset();
+    out_file->commit();
   }
   if (options.progress) options.progress(1.0);
   return summary;

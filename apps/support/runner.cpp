@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "apps/support/loop_parts.hpp"
+#include "apps/support/output_files.hpp"
 #include "controller/runtime/realtime.hpp"
 #include "drivers/imu/device_health.hpp"
 
@@ -120,11 +121,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     dir = config.recording.directory + "/run-" + std::to_string(::time(nullptr));
   }
   if (!dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec)
-      throw std::runtime_error("cannot create the recording directory " + dir + ": " +
-                               ec.message());
+    prepare_output_directory(dir, options.force);
     log::RawLogWriterConfig rc;
     rc.units = SampleUnits::kRaw;
     rc.accel_range_g = loop.accel_range_g();
@@ -140,6 +137,27 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
   std::atomic<bool> control_done{false};
   std::atomic<bool> started{false};
   std::string telemetry_error;
+  // Set by the telemetry thread when the recording stopped on a storage fault or the thread
+  // failed: the control thread then ramps assistance out and ends the run (S38).
+  std::atomic<bool> output_failed{false};
+  const auto recording_stopped = [&](std::uint64_t tick, std::int64_t stamp_ns) {
+    output_failed.store(true, std::memory_order_relaxed);
+    report.storage_error = rec->failure();
+    std::fprintf(stderr,
+                 "hesa run: the recording stopped: %s; assistance ramps out and the run ends "
+                 "(the files in %s are readable up to that point; free space or choose another "
+                 "--record directory)\n",
+                 rec->failure().c_str(), report.recording_dir.c_str());
+    if (publisher) {
+      Event e;
+      e.tick = tick;
+      e.stamp_ns = stamp_ns;
+      e.kind = EventKind::kStorage;
+      e.value = static_cast<double>(rec->failure_errno());
+      publisher->publish(e);
+      ++report.events;
+    }
+  };
 
   std::thread telemetry([&] {
     block_signals();
@@ -169,7 +187,10 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
           } else {
             report.events += s.out.event_count;
           }
-          if (rec) rec->write(s.in, s.out);
+          if (rec && !rec->failed()) {
+            rec->write(s.in, s.out);
+            if (rec->failed()) recording_stopped(s.out.tick, s.in.stamp_ns);
+          }
           if (report.deadline_overrun_tick == 0 && s.out.faults.test(Fault::kDeadlineOverrun)) {
             report.deadline_overrun_tick = s.out.tick;
           }
@@ -183,14 +204,27 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
           last_health = now;
         }
         if (now - last_flush >= 500'000'000) {  // S32: at least once a second
-          if (rec) rec->flush();
+          if (rec && !rec->failed()) {
+            rec->flush();
+            if (rec->failed()) recording_stopped(s.out.tick, s.in.stamp_ns);
+          }
           last_flush = now;
         }
       }
     } catch (const std::exception& e) {
       telemetry_error = e.what();
+      output_failed.store(true, std::memory_order_relaxed);
+      // Keep draining so the control thread's snapshots do not pile up while it winds down.
+      while (!control_done.load(std::memory_order_acquire)) {
+        while (loop.queue().try_pop(s)) {
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
     }
-    if (rec) rec->finish(s.out.tick);
+    if (rec && !rec->failed()) {
+      rec->finish(s.out.tick);
+      if (rec->failed()) report.storage_error = rec->failure();
+    }
   });
 
   std::thread control([&] {
@@ -214,7 +248,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     const std::int64_t start_ns = runtime::monotonic_ns() + period_ns;
     loop.start_clock(start_ns);
     runtime::StopRule stop;
-    stop.flag = options.stop;
+    stop.flags = {options.stop, &output_failed};
     if (options.duration_s > 0) {
       stop.at_ns = start_ns + static_cast<std::int64_t>(options.duration_s * 1e9);
     }

@@ -33,6 +33,7 @@ struct RunOptions {
   bool realtime = true;            ///< ask for SCHED_FIFO + mlockall
   int cpu = -1;                    ///< pin the control thread; -1: no affinity
   bool quiet = false;
+  bool force = false;  ///< record into an existing, non-empty directory
   /// Set asynchronously (signal handler): release assistance, wind down, stop.
   const std::atomic<bool>* stop = nullptr;
   const std::atomic<bool>* emergency_stop = nullptr;  ///< level (SIGUSR1 toggles it)
@@ -142,6 +143,8 @@ struct RunReport {
   bool drives_enabled_at_exit = false;
   std::string realtime_notes;
   std::string recording_dir;
+  /// The recording stopped on a storage fault (S38): which file, at which tick, why.
+  std::string storage_error;
   std::string notes;
 };
 

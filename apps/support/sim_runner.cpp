@@ -1,5 +1,6 @@
 #include "apps/support/sim_runner.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -123,7 +124,8 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
                                                  : scenario.duration_s() + options.extra_duration_s;
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
   runtime::SimulatedClock clock(start_ns, period_ns, total_ticks);
-  RecordingObserver record(recording);
+  std::atomic<bool> recording_failed{false};
+  RecordingObserver record(recording, recording_failed);
   SimObserver observer(result, options, *cycle, *plant, start_ns,
                        std::max<std::uint64_t>(1, total_ticks));
   runtime::TickObserver* observers[] = {&record, &observer};
@@ -135,10 +137,15 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   parts.hook = &hook;
   parts.observers = observers;
   runtime::LoopDriver driver(*cycle, parts);
-  driver.run();
+  // A storage fault stops the recording and the run (S38): assistance ramps out first.
+  runtime::StopRule stop;
+  stop.flags[0] = &recording_failed;
+  stop.wind_down_s = config.cycle.assist.ramp_out_s + 1.0;
+  driver.run(stop);
 
   recording.finish(result.ticks);
   result.notes += recording.notes();
+  result.storage_error = recording.failure();
   result.duration_s = static_cast<double>(result.ticks) * dt_s;
   return result;
 }

@@ -49,6 +49,9 @@ struct SimResult {
   std::uint64_t events = 0;
   std::string notes;
   std::string first_refusal;  ///< the pre-assist checks that failed when assist was refused
+  /// The recording stopped on a storage fault (S38) and the run ended after ramping out: which
+  /// file, at which tick, why ("" when it did not).
+  std::string storage_error;
 };
 
 /// Throws std::runtime_error on a config the controller refuses or an unwritable output.

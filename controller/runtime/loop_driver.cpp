@@ -60,8 +60,7 @@ LoopEnd LoopDriver::run(const StopRule& stop) {
     if (parts_.source->ended()) return LoopEnd::kSourceEnded;
     TickTime t;
     if (!parts_.clock->next(t)) return LoopEnd::kClockEnded;
-    if (!stopping && ((stop.flag != nullptr && stop.flag->load(std::memory_order_relaxed)) ||
-                      t.now_ns >= stop.at_ns)) {
+    if (!stopping && (stop.requested() || t.now_ns >= stop.at_ns)) {
       stopping = true;
       release_ = true;
       give_up_ns = t.now_ns + static_cast<std::int64_t>(std::llround(stop.wind_down_s * 1e9));

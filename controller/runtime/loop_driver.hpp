@@ -113,14 +113,20 @@ enum class LoopEnd : std::uint8_t {
   kWindDownTimedOut,  ///< stop requested: the wind-down time passed, drives disabled
 };
 
-/// When run() stops: a flag set from another thread (a signal), a tick time, or neither. On a
-/// stop the operator's assist request is withdrawn and the loop goes on until the mode has
-/// left assist and both torque commands are zero, or wind_down_s has passed; then the drives
-/// are disabled.
+/// When run() stops: flags set from another thread (a signal, a failed recording), a tick time,
+/// or neither. On a stop the operator's assist request is withdrawn and the loop goes on until
+/// the mode has left assist and both torque commands are zero, or wind_down_s has passed; then
+/// the drives are disabled.
 struct StopRule {
-  const std::atomic<bool>* flag = nullptr;
+  std::array<const std::atomic<bool>*, 2> flags{};  ///< any set: stop (null: unused)
   std::int64_t at_ns = INT64_MAX;
   double wind_down_s = 0.0;
+  bool requested() const noexcept {
+    for (const std::atomic<bool>* f : flags) {
+      if (f != nullptr && f->load(std::memory_order_relaxed)) return true;
+    }
+    return false;
+  }
 };
 
 class LoopDriver {

@@ -10,6 +10,7 @@ std::string_view event_kind_name(EventKind k) noexcept {
     case EventKind::kLimit: return "limit";
     case EventKind::kModeChange: return "mode_change";
     case EventKind::kRefused: return "refused";
+    case EventKind::kStorage: return "storage";
   }
   return "unknown";
 }
@@ -28,6 +29,7 @@ std::string event_code_name(const Event& e) {
       }
       return "unknown";
     }
+    case EventKind::kStorage: return "recording_stopped";
   }
   return "unknown";
 }

@@ -15,7 +15,7 @@ namespace hesa::log {
 
 inline constexpr std::string_view kEventLogMagic = "# hesa event-log v1";
 
-/// "fault", "limit", "mode_change", "refused".
+/// "fault", "limit", "mode_change", "refused", "storage".
 std::string_view event_kind_name(EventKind kind) noexcept;
 /// The fault or limit name, or "from->to" for mode changes and refusals.
 std::string event_code_name(const Event& event);
