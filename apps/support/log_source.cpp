@@ -7,6 +7,7 @@ namespace hesa {
 
 RawLogSource::RawLogSource(const std::string& path) : path_(path) {
   reader_.open(path);
+  reader_.tolerate_torn_tail(true);
   have_ = reader_.next(sample_);
   if (!have_) throw std::runtime_error(path + ": the log has no samples");
   first_stamp_ns_ = sample_.stamp_ns;
@@ -35,6 +36,13 @@ bool RawLogSource::next(DeviceSample& sample) {
   return true;
 }
 
+std::string RawLogSource::torn_tail_note() const {
+  if (reader_.torn_line() == 0) return {};
+  return path_ + " line " + std::to_string(reader_.torn_line()) +
+         ": the last line is torn (no line end: the recording was cut by a crash, a power cut or "
+         "a full disk); replayed up to the line before it\n";
+}
+
 double RawLogSource::progress() const noexcept {
   if (total_bytes_ <= 0.0) return 1.0;
   return static_cast<double>(reader_.bytes_read()) / total_bytes_;
@@ -43,27 +51,26 @@ double RawLogSource::progress() const noexcept {
 RecordedTicks::RecordedTicks(const std::string& tick_log, RawLogSource& raw)
     : path_(tick_log), raw_(raw) {
   reader_.open(tick_log);
+  reader_.tolerate_torn_tail(true);
 }
 
 bool RecordedTicks::next(runtime::TickTime& t) {
   if (!reader_.next(record_)) return false;
-  t.now_ns = record_.stamp_ns;
-  t.previous_overran = record_.previous_tick_overran;
-  return true;
-}
-
-void RecordedTicks::read(TickInput& in) {
   // Each device's samples in log order; a device's sample that belongs to this tick may come
   // after a later-stamped sample of another device (raw-log v1 is in time order, ticks take
   // per-device counts), so read ahead into per-device queues.
   for (std::size_t d = 0; d < kDeviceCount; ++d) {
-    DeviceBatch& batch = in.devices[d];
     while (pending_[d].size() < record_.batch_count[d]) {
       DeviceSample sample;
       if (!raw_.next(sample)) {
-        throw std::runtime_error(path_ + ": tick at t_ns " + std::to_string(record_.stamp_ns) +
-                                 " takes more " + std::string(kDeviceNames[d]) + " samples than " +
-                                 raw_.path() + " holds: the two files are not from the same run");
+        // The raw log ends first: a run that did not end cleanly (killed, power cut, full
+        // disk) flushed its tick log further than its raw log. Replayed exactly up to here.
+        notes_ += path_ + ": tick at t_ns " + std::to_string(record_.stamp_ns) + " (line " +
+                  std::to_string(reader_.line_number()) + ") takes more " +
+                  std::string(kDeviceNames[d]) + " samples than " + raw_.path() +
+                  " holds: the raw log ends first (the run did not end cleanly); replayed "
+                  "exactly up to the tick before\n";
+        return false;
       }
       auto& queue = pending_[index(sample.device)];
       queue.push_back(sample);
@@ -75,12 +82,30 @@ void RecordedTicks::read(TickInput& in) {
                                  "run");
       }
     }
+  }
+  t.now_ns = record_.stamp_ns;
+  t.previous_overran = record_.previous_tick_overran;
+  return true;
+}
+
+void RecordedTicks::read(TickInput& in) {
+  for (std::size_t d = 0; d < kDeviceCount; ++d) {
+    DeviceBatch& batch = in.devices[d];
     for (std::uint8_t k = 0; k < record_.batch_count[d]; ++k) {
       batch.samples[batch.count++] = pending_[d].front();
       pending_[d].pop_front();
       ++delivered_;
     }
   }
+}
+
+std::string RecordedTicks::notes() const {
+  std::string n = notes_;
+  if (reader_.torn_line() != 0) {
+    n += path_ + " line " + std::to_string(reader_.torn_line()) +
+         ": the last line is torn (the recording was cut); replayed up to the line before it\n";
+  }
+  return n;
 }
 
 void RecordedTicks::feedback(TickInput& in) noexcept {

@@ -33,6 +33,8 @@ class RawLogSource final : public runtime::SampleSource {
 
   std::uint64_t samples() const noexcept { return samples_; }
   std::uint64_t dropped() const noexcept { return dropped_; }
+  /// "FILE line N: the last line is torn …" when the log was cut (S32), else "".
+  std::string torn_tail_note() const;
   /// Fraction of the file read so far.
   double progress() const noexcept;
   std::size_t line_number() const noexcept { return reader_.line_number(); }
@@ -59,8 +61,10 @@ class RecordedTicks final : public runtime::TickClock,
  public:
   RecordedTicks(const std::string& tick_log, RawLogSource& raw);
 
+  /// The next recorded tick whose samples the raw log holds; false at the end of the tick log,
+  /// or where the raw log ends first (a run that did not end cleanly: said in notes()). Throws
+  /// std::runtime_error when the raw log runs far ahead of the tick log (not the same run).
   bool next(runtime::TickTime& t) override;
-  /// Throws std::runtime_error when the tick takes more samples than the raw log holds.
   void read(TickInput& in) override;
   void feedback(TickInput& in) noexcept override;
   void enable(std::int64_t) noexcept override {}
@@ -70,6 +74,8 @@ class RecordedTicks final : public runtime::TickClock,
     op = record_.op;
   }
   std::uint64_t samples() const noexcept { return delivered_; }
+  /// Where the replay ended early, and a torn tail of the tick log.
+  std::string notes() const;
 
  private:
   std::string path_;
@@ -78,6 +84,7 @@ class RecordedTicks final : public runtime::TickClock,
   log::TickRecord record_;
   std::array<std::deque<DeviceSample>, kDeviceCount> pending_;
   std::uint64_t delivered_ = 0;
+  std::string notes_;
 };
 
 }  // namespace hesa

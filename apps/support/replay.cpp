@@ -123,6 +123,8 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
   driver.run();
 
   summary.samples = recorded_ticks ? recorded_ticks->samples() : raw.samples();
+  summary.notes += raw.torn_tail_note();
+  if (recorded_ticks) summary.notes += recorded_ticks->notes();
   summary.dropped_samples = raw.dropped();
   if (writer) {
     try {

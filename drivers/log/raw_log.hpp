@@ -72,6 +72,10 @@ class RawLogReader {
 
   std::size_t line_number() const noexcept;  ///< line of the row last returned
   std::uint64_t bytes_read() const noexcept;
+  /// A recording cut by a crash, power cut or full disk (S32): a torn last line (no `\n`) ends
+  /// the rows instead of being refused; torn_line() names it (0: none). Call before next().
+  void tolerate_torn_tail(bool on) noexcept;
+  std::size_t torn_line() const noexcept;
 
   /// For parallel readers: reads the data rows of `chunk`, a part of the file whose preamble
   /// `parent` read that starts at a line start, with parent's header. Line numbers count from

@@ -113,6 +113,12 @@ bool LineSource::next_unchecked(std::string_view& line) {
         fail_line("line longer than " + std::to_string(kMaxLineBytes) +
                   " bytes; expected one CSV row per line (binary file?)");
       }
+      if (tolerate_torn_tail_) {
+        torn_line_ = line_number_;
+        bytes_read_ += memory_.size();
+        memory_ = {};
+        return false;
+      }
       fail_line("last line has no '\\n' line end: the file is truncated (torn write?)");
     }
     const auto len = static_cast<std::size_t>(static_cast<const char*>(nl) - memory_.data());
@@ -144,6 +150,12 @@ bool LineSource::next_unchecked(std::string_view& line) {
     if (!refill()) {
       if (end_ - begin_ == 0) return false;
       ++line_number_;
+      if (tolerate_torn_tail_) {
+        torn_line_ = line_number_;
+        bytes_read_ += end_ - begin_;
+        begin_ = end_;
+        return false;
+      }
       fail_line("last line has no '\\n' line end: the file is truncated (torn write?)");
     }
     scanned = begin_ + pending;  // first byte not yet scanned

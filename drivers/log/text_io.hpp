@@ -59,6 +59,12 @@ class LineSource {
 
   std::size_t line_number() const noexcept { return line_number_; }
   const std::string& source() const noexcept { return source_; }
+  /// Reading a recording that may have been cut by a crash, a power cut or a full disk (S32):
+  /// a last line without its `\n` ends the input instead of being refused, and torn_line()
+  /// names it. Off by default (a file written whole must end with `\n`).
+  void tolerate_torn_tail(bool on) noexcept { tolerate_torn_tail_ = on; }
+  /// The line number of the torn last line that was left out (0: none).
+  std::size_t torn_line() const noexcept { return torn_line_; }
   /// Bytes handed out so far, line ends included.
   std::uint64_t bytes_read() const noexcept { return bytes_read_; }
 
@@ -77,6 +83,8 @@ class LineSource {
   bool memory_mode_ = false;
   std::size_t line_number_ = 0;
   std::uint64_t bytes_read_ = 0;
+  bool tolerate_torn_tail_ = false;
+  std::size_t torn_line_ = 0;
 };
 
 /// Strict cursor over the cells of one row. `columns` names the expected columns in order.

@@ -86,6 +86,16 @@ void TickLogWriter::flush() { out_.flush(); }
 TickLogReader::TickLogReader() = default;
 TickLogReader::~TickLogReader() = default;
 
+void TickLogReader::tolerate_torn_tail(bool on) noexcept {
+  if (source_) source_->tolerate_torn_tail(on);
+}
+std::size_t TickLogReader::torn_line() const noexcept {
+  return source_ ? source_->torn_line() : 0;
+}
+std::size_t TickLogReader::line_number() const noexcept {
+  return source_ ? source_->line_number() : 0;
+}
+
 void TickLogReader::open(const std::string& path) {
   source_ = std::make_unique<detail::LineSource>();
   source_->open_file(path);

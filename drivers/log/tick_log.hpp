@@ -54,6 +54,10 @@ class TickLogReader {
   void open(const std::string& path);
   /// The next row; false at the end. Throws FormatError naming line and column.
   bool next(TickRecord& r);
+  /// As RawLogReader::tolerate_torn_tail (S32). Call after open().
+  void tolerate_torn_tail(bool on) noexcept;
+  std::size_t torn_line() const noexcept;
+  std::size_t line_number() const noexcept;
 
  private:
   std::unique_ptr<detail::LineSource> source_;
