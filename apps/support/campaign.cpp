@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "apps/support/campaign_storage.hpp"
 #include "apps/support/sim_runner.hpp"
 #include "sim/fault_injection.hpp"
 #include "sim/scenario.hpp"
@@ -145,13 +146,20 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
   }
 
   std::vector<FaultKind> kinds;
+  std::vector<std::string> storage_cases;
   if (options.kinds.empty()) {
     for (std::size_t i = 0; i < sim::kFaultKindCount; ++i)
       kinds.push_back(static_cast<FaultKind>(i));
+    for (const char* c : kStorageCaseNames) storage_cases.emplace_back(c);
   } else {
     std::stringstream ss(options.kinds);
     std::string name;
     while (std::getline(ss, name, ',')) {
+      if (std::find(std::begin(kStorageCaseNames), std::end(kStorageCaseNames), name) !=
+          std::end(kStorageCaseNames)) {
+        storage_cases.push_back(name);
+        continue;
+      }
       const auto k = sim::fault_kind_from_name(name);
       if (!k) throw std::runtime_error("campaign: unknown fault kind '" + name + "'");
       kinds.push_back(*k);
@@ -275,6 +283,14 @@ CampaignReport run_campaign(const HesaConfig& config, const CampaignOptions& opt
       if (options.progress) std::fprintf(stderr, "%s", line);
     }
   }
+  std::vector<double> phases, onsets;
+  for (std::size_t pi = 0; pi < kPhases.size(); ++pi) {
+    if (phase_times[pi].empty()) continue;
+    phases.push_back(kPhases[pi]);
+    onsets.push_back(phase_times[pi][std::min<std::size_t>(pi, phase_times[pi].size() - 1)]);
+  }
+  run_storage_cases(config, scenario, options.seed, storage_cases, phases, onsets, options.progress,
+                    report, table);
   report.table = table.str();
   return report;
 }

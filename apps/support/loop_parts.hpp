@@ -125,6 +125,12 @@ class Recording {
   /// "raw.csv: write failed at tick 5012: No space left on device" ("" while it works).
   const std::string& failure() const noexcept { return failure_; }
   int failure_errno() const noexcept { return failure_errno_; }
+  /// Fault injection (the simulator's storage faults): the recording fails as a write that
+  /// returned `error` would make it fail.
+  void inject_failure(std::uint64_t tick, int error) noexcept {
+    storage_failed(paths_.raw_log.empty() ? paths_.tick_log : paths_.raw_log, tick,
+                   "write failed (injected storage fault)", error);
+  }
 
  private:
   void write_raw(std::uint64_t tick, bool all);
@@ -153,11 +159,20 @@ class Recording {
 
 /// A Recording as a tick observer (simulated time: written on the loop's own thread). Sets
 /// `failed` when the recording stops on a storage fault (the loop's stop rule watches it).
+/// `inject_at_ns` >= 0: from that tick time on the recording fails with `inject_errno` (the
+/// simulator's storage faults).
 class RecordingObserver final : public runtime::TickObserver {
  public:
-  RecordingObserver(Recording& recording, std::atomic<bool>& failed) noexcept
-      : recording_(recording), failed_(failed) {}
+  RecordingObserver(Recording& recording, std::atomic<bool>& failed,
+                    std::int64_t inject_at_ns = -1, int inject_errno = 0) noexcept
+      : recording_(recording),
+        failed_(failed),
+        inject_at_ns_(inject_at_ns),
+        inject_errno_(inject_errno) {}
   void on_tick(const TickInput& in, const TickOutput& out) override {
+    if (inject_at_ns_ >= 0 && in.stamp_ns >= inject_at_ns_ && !recording_.failed()) {
+      recording_.inject_failure(out.tick, inject_errno_);
+    }
     recording_.write(in, out);
     if (recording_.failed()) failed_.store(true, std::memory_order_relaxed);
   }
@@ -165,6 +180,8 @@ class RecordingObserver final : public runtime::TickObserver {
  private:
   Recording& recording_;
   std::atomic<bool>& failed_;
+  std::int64_t inject_at_ns_;
+  int inject_errno_;
 };
 
 /// Opens `path` for writing, truncating it; throws std::runtime_error naming it.

@@ -125,7 +125,10 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(total_s / dt_s));
   runtime::SimulatedClock clock(start_ns, period_ns, total_ticks);
   std::atomic<bool> recording_failed{false};
-  RecordingObserver record(recording, recording_failed);
+  RecordingObserver record(
+      recording, recording_failed,
+      options.storage_fault_at_s >= 0.0 ? start_ns + s_to_ns(options.storage_fault_at_s) : -1,
+      options.storage_fault_errno);
   SimObserver observer(result, options, *cycle, *plant, start_ns,
                        std::max<std::uint64_t>(1, total_ticks));
   runtime::TickObserver* observers[] = {&record, &observer};

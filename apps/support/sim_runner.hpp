@@ -29,6 +29,10 @@ struct SimOptions {
   double reset_at_s = -1.0;  ///< an operator reset edge at this time (< 0: never)
   std::vector<sim::FaultSpec> faults;
   double extra_duration_s = 0.0;  ///< keep going after the scenario's end
+  /// Storage fault injection (S38): from this time on every write of the recording fails with
+  /// storage_fault_errno (ENOSPC: a full disk, EIO: an I/O error); < 0: never.
+  double storage_fault_at_s = -1.0;
+  int storage_fault_errno = 0;
   // Outputs ("" = not written).
   std::string raw_log_path;
   std::string tick_log_path;
