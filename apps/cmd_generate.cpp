@@ -94,8 +94,8 @@ int run_generate(const GenerateOptions& o) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
       std::fprintf(stderr, "\rgenerate %s: %5.1f %%  %.0f / %.0f s simulated, %.1f s wall",
-                   scenario.name.c_str(), 100.0 * static_cast<double>(generator.tick()) /
-                                              static_cast<double>(total),
+                   scenario.name.c_str(),
+                   100.0 * static_cast<double>(generator.tick()) / static_cast<double>(total),
                    static_cast<double>(generator.tick()) / generator.config().rate_hz,
                    scenario.duration_s(), wall);
     }
@@ -107,7 +107,8 @@ int run_generate(const GenerateOptions& o) {
     truth_file->commit();
   }
   std::uint64_t lost = 0;
-  for (std::size_t i = 0; i < kDeviceCount; ++i) lost += generator.sensor(static_cast<DeviceId>(i)).lost_count();
+  for (std::size_t i = 0; i < kDeviceCount; ++i)
+    lost += generator.sensor(static_cast<DeviceId>(i)).lost_count();
   if (!o.quiet) std::fputc('\n', stderr);
   std::printf("%s: %llu samples (%llu lost) from %s, seed %llu, %.0f Hz%s%s\n", o.output.c_str(),
               static_cast<unsigned long long>(samples), static_cast<unsigned long long>(lost),

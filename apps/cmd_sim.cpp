@@ -1,6 +1,8 @@
 // hesa sim: the closed-loop simulated HESA with a live status line and its outputs (raw log,
 // tick log, replay-out, event log, plot); `hesa sim --campaign` runs the fault-injection
 // campaign (apps/support/campaign.hpp).
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +11,6 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "apps/command.hpp"
@@ -57,11 +58,14 @@ bool plot(const std::string& replay_csv, const std::string& png, std::string& wh
                "set key outside right\n"
                "set multiplot layout 3,1 title 'hesa sim: %s'\n"
                "set ylabel 'hip flexion (deg)'\n"
-               "plot '%s' every ::1 using ($1/1e9):4 with lines title 'left', '' every ::1 using ($1/1e9):11 with lines title 'right'\n"
+               "plot '%s' every ::1 using ($1/1e9):4 with lines title 'left', '' every ::1 using "
+               "($1/1e9):11 with lines title 'right'\n"
                "set ylabel 'gait phase'\n"
-               "plot '%s' every ::1 using ($1/1e9):8 with lines title 'left', '' every ::1 using ($1/1e9):15 with lines title 'right'\n"
+               "plot '%s' every ::1 using ($1/1e9):8 with lines title 'left', '' every ::1 using "
+               "($1/1e9):15 with lines title 'right'\n"
                "set ylabel 'torque command (Nm)'\nset xlabel 'time (s)'\n"
-               "plot '%s' every ::1 using ($1/1e9):10 with lines title 'left', '' every ::1 using ($1/1e9):17 with lines title 'right'\n"
+               "plot '%s' every ::1 using ($1/1e9):10 with lines title 'left', '' every ::1 using "
+               "($1/1e9):17 with lines title 'right'\n"
                "unset multiplot\n",
                png.c_str(), replay_csv.c_str(), replay_csv.c_str(), replay_csv.c_str(),
                replay_csv.c_str());
@@ -78,11 +82,11 @@ bool plot(const std::string& replay_csv, const std::string& png, std::string& wh
 int run_one(const SimArgs& a) {
   const HesaConfig config = load_hesa_config(a.config);
   std::filesystem::create_directories(a.output_dir);
-  check_outputs({a.config, a.scenario},
-                {a.output_dir + "/raw.csv", a.output_dir + "/ticks.csv",
-                 a.output_dir + "/replay.csv", a.output_dir + "/events.csv",
-                 a.no_plot ? std::string() : a.output_dir + "/plot.png"},
-                a.force);
+  check_outputs(
+      {a.config, a.scenario},
+      {a.output_dir + "/raw.csv", a.output_dir + "/ticks.csv", a.output_dir + "/replay.csv",
+       a.output_dir + "/events.csv", a.no_plot ? std::string() : a.output_dir + "/plot.png"},
+      a.force);
   SimOptions o;
   o.scenario = a.scenario;
   o.seed = a.seed;
@@ -100,32 +104,33 @@ int run_one(const SimArgs& a) {
       if (++n % every != 0) return;
       const auto& l = t.legs[0];
       const auto& r = t.legs[1];
-      std::fprintf(stderr,
-                   "%st=%6.1fs %-11s walking %-3s | L %5.1f° phase %4.2f %6.2f Nm | R %5.1f° "
-                   "phase %4.2f %6.2f Nm | %s%s",
-                   tty ? "\r" : "", truth.time_s, std::string(mode_name(t.mode)).c_str(),
-                   truth.walking ? "yes" : "no", rad_to_deg(l.hip_flexion_rad), l.gait_phase,
-                   l.torque_command_nm, rad_to_deg(r.hip_flexion_rad), r.gait_phase,
-                   r.torque_command_nm,
-                   t.faults.any() ? log::format_faults(t.faults).c_str() : "no faults",
-                   tty ? "   " : "\n");
+      std::fprintf(
+          stderr,
+          "%st=%6.1fs %-11s walking %-3s | L %5.1f° phase %4.2f %6.2f Nm | R %5.1f° "
+          "phase %4.2f %6.2f Nm | %s%s",
+          tty ? "\r" : "", truth.time_s, std::string(mode_name(t.mode)).c_str(),
+          truth.walking ? "yes" : "no", rad_to_deg(l.hip_flexion_rad), l.gait_phase,
+          l.torque_command_nm, rad_to_deg(r.hip_flexion_rad), r.gait_phase, r.torque_command_nm,
+          t.faults.any() ? log::format_faults(t.faults).c_str() : "no faults", tty ? "   " : "\n");
     };
   }
   const SimResult r = run_sim(config, o);
   if (!a.quiet && tty) std::fprintf(stderr, "\n");
   if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
   if (!r.first_refusal.empty()) {
-    std::printf("note: the first assist request was refused %s (pre-assist checks not passed "
-                "yet, S25); the scripted operator presses again once a second\n",
-                r.first_refusal.c_str());
+    std::printf(
+        "note: the first assist request was refused %s (pre-assist checks not passed "
+        "yet, S25); the scripted operator presses again once a second\n",
+        r.first_refusal.c_str());
   }
-  std::printf("hesa sim: scenario %s, %.1f s simulated (%llu ticks); %.1f s in assist; peak "
-              "|torque| %.2f Nm; final mode %s; faults: %s; %llu events\n",
-              a.scenario.c_str(), r.duration_s, static_cast<unsigned long long>(r.ticks),
-              static_cast<double>(r.assist_ticks) / static_cast<double>(config.control.rate_hz),
-              r.peak_abs_torque_nm, std::string(mode_name(r.final_mode)).c_str(),
-              r.faults_seen.any() ? log::format_faults(r.faults_seen).c_str() : "none",
-              static_cast<unsigned long long>(r.events));
+  std::printf(
+      "hesa sim: scenario %s, %.1f s simulated (%llu ticks); %.1f s in assist; peak "
+      "|torque| %.2f Nm; final mode %s; faults: %s; %llu events\n",
+      a.scenario.c_str(), r.duration_s, static_cast<unsigned long long>(r.ticks),
+      static_cast<double>(r.assist_ticks) / static_cast<double>(config.control.rate_hz),
+      r.peak_abs_torque_nm, std::string(mode_name(r.final_mode)).c_str(),
+      r.faults_seen.any() ? log::format_faults(r.faults_seen).c_str() : "none",
+      static_cast<unsigned long long>(r.events));
   if (!r.storage_error.empty()) {
     std::fprintf(stderr,
                  "hesa sim: the recording stopped early (%s): assistance was ramped out and the "
@@ -134,9 +139,10 @@ int run_one(const SimArgs& a) {
                  r.storage_error.c_str(), a.output_dir.c_str());
     return kExitFailure;
   }
-  std::printf("outputs in %s/: raw.csv (raw-log v1), ticks.csv (tick-log v1), replay.csv "
-              "(replay-out v1), events.csv (event-log v1)",
-              a.output_dir.c_str());
+  std::printf(
+      "outputs in %s/: raw.csv (raw-log v1), ticks.csv (tick-log v1), replay.csv "
+      "(replay-out v1), events.csv (event-log v1)",
+      a.output_dir.c_str());
   if (!a.no_plot) {
     std::string why;
     if (plot(o.replay_out_path, a.output_dir + "/plot.png", why)) {
@@ -145,9 +151,10 @@ int run_one(const SimArgs& a) {
       std::printf("\nno plot: %s", why.c_str());
     }
   }
-  std::printf("\nreplay it: hesa replay --config %s --input %s/raw.csv --ticks %s/ticks.csv "
-              "--output OUT.csv\n",
-              a.config.c_str(), a.output_dir.c_str(), a.output_dir.c_str());
+  std::printf(
+      "\nreplay it: hesa replay --config %s --input %s/raw.csv --ticks %s/ticks.csv "
+      "--output OUT.csv\n",
+      a.config.c_str(), a.output_dir.c_str(), a.output_dir.c_str());
   return kExitOk;
 }
 

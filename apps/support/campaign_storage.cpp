@@ -86,8 +86,8 @@ StorageRow storage_fault_case(const HesaConfig& config, const sim::Scenario& sce
     if (t < onset_s) return;
     if (row.detect_s < 0) assisting_at_onset = out.mode == Mode::kAssist;
     row.detect_s = row.detect_s < 0 ? t - onset_s : row.detect_s;
-    const double peak = std::max(std::abs(out.legs[0].torque_command_nm),
-                                 std::abs(out.legs[1].torque_command_nm));
+    const double peak =
+        std::max(std::abs(out.legs[0].torque_command_nm), std::abs(out.legs[1].torque_command_nm));
     row.peak_after_nm = std::max(row.peak_after_nm, peak);
     if (peak == 0.0 && row.zero_s < 0) row.zero_s = t - onset_s;
     if (peak != 0.0) row.zero_s = -1.0;  // zero must hold to the end
@@ -152,8 +152,7 @@ StorageRow corrupt_time_case(const HesaConfig& config, const sim::Scenario& scen
   } catch (const log::FormatError& e) {
     const std::string m = e.what();
     const std::string at = dir.file("corrupt.csv") + ":" + std::to_string(corrupt_line) + ":";
-    if (m.find(at) == std::string::npos ||
-        m.find("time jump") == std::string::npos) {
+    if (m.find(at) == std::string::npos || m.find("time jump") == std::string::npos) {
       row.why = "the refusal does not name " + at + " " + m;
     } else if (fs::exists(dir.file("out.csv"))) {
       row.why = "an output was left";
@@ -167,10 +166,10 @@ StorageRow corrupt_time_case(const HesaConfig& config, const sim::Scenario& scen
 
 }  // namespace
 
-void run_storage_cases(const HesaConfig& config, const sim::Scenario& scenario,
-                       std::uint64_t seed, const std::vector<std::string>& cases,
-                       const std::vector<double>& phases, const std::vector<double>& onsets,
-                       bool progress, CampaignReport& report, std::ostringstream& table) {
+void run_storage_cases(const HesaConfig& config, const sim::Scenario& scenario, std::uint64_t seed,
+                       const std::vector<std::string>& cases, const std::vector<double>& phases,
+                       const std::vector<double>& onsets, bool progress, CampaignReport& report,
+                       std::ostringstream& table) {
   for (const std::string& name : cases) {
     for (std::size_t pi = 0; pi < onsets.size(); ++pi) {
       StorageRow row;
@@ -184,7 +183,8 @@ void run_storage_cases(const HesaConfig& config, const sim::Scenario& scenario,
       ++report.runs;
       (row.result == "PASS" ? report.passed : report.failed) += 1;
       char line[768];
-      std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.3f | %s | %s | %.2f | n/a | n/a | %s%s%s |\n",
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %.2f | %.3f | %s | %s | %.2f | n/a | n/a | %s%s%s |\n",
                     name.c_str(), name == "corrupt_time" ? "S32" : "S38", phases[pi], onsets[pi],
                     ms(row.detect_s).c_str(), ms(row.zero_s).c_str(), row.peak_after_nm,
                     row.result.c_str(), row.why.empty() ? "" : ": ", row.why.c_str());

@@ -18,9 +18,9 @@ inline constexpr const char* kStorageCaseNames[] = {"storage_full", "io_error", 
 
 /// Runs the named storage cases (a subset of kStorageCaseNames) at the given onsets (one per
 /// gait phase, simulated seconds), adding one row per run to `table` and counting it in `report`.
-void run_storage_cases(const HesaConfig& config, const sim::Scenario& scenario,
-                       std::uint64_t seed, const std::vector<std::string>& cases,
-                       const std::vector<double>& phases, const std::vector<double>& onsets,
-                       bool progress, CampaignReport& report, std::ostringstream& table);
+void run_storage_cases(const HesaConfig& config, const sim::Scenario& scenario, std::uint64_t seed,
+                       const std::vector<std::string>& cases, const std::vector<double>& phases,
+                       const std::vector<double>& onsets, bool progress, CampaignReport& report,
+                       std::ostringstream& table);
 
 }  // namespace hesa

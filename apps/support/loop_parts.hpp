@@ -163,8 +163,8 @@ class Recording {
 /// simulator's storage faults).
 class RecordingObserver final : public runtime::TickObserver {
  public:
-  RecordingObserver(Recording& recording, std::atomic<bool>& failed,
-                    std::int64_t inject_at_ns = -1, int inject_errno = 0) noexcept
+  RecordingObserver(Recording& recording, std::atomic<bool>& failed, std::int64_t inject_at_ns = -1,
+                    int inject_errno = 0) noexcept
       : recording_(recording),
         failed_(failed),
         inject_at_ns_(inject_at_ns),

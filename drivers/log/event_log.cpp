@@ -6,18 +6,24 @@ namespace hesa::log {
 
 std::string_view event_kind_name(EventKind k) noexcept {
   switch (k) {
-    case EventKind::kFault: return "fault";
-    case EventKind::kLimit: return "limit";
-    case EventKind::kModeChange: return "mode_change";
-    case EventKind::kRefused: return "refused";
-    case EventKind::kStorage: return "storage";
+    case EventKind::kFault:
+      return "fault";
+    case EventKind::kLimit:
+      return "limit";
+    case EventKind::kModeChange:
+      return "mode_change";
+    case EventKind::kRefused:
+      return "refused";
+    case EventKind::kStorage:
+      return "storage";
   }
   return "unknown";
 }
 
 std::string event_code_name(const Event& e) {
   switch (e.kind) {
-    case EventKind::kFault: return std::string(fault_name(static_cast<Fault>(e.code)));
+    case EventKind::kFault:
+      return std::string(fault_name(static_cast<Fault>(e.code)));
     case EventKind::kLimit:
       return std::string(limit_name(static_cast<Limit>(static_cast<std::uint32_t>(e.code))));
     case EventKind::kModeChange:
@@ -29,7 +35,8 @@ std::string event_code_name(const Event& e) {
       }
       return "unknown";
     }
-    case EventKind::kStorage: return "recording_stopped";
+    case EventKind::kStorage:
+      return "recording_stopped";
   }
   return "unknown";
 }

@@ -249,7 +249,6 @@ bool next_data_line(LineSource& source, std::string_view& line);
 void write_metadata(TextOut& out, const std::vector<std::pair<std::string, std::string>>& metadata,
                     const char* who);
 
-
 /// Shortest round-trip decimal of a double (what TextOut::number writes).
 std::string format_double(double v);
 

@@ -8,11 +8,11 @@ namespace hesa::log {
 
 namespace {
 constexpr std::array<std::string_view, 11> kHead = {
-    "t_ns", "n_torso", "n_thigh_left", "n_thigh_right", "estop", "reset",
-    "assist", "calibrate", "link", "overran", "bus"};
+    "t_ns",   "n_torso",   "n_thigh_left", "n_thigh_right", "estop", "reset",
+    "assist", "calibrate", "link",         "overran",       "bus"};
 constexpr std::array<std::string_view, 11> kSideFields = {
-    "present", "fresh", "stamp_ns", "position_rad", "velocity_rad_s", "torque_nm",
-    "temperature_c", "enabled", "drive_fault", "error_code", "rejected_frames"};
+    "present",       "fresh",   "stamp_ns",    "position_rad", "velocity_rad_s", "torque_nm",
+    "temperature_c", "enabled", "drive_fault", "error_code",   "rejected_frames"};
 
 std::vector<std::string> all_columns() {
   std::vector<std::string> c(kHead.begin(), kHead.end());
@@ -89,9 +89,7 @@ TickLogReader::~TickLogReader() = default;
 void TickLogReader::tolerate_torn_tail(bool on) noexcept {
   if (source_) source_->tolerate_torn_tail(on);
 }
-std::size_t TickLogReader::torn_line() const noexcept {
-  return source_ ? source_->torn_line() : 0;
-}
+std::size_t TickLogReader::torn_line() const noexcept { return source_ ? source_->torn_line() : 0; }
 std::size_t TickLogReader::line_number() const noexcept {
   return source_ ? source_->line_number() : 0;
 }
@@ -101,7 +99,8 @@ void TickLogReader::open(const std::string& path) {
   source_->open_file(path);
   const auto cols = all_columns();
   std::vector<std::string_view> required(cols.begin(), cols.end());
-  const detail::Preamble p = detail::read_preamble(*source_, kTickLogMagic, required, "tick-log v1");
+  const detail::Preamble p =
+      detail::read_preamble(*source_, kTickLogMagic, required, "tick-log v1");
   columns_ = p.columns;
 }
 
@@ -140,8 +139,7 @@ bool TickLogReader::next(TickRecord& r) {
     a.enabled = flag();
     a.drive_fault = flag();
     a.error_code = static_cast<std::uint32_t>(row.take_int(0, UINT32_MAX, "an error code"));
-    a.rejected_frames =
-        static_cast<std::uint32_t>(row.take_int(0, UINT32_MAX, "a frame count"));
+    a.rejected_frames = static_cast<std::uint32_t>(row.take_int(0, UINT32_MAX, "a frame count"));
   }
   row.finish();
   return true;
