@@ -104,11 +104,6 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
   }
   p.dt_s = cc.period_s;
   p.period_ns = s_to_ns(cc.period_s);
-  ScriptedOperator::Options oo;
-  oo.ticks_per_s = config.control.rate_hz;
-  oo.emergency_stop = options.emergency_stop;
-  oo.reset_toggle = options.reset;
-  p.op = std::make_unique<ScriptedOperator>(oo);
 
   // Devices: all simulated or all real.
   int simulated = 0, real = 0;
@@ -139,6 +134,20 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
     build_real(config, options, sim_drives, real_drives);
   }
   if (!p.sink) p.sink = std::make_unique<NoActuators>();
+  // S35: on real devices nothing starts assistance by itself. The scripted operator presses
+  // "assist" only for the simulated wearer (and says so); with real devices it never does.
+  ScriptedOperator::Options oo;
+  oo.ticks_per_s = config.control.rate_hz;
+  oo.assist = simulated_devices_;
+  oo.emergency_stop = options.emergency_stop;
+  oo.reset_toggle = options.reset;
+  p.op = std::make_unique<ScriptedOperator>(oo);
+  operator_note_ =
+      simulated_devices_
+          ? "simulated devices: a scripted operator requests assistance once in standby"
+          : "real devices: assistance starts only on an operator command (S35); this build has "
+            "no operator station, so the controller runs, estimates and protects, and never "
+            "assists";
   build_driver();
 }
 

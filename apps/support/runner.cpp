@@ -132,7 +132,10 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
                                       rc, true);
     report.recording_dir = dir;
   }
-  if (!options.quiet) std::fprintf(stderr, "hesa run: %s\n", loop.description().c_str());
+  if (!options.quiet) {
+    std::fprintf(stderr, "hesa run: %s\n", loop.description().c_str());
+    std::fprintf(stderr, "hesa run: %s\n", loop.operator_note().c_str());
+  }
 
   std::atomic<bool> control_done{false};
   std::atomic<bool> started{false};

@@ -96,6 +96,8 @@ class ControlLoop {
   bool simulated_devices() const noexcept { return simulated_devices_; }
   /// "simulated wearer (scenario default_30s)", "serial /dev/ttyUSB0 …".
   const std::string& description() const noexcept { return description_; }
+  /// Who requests assistance (S35): said at start.
+  const std::string& operator_note() const noexcept { return operator_note_; }
   double period_s() const noexcept;
   int accel_range_g() const noexcept { return accel_range_g_; }
   int gyro_range_dps() const noexcept { return gyro_range_dps_; }
@@ -112,6 +114,7 @@ class ControlLoop {
   int accel_range_g_ = 4;
   int gyro_range_dps_ = 500;
   std::string description_;
+  std::string operator_note_;
 };
 
 using runtime::kOverrunRecords;

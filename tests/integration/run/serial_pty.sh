@@ -104,6 +104,12 @@ awk -F, -v kill_tick="$kill_tick" '
 grep "thigh_left" "$tmp/health.csv" | awk -F, -v k="$kill_tick" '$1 > k' | head -3
 
 echo "== S12"
+# S35: real devices, no operator command: the controller never requests or enters assistance.
+grep -q "real devices: assistance starts only on an operator command (S35)" "$tmp/run.out" \
+  || { echo "FAIL: S35 note missing"; exit 1; }
+if awk -F, '$2 == "assist"' "$tmp/rec/replay_out.csv" | grep -q .; then
+  echo "FAIL: S35: assistance with real devices and no operator command"; exit 1
+fi
 grep ",fault,imu_stale," "$tmp/rec/events.csv" || { echo "FAIL: no imu_stale fault"; exit 1; }
 grep ",fault,imu_stale," "$tmp/rec/events.csv" | head -1 | grep -q ",thigh_left," ||
   { echo "FAIL: the first imu_stale is not thigh_left's"; exit 1; }
