@@ -43,6 +43,9 @@ case("raw_non_numeric_cell.csv", RAW_PRE + R1.replace(",-8190,", ",abc,", 1), 6,
 case("raw_wrong_device_name.csv", RAW_PRE + R1 + R2.replace("thigh_left", "thigh_middle"), 7, 2,
      "unknown device 'thigh_middle'")
 case("raw_backwards_time.csv", RAW_PRE + R2 + R1, 7, 1, "backwards time")
+# One corrupt time stamp (t_ns + 9e18): refused at its row, never ticked through.
+case("raw_corrupt_time_jump.csv", RAW_PRE + R1 + R2.replace("3000000,", "9000000000003000000,", 1),
+     7, 1, "time jump")
 case("raw_header_missing.csv",
      "# hesa raw-log v1\n# units: raw\n# accel_range_g: 4\n# gyro_range_dps: 500\n" + R1, 5, 1,
      "header line seems to be missing")

@@ -2,6 +2,11 @@
 // FormatError; anything else (another exception, a crash, an ASan report, a hang caught by
 // -timeout) is a finding. An accepted input must round-trip: written back with RawLogWriter and
 // read again, it gives bit-identical samples and the same header.
+//
+// The recovery path (S32) too: the same input read in torn-tail mode (a recording cut by a
+// crash) gives the strict reader's rows, and differs from it only where the strict reader
+// refused the torn last line; no accepted row steps back in time or jumps by more than 60 s
+// (a corrupt time stamp).
 #include <algorithm>
 #include <bit>
 #include <cstddef>
@@ -44,8 +49,67 @@ std::vector<std::pair<std::string, std::string>> sorted(const hesa::log::Metadat
 
 }  // namespace
 
+namespace {
+
+/// Rows read by the streaming reader until the end or a FormatError; `torn` its torn line.
+struct Streamed {
+  std::size_t rows = 0;
+  bool refused = false;
+  std::size_t torn = 0;
+};
+
+Streamed stream(std::string_view text, bool tolerate) {
+  Streamed r;
+  hesa::log::RawLogReader reader;
+  try {
+    reader.open_string(text, "fuzz-input");
+    reader.tolerate_torn_tail(tolerate);
+    hesa::DeviceSample s;
+    std::int64_t last = 0;
+    while (reader.next(s)) {
+      if (r.rows > 0 && (s.stamp_ns < last ||
+                         static_cast<std::uint64_t>(s.stamp_ns) - static_cast<std::uint64_t>(last) >
+                             60'000'000'000ULL)) {
+        finding("an accepted row steps back or jumps more than 60 s", std::to_string(s.stamp_ns));
+      }
+      last = s.stamp_ns;
+      ++r.rows;
+    }
+  } catch (const hesa::log::FormatError&) {
+    r.refused = true;
+  } catch (const std::exception& e) {
+    finding("unexpected exception type (streaming)", e.what());
+  }
+  r.torn = reader.torn_line();
+  return r;
+}
+
+void check_recovery(std::string_view text) {
+  const Streamed strict = stream(text, false);
+  const Streamed tolerant = stream(text, true);
+  if (strict.torn != 0) finding("torn line reported without torn-tail mode", "");
+  if (!strict.refused) {
+    if (tolerant.refused || tolerant.torn != 0 || tolerant.rows != strict.rows) {
+      finding("torn-tail mode changed an accepted file", std::string(text));
+    }
+    return;
+  }
+  if (tolerant.torn != 0) {
+    // The strict reader refused the cut line itself, after the same rows.
+    if (tolerant.refused || tolerant.rows != strict.rows) {
+      finding("torn-tail mode read other rows than the strict reader before the cut",
+              std::string(text));
+    }
+  } else if (!tolerant.refused || tolerant.rows != strict.rows) {
+    finding("torn-tail mode accepted a file refused for another reason", std::string(text));
+  }
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
+  check_recovery(text);
   hesa::log::RawLog log;
   try {
     log = hesa::log::read_raw_log_from_string(text, "fuzz-input");
