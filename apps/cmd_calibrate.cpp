@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "apps/command.hpp"
+#include "apps/support/output_files.hpp"
 #include "apps/support/thermal_calibration.hpp"
 
 namespace hesa::app {
@@ -16,12 +17,14 @@ void register_calibrate(CLI::App& root, Commands& commands) {
   cmd->add_option("--thermal", o->input, "raw-log v1 recorded while the still device warms up")
       ->required();
   cmd->add_option("--output", o->output, "calibration file to write (YAML)")->required();
+  cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--reference-temperature-c", o->reference_temperature_c,
                   "temperature the polynomial is expanded about")
       ->capture_default_str();
   cmd->add_option("--min-span-c", o->min_span_c, "smallest temperature ramp accepted")
       ->capture_default_str();
   commands.push_back({cmd, [o] {
+                        check_outputs({o->input}, {o->output}, o->force);
                         const ThermalCalibrationResult r = run_thermal_calibration(*o);
                         const std::string report = thermal_report(r);
                         std::fwrite(report.data(), 1, report.size(), stdout);

@@ -15,6 +15,7 @@
 
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/output_files.hpp"
 #include "apps/support/setup.hpp"
 #include "common/schema.hpp"
 #include "common/units.hpp"
@@ -31,6 +32,7 @@ struct PhaseArgs {
   std::string output;
   std::string estimator;  ///< empty: the config's gait.estimator
   bool quiet = false;
+  bool force = false;
 };
 
 /// The names of gait.estimator, from the schema itself (the one list of them).
@@ -120,6 +122,7 @@ Counts convert(const PhaseArgs& a, const estimation::GaitPhaseConfig& gait,
 }
 
 int run(const PhaseArgs& a) {
+  check_outputs({a.input, a.config}, {a.output}, a.force);
   const HesaConfig file = load_hesa_config(a.config);  // throws ConfigError (file, line, key)
   controller::CycleConfig cycle = make_cycle_config(file, SampleUnits::kSi, std::nullopt);
   estimation::GaitPhaseConfig gait = cycle.gait;
@@ -168,6 +171,8 @@ void register_phase(CLI::App& root, Commands& commands) {
   sub->add_option("--estimator", a->estimator,
                   "phase_portrait or adaptive_oscillator (default: the config's gait.estimator)");
   sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->add_flag("--force", a->force,
+                "replace an existing output file (an output that is an input is always refused)");
   commands.push_back({sub, [a]() { return run(*a); }});
 }
 

@@ -16,6 +16,7 @@
 
 #include "apps/command.hpp"
 #include "apps/imu_devices.hpp"
+#include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
 
 namespace hesa::app {
@@ -28,6 +29,7 @@ struct RecordOptions {
   std::string config;
   std::string output;
   double duration_s = 0.0;  ///< 0: until interrupted
+  bool force = false;
 };
 
 struct Later {
@@ -37,6 +39,7 @@ struct Later {
 };
 
 int run_record(const RecordOptions& o) {
+  check_outputs({o.config}, {o.output}, o.force);
   const HesaConfig config = load_hesa_config(o.config);
   imu::DeviceManager manager;
   const ImuSetup setup = add_configured_devices(config, o.config, manager);
@@ -138,6 +141,7 @@ void register_record(CLI::App& root, Commands& commands) {
       "record", "record raw-log v1 from the configured real yIMUs (serial or i2c)");
   cmd->add_option("--config", o->config, "the YAML device file")->required();
   cmd->add_option("--output", o->output, "the raw-log v1 file to write")->required();
+  cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--duration-s", o->duration_s, "stop after this many seconds (0: at Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   commands.push_back({cmd, [o] { return run_record(*o); }});

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "estimation/mpu6050_converter.hpp"
 #include "estimation/rest_detector.hpp"
@@ -87,11 +88,11 @@ ThermalCalibrationResult run_thermal_calibration(const ThermalCalibrationOptions
     cfg.reference_temperature_c = o.reference_temperature_c;
     for (std::size_t c = 0; c < r.chip_count; ++c) {
       try {
-        r.fits[c] = estimation::fit_chip_thermal(points[d][c], o.reference_temperature_c,
-                                                 o.min_span_c);
+        r.fits[c] =
+            estimation::fit_chip_thermal(points[d][c], o.reference_temperature_c, o.min_span_c);
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error(o.input + ": device " + std::string(kDeviceNames[d]) +
-                                 " chip " + std::to_string(c + 1) + ": " + e.what());
+        throw std::runtime_error(o.input + ": device " + std::string(kDeviceNames[d]) + " chip " +
+                                 std::to_string(c + 1) + ": " + e.what());
       }
       cfg.chips[c] = r.fits[c].coefficients;
     }
@@ -100,10 +101,9 @@ ThermalCalibrationResult run_thermal_calibration(const ThermalCalibrationOptions
     result.devices.push_back(r);
   }
   if (result.devices.empty()) throw std::runtime_error(o.input + ": no samples");
-  std::ofstream out(o.output);
-  out << yaml;
-  out.flush();
-  if (!out) throw std::runtime_error("cannot write " + o.output);
+  AtomicOutput out(o.output);  // complete or not at all
+  out.stream() << yaml;
+  out.commit();
   result.yaml = std::move(yaml);
   return result;
 }

@@ -15,6 +15,7 @@ namespace hesa::app {
 struct ThermalCalibrationOptions {
   std::string input;   ///< raw-log v1 (raw or si units)
   std::string output;  ///< CALIB.yaml
+  bool force = false;  ///< replace an existing output
   double reference_temperature_c = 25.0;
   double min_span_c = 3.0;
   double max_moving_share = 0.01;  ///< more moving samples than this share: not a static log

@@ -13,6 +13,7 @@
 
 #include "drivers/log/mapped_file.hpp"
 #include "drivers/log/raw_log_ranges.hpp"
+#include "drivers/log/raw_log_time.hpp"
 
 namespace hesa::log {
 
@@ -31,17 +32,6 @@ std::size_t RawLogReader::line_number() const noexcept { return source_->line_nu
 std::uint64_t RawLogReader::bytes_read() const noexcept { return source_->bytes_read(); }
 void RawLogReader::tolerate_torn_tail(bool on) noexcept { source_->tolerate_torn_tail(on); }
 std::size_t RawLogReader::torn_line() const noexcept { return source_->torn_line(); }
-
-namespace {
-/// A forward step of t_ns between consecutive rows larger than this cannot come from a recording
-/// (every device silent for a minute): a corrupt time stamp. Refused at its row, so that a replay
-/// never ticks through the gap (one corrupt stamp would otherwise be centuries of ticks).
-constexpr std::uint64_t kMaxRowGapNs = 60'000'000'000;
-bool gap_too_large(std::int64_t previous, std::int64_t t_ns) noexcept {
-  return t_ns > previous &&
-         static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(previous) > kMaxRowGapNs;
-}
-}  // namespace
 
 const RawLogHeader& RawLogReader::open(const std::string& path) {
   source_->open_file(path);
@@ -232,7 +222,7 @@ bool RawLogReader::next(DeviceSample& s) {
       std::int64_t t_ns = 0, seq = 0;
       DeviceId id{};
       if (fast.integer(t_ns, 18, true, false) &&
-          (!have_row_ || (t_ns >= last_t_ns_ && !gap_too_large(last_t_ns_, t_ns))) &&
+          (!have_row_ || (t_ns >= last_t_ns_ && !detail::gap_too_large(last_t_ns_, t_ns))) &&
           fast.device(id) && fast.integer(seq, 5, false, false) && seq <= 65535 &&
           fast.chip(s.chip1, false)) {
         bool ok = false;
@@ -274,14 +264,8 @@ bool RawLogReader::next(DeviceSample& s) {
     row.fail("backwards time: t_ns " + std::to_string(t_ns) + " is before the previous row's " +
              std::to_string(last_t_ns_) + "; rows must come in non-decreasing t_ns");
   }
-  if (have_row_ && gap_too_large(last_t_ns_, t_ns)) {
-    row.fail("time jump: t_ns " + std::to_string(t_ns) + " is " +
-             std::to_string(static_cast<double>(static_cast<std::uint64_t>(t_ns) -
-                                                static_cast<std::uint64_t>(last_t_ns_)) *
-                            1e-9) +
-             " s after the previous row's " + std::to_string(last_t_ns_) +
-             " (more than 60 s): a corrupt time stamp; rows of one recording follow each other "
-             "within milliseconds");
+  if (have_row_ && detail::gap_too_large(last_t_ns_, t_ns)) {
+    row.fail(detail::time_jump_message(last_t_ns_, t_ns));
   }
   const std::string_view name = row.take();
   const std::optional<DeviceId> id = device_from_name(name);

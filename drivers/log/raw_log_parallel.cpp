@@ -10,6 +10,7 @@
 
 #include "drivers/log/mapped_file.hpp"
 #include "drivers/log/raw_log.hpp"
+#include "drivers/log/raw_log_time.hpp"
 
 namespace hesa::log {
 
@@ -87,9 +88,12 @@ RawLog read_chunks(RawLogReader& reader, std::string_view text, const std::strin
   std::optional<std::int64_t> previous_t_ns;
   std::size_t total = 0;
   for (ChunkRead& part : parts) {
-    if (previous_t_ns && part.first_t_ns && *part.first_t_ns < *previous_t_ns) {
-      // The chunk's first row goes back in time against the previous chunk's last row: that
-      // is the first error of the file unless this row's t_ns cell itself was malformed.
+    if (previous_t_ns && part.first_t_ns &&
+        (*part.first_t_ns < *previous_t_ns ||
+         detail::gap_too_large(*previous_t_ns, *part.first_t_ns))) {
+      // The chunk's first row goes back in time (or jumps ahead) against the previous chunk's
+      // last row: that is the first error of the file unless this row's t_ns cell itself was
+      // malformed.
       std::size_t first_row_line = 0;
       const std::string_view chunk = chunks[static_cast<std::size_t>(&part - parts.data())];
       for (std::size_t pos = 0, line = 1; pos < chunk.size(); ++line) {
@@ -100,11 +104,13 @@ RawLog read_chunks(RawLogReader& reader, std::string_view text, const std::strin
         const std::size_t nl = chunk.find('\n', pos);
         pos = nl == std::string_view::npos ? chunk.size() : nl + 1;
       }
-      throw FormatError(source_name, line_offset + first_row_line, 1,
-                        std::string(kRawLogColumns[0]),
-                        "backwards time: t_ns " + std::to_string(*part.first_t_ns) +
-                            " is before the previous row's " + std::to_string(*previous_t_ns) +
-                            "; rows must come in non-decreasing t_ns");
+      throw FormatError(
+          source_name, line_offset + first_row_line, 1, std::string(kRawLogColumns[0]),
+          *part.first_t_ns < *previous_t_ns
+              ? "backwards time: t_ns " + std::to_string(*part.first_t_ns) +
+                    " is before the previous row's " + std::to_string(*previous_t_ns) +
+                    "; rows must come in non-decreasing t_ns"
+              : detail::time_jump_message(*previous_t_ns, *part.first_t_ns));
     }
     if (part.error) {
       try {

@@ -24,7 +24,10 @@ const std::string kHesa = std::string(HESA_BINARY_DIR) + "/apps/hesa";
 const std::string kDeviceFile = std::string(HESA_SOURCE_DIR) + "/config/hesa.yaml";
 
 std::string scratch(const std::string& name) {
-  return std::string(HESA_BINARY_DIR) + "/test_hesa_phase_" + name;
+  // Fresh for every run: hesa phase refuses to replace an existing output without --force.
+  const std::string path = std::string(HESA_BINARY_DIR) + "/test_hesa_phase_" + name;
+  std::remove(path.c_str());
+  return path;
 }
 
 void write_file(const std::string& path, const std::string& text) {

@@ -16,7 +16,7 @@ extern const std::string kHesa;        ///< the hesa binary of this build
 extern const std::string kDeviceFile;  ///< config/hesa.yaml of this source tree
 inline const char* const kEstimators[] = {"phase_portrait", "adaptive_oscillator"};
 
-/// A file in the build tree, private to these tests.
+/// A file in the build tree, private to these tests; removed if a previous run left it.
 std::string scratch(const std::string& name);
 void write_file(const std::string& path, const std::string& text);
 std::string read_text(const std::string& path);

@@ -213,8 +213,10 @@ TEST(HesaPhase, StandingGivesWalkingZeroAndNoPhase) {
     const std::string output = scratch(std::string("standing_") + c.name + ".out.csv");
     write_file(input, text);
     for (const char* estimator : kEstimators) {
-      const CommandResult r = hesa({"phase", "--quiet", "--config", kDeviceFile, "--estimator",
-                                    estimator, "--input", input, "--output", output});
+      // One output for both estimators: the second replaces the first (--force).
+      const CommandResult r =
+          hesa({"phase", "--quiet", "--force", "--config", kDeviceFile, "--estimator", estimator,
+                "--input", input, "--output", output});
       ASSERT_EQ(r.exit_code, 0) << r.err;
       const log::PhaseCsv out = log::read_phase_csv(output);
       ASSERT_EQ(out.rows.size(), 30000u) << c.name;
