@@ -26,6 +26,9 @@ echo "run published $published health samples; monitor: $(($(wc -l <"$tmp/health
 sed -n '2,4p' "$tmp/health.csv"
 awk -F, -v state_rows="$state_rows" '
   NR == 1 { next }
+  # The very first ticks: a device whose first sample is still in flight (it arrives after its
+  # period boundary) has none yet (age -1, stale).
+  $1 < 3 && $10 == -1 && $11 == 1 { next }
   {
     d = $3; n[d]++
     if ($4 != 1) { printf "FAIL: %s not connected at tick %s\n", d, $1; bad++ }

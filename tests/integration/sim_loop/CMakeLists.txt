@@ -3,5 +3,6 @@ hesa_test(test_sim_loop SOURCES test_sim_loop.cpp
   TIMEOUT 900)
 # The SAFETY.md fault campaign (every fault kind at four gait phases, the storage cases):
 # exits 1 unless every run passes.
-add_test(NAME hesa_sim_campaign_all_pass COMMAND $<TARGET_FILE:hesa> sim --campaign --quiet)
+add_test(NAME hesa_sim_campaign_all_pass
+  COMMAND $<TARGET_FILE:hesa> sim --campaign --quiet --config ${PROJECT_SOURCE_DIR}/config/hesa.yaml)
 set_tests_properties(hesa_sim_campaign_all_pass PROPERTIES LABELS integration TIMEOUT 300)
