@@ -57,6 +57,7 @@ grep -q "terminate called\|Aborted" "$tmp/run.out" && { echo "soak: FAIL: crashe
 grep -q "the recording stopped: $tmp/disk/rec/[a-z_]*\.csv: write failed .*No space left on device" "$tmp/run.out" \
   || { echo "soak: FAIL: no message naming the file and the reason"; exit 1; }
 [ "$ended" -lt "$duration" ] || { echo "soak: FAIL: the run did not end after the fill"; exit 1; }
+echo "soak: RSS (s KiB), every minute: $(awk '$1 % 60 < 2 {printf "%s:%s ", $1, $2}' "$tmp/rss")"
 # Memory after the warm-up: the first minute, or the first third of a short run.
 warm=$(( fill_at < 180 ? fill_at / 3 : 60 ))
 awk -v warm="$warm" '

@@ -4,6 +4,7 @@
 // interface (REFERENCE.md §7). A deployment opts into its network in the config.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -35,6 +36,8 @@ void delete_participant(eprosima::fastdds::dds::DomainParticipant* participant) 
 /// Topic names (ROS 2 conventions: rt/<name>).
 inline constexpr const char* kStateTopic = "rt/hesa/state";
 inline constexpr const char* kEventTopic = "rt/hesa/events";
+/// Events the writer keeps for late-joining readers (transient-local, keep-last).
+inline constexpr std::size_t kEventHistory = 1024;
 inline constexpr const char* kHealthTopic = "rt/hesa/health";
 
 }  // namespace hesa::dds

@@ -161,7 +161,15 @@ fdds::DataWriterQos health_writer_qos() {
 fdds::DataWriterQos event_writer_qos() {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  // Transient-local keeps written samples for late joiners: with keep-all that history grew
+  // without bound over a long run (every event of the run, acknowledged or not). Keep-last
+  // bounds it: a monitor that joins late gets the newest kEventHistory events, a live reliable
+  // reader gets every event unless it falls that far behind; the run's event log has them all.
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = static_cast<std::int32_t>(kEventHistory);
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples = static_cast<std::int32_t>(kEventHistory);
+  q.resource_limits().max_samples_per_instance = static_cast<std::int32_t>(kEventHistory);
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   return q;
 }
