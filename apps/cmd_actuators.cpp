@@ -15,6 +15,7 @@
 
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
+#include "common/units.hpp"
 #include "drivers/can/actuator_bus.hpp"
 #include "drivers/can/actuator_config.hpp"
 #include "drivers/can/ak_mit_actuator.hpp"
@@ -23,7 +24,6 @@
 #include "drivers/can/cia402_emulator.hpp"
 #include "drivers/can/in_process_bus.hpp"
 #include "drivers/can/socketcan_bus.hpp"
-#include "common/units.hpp"
 
 namespace hesa::app {
 namespace {
@@ -76,21 +76,22 @@ DriveSpec parse_drive(const std::string& text, std::int64_t reply_can_id) {
   }
   if (id < 1 || id > 127) throw std::invalid_argument(usage + " (ID must be 1..127)");
   if (parts[1] == "ak_mit") {
-    d.config.protocol = static_cast<std::size_t>(Protocol::kAkMit);
+    d.config.protocol = Protocol::kAkMit;
     d.config.ak_mit.motor_id = id;
     d.config.ak_mit.reply_can_id = reply_can_id;
     const std::string model = parts.size() == 4 ? parts[3] : "ak80_9";
     bool found = false;
     for (std::size_t i = 0; i < kAkModelCount; ++i) {
       if (kAkModelKeys[i] == model) {
-        d.config.ak_mit.model = i;
+        d.config.ak_mit.model = static_cast<AkModel>(i);
         found = true;
       }
     }
-    if (!found) throw std::invalid_argument(usage + " (MODEL is ak80_9, ak60_6, ak70_10 or ak10_9)");
+    if (!found)
+      throw std::invalid_argument(usage + " (MODEL is ak80_9, ak60_6, ak70_10 or ak10_9)");
   } else if (parts[1] == "cia402") {
     if (parts.size() == 4) throw std::invalid_argument(usage + " (cia402 takes no MODEL)");
-    d.config.protocol = static_cast<std::size_t>(Protocol::kCia402);
+    d.config.protocol = Protocol::kCia402;
     d.config.cia402.node_id = id;
   } else {
     throw std::invalid_argument(usage + " (PROTOCOL is ak_mit or cia402)");
@@ -114,13 +115,13 @@ DriveSpec from_device_file(Side side, const hesa::ActuatorConfig& a) {
   // File: hip = direction·(drive − zero)/ratio; here: hip = direction·drive/ratio − offset.
   d.config.transmission.zero_offset_rad =
       static_cast<double>(a.direction) * a.zero_offset_deg * kRadPerDeg / a.gear_ratio;
-  if (a.protocol() == hesa::ActuatorProtocol::kCia402) {
-    d.config.protocol = static_cast<std::size_t>(Protocol::kCia402);
+  if (a.protocol == hesa::ActuatorProtocol::kCia402) {
+    d.config.protocol = Protocol::kCia402;
     d.config.cia402.node_id = a.can_node_id;
   } else {
-    d.config.protocol = static_cast<std::size_t>(Protocol::kAkMit);
+    d.config.protocol = Protocol::kAkMit;
     d.config.ak_mit.motor_id = a.can_node_id;
-    d.config.ak_mit.model = a.model_index;
+    d.config.ak_mit.model = a.model;
   }
   return d;
 }
@@ -143,7 +144,7 @@ int run_check(CheckOptions o) {
     for (std::size_t i = 0; i < kSideCount; ++i) {
       const hesa::ActuatorConfig& a = file.actuators.hip[i];
       if (!a.present) continue;
-      (a.protocol() == hesa::ActuatorProtocol::kSimulated ? simulated : real) += 1;
+      (a.protocol == hesa::ActuatorProtocol::kSimulated ? simulated : real) += 1;
       specs.push_back(from_device_file(static_cast<Side>(i), a));
     }
     if (simulated > 0 && real > 0) {
@@ -154,8 +155,9 @@ int run_check(CheckOptions o) {
     if (simulated > 0) o.emulate = true;
     for (auto& s : specs) s.config.ak_mit.reply_can_id = o.reply_can_id;
   } else if (!(o.torque_max_nm > 0.0)) {
-    std::fprintf(stderr, "hesa actuators check: --torque-max-nm is required with --drive (the "
-                         "S1 limit; it is also written to the CiA 402 drive's 0x6072)\n");
+    std::fprintf(stderr,
+                 "hesa actuators check: --torque-max-nm is required with --drive (the "
+                 "S1 limit; it is also written to the CiA 402 drive's 0x6072)\n");
     return kExitUsage;
   }
   if (o.drives.empty() && specs.empty()) {
@@ -202,8 +204,8 @@ int run_check(CheckOptions o) {
   std::unique_ptr<CanopenMaster> master;
   for (const auto& s : specs) {
     const bool emulated = o.emulate && !listed(o.emulate_missing, s.side);
-    if (s.config.protocol == static_cast<std::size_t>(Protocol::kAkMit)) {
-      const AkModelRanges& ranges = table.models[s.config.ak_mit.model];
+    if (s.config.protocol == Protocol::kAkMit) {
+      const AkModelRanges& ranges = table[s.config.ak_mit.model];
       owned.push_back(std::make_unique<AkMitActuator>(*bus, s.config.ak_mit, ranges,
                                                       s.config.transmission, limits));
       if (emulated) {
@@ -215,8 +217,8 @@ int run_check(CheckOptions o) {
         if (listed(o.emulate_fault, s.side)) ak_emus.back()->set_error_code(1);
       }
     } else {
-      owned.push_back(std::make_unique<Cia402Actuator>(*bus, s.config.cia402, s.config.transmission,
-                                                       limits));
+      owned.push_back(
+          std::make_unique<Cia402Actuator>(*bus, s.config.cia402, s.config.transmission, limits));
       if (!master) {
         master = std::make_unique<CanopenMaster>(
             *bus, static_cast<std::uint8_t>(s.config.cia402.host_node_id),
@@ -325,19 +327,20 @@ void register_actuators(CLI::App& root, Commands& commands) {
   check->add_option("--config", opts->config_path,
                     "device file: drives from `actuators`, limits from `safety`");
   check->add_option_function<std::string>(
-           "--interface",
-           [opts](const std::string& v) {
-             opts->interface = v;
-             opts->interface_given = true;
-           },
-           "SocketCAN interface (default: the file's, else can0)");
+      "--interface",
+      [opts](const std::string& v) {
+        opts->interface = v;
+        opts->interface_given = true;
+      },
+      "SocketCAN interface (default: the file's, else can0)");
   check->add_option("--drive", opts->drives,
                     "SIDE:PROTOCOL:ID[:MODEL], e.g. right:ak_mit:1:ak80_9 or left:cia402:3");
   check->add_option("--ak-reply-id", opts->reply_can_id, "CAN id AK drives answer on")
       ->capture_default_str()
       ->check(CLI::Range(0, 0x7FF));
-  check->add_option("--torque-max-nm", opts->torque_max_nm,
-                    "S1 torque limit (joint N*m) with --drive: bounds commands, written to 0x6072")
+  check
+      ->add_option("--torque-max-nm", opts->torque_max_nm,
+                   "S1 torque limit (joint N*m) with --drive: bounds commands, written to 0x6072")
       ->check(CLI::Range(0.1, 60.0));
   check->add_option("--timeout-s", opts->timeout_s, "start-up time allowed per check")
       ->capture_default_str()

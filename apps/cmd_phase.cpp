@@ -138,9 +138,10 @@ int run(const PhaseArgs& a) {
                    list.c_str());
       return kExitUsage;
     }
-    gait.method = i;
+    gait.method = static_cast<estimation::PhaseMethod>(i);
   }
-  const std::string estimator_name = gait.method < names.size() ? names[gait.method] : "?";
+  const auto method_index = static_cast<std::size_t>(gait.method);
+  const std::string estimator_name = method_index < names.size() ? names[method_index] : "?";
   Counts n;
   bool output_opened = false;
   try {

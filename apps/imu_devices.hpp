@@ -29,7 +29,7 @@ inline ImuSetup add_configured_devices(const HesaConfig& c, const std::string& f
     const ImuDeviceConfig& d = c.devices[id];
     if (!d.present) continue;
     const std::string key = "devices." + std::string(device_name(id));
-    if (d.source() == ImuSource::kSimulated) {
+    if (d.source == ImuSource::kSimulated) {
       setup.simulated.push_back(id);
       continue;
     }
@@ -45,7 +45,7 @@ inline ImuSetup add_configured_devices(const HesaConfig& c, const std::string& f
     setup.accel_range_g = accel;
     setup.gyro_range_dps = gyro;
     try {
-      if (d.source() == ImuSource::kSerial) {
+      if (d.source == ImuSource::kSerial) {
         imu::SerialReaderConfig s;
         s.port = d.serial_port;
         s.baud = static_cast<std::uint32_t>(d.serial_baud_rate_bps);

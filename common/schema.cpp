@@ -74,8 +74,8 @@ Field& Section::boolean(std::string key, bool& target, std::string description,
   return fields_.back();
 }
 
-Field& Section::choice(std::string key, std::size_t& target, std::vector<std::string> choices,
-                       std::string description, std::optional<std::size_t> default_index) {
+Field& Section::choice_field(std::string key, ChoiceTarget target, std::vector<std::string> choices,
+                             std::string description, std::optional<std::size_t> default_index) {
   check_new_key(*this, key);
   if (choices.empty()) throw std::logic_error("schema: no choices for '" + key + "'");
   if (default_index && *default_index >= choices.size()) {
@@ -86,10 +86,10 @@ Field& Section::choice(std::string key, std::size_t& target, std::vector<std::st
   f.type = Type::kChoice;
   f.description = std::move(description);
   f.choices = std::move(choices);
-  f.choice = &target;
+  f.choice = target;
   f.default_choice = default_index;
   f.required = !default_index.has_value();
-  if (default_index) target = *default_index;
+  if (default_index) *target = *default_index;
   fields_.push_back(std::move(f));
   return fields_.back();
 }

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,42 @@ namespace hesa::schema {
 enum class Type : std::uint8_t { kReal, kInteger, kBool, kChoice, kString, kTriple };
 
 using Triple = std::array<double, 3>;
+
+/// Where a choice is stored: an enum whose values are the indices of its choices (the schema
+/// holds the names, the enum the values), or a plain std::size_t. `*target = i` stores choice
+/// i; `std::size_t(*target)` reads the stored choice back.
+class ChoiceTarget {
+ public:
+  class Ref {
+   public:
+    Ref& operator=(std::size_t i) {
+      target_->set_(target_->object_, i);
+      return *this;
+    }
+    operator std::size_t() const { return target_->get_(target_->object_); }
+
+   private:
+    friend class ChoiceTarget;
+    explicit Ref(const ChoiceTarget* target) : target_(target) {}
+    const ChoiceTarget* target_;
+  };
+
+  ChoiceTarget() = default;
+  template <class T>
+  requires(std::is_enum_v<T> ||
+           std::is_same_v<T, std::size_t>) explicit ChoiceTarget(T& target) noexcept
+      : object_(&target),
+        set_([](void* o, std::size_t i) { *static_cast<T*>(o) = static_cast<T>(i); }),
+        get_([](const void* o) { return static_cast<std::size_t>(*static_cast<const T*>(o)); }) {}
+
+  Ref operator*() const noexcept { return Ref(this); }
+  explicit operator bool() const noexcept { return object_ != nullptr; }
+
+ private:
+  void* object_ = nullptr;
+  void (*set_)(void*, std::size_t) = nullptr;
+  std::size_t (*get_)(const void*) = nullptr;
+};
 
 struct Field {
   std::string key;
@@ -37,7 +74,7 @@ struct Field {
   double* real = nullptr;
   std::int64_t* integer = nullptr;
   bool* boolean = nullptr;
-  std::size_t* choice = nullptr;  ///< index into choices
+  ChoiceTarget choice;  ///< stores the index into choices
   std::string* string = nullptr;
   Triple* triple = nullptr;
   // Default as text (documentation) plus the typed default, applied when the key is absent.
@@ -71,8 +108,17 @@ class Section {
                  std::string description, std::optional<std::int64_t> default_value = std::nullopt);
   Field& boolean(std::string key, bool& target, std::string description,
                  std::optional<bool> default_value = std::nullopt);
-  Field& choice(std::string key, std::size_t& target, std::vector<std::string> choices,
-                std::string description, std::optional<std::size_t> default_index = std::nullopt);
+  /// One of `choices`, stored as its index: in an enum whose values are those indices (the
+  /// names here, in the enum's order), or in a std::size_t.
+  template <class T>
+  requires(std::is_enum_v<T> || std::is_same_v<T, std::size_t>) Field& choice(
+      std::string key, T& target, std::vector<std::string> choices, std::string description,
+      std::optional<std::type_identity_t<T>> default_value = std::nullopt) {
+    std::optional<std::size_t> default_index;
+    if (default_value) default_index = static_cast<std::size_t>(*default_value);
+    return choice_field(std::move(key), ChoiceTarget(target), std::move(choices),
+                        std::move(description), default_index);
+  }
   Field& string(std::string key, std::string& target, std::string description,
                 std::optional<std::string> default_value = std::nullopt);
   /// An integer that must be one of `allowed` (e.g. a range setting {2, 4, 8, 16}).
@@ -104,6 +150,9 @@ class Section {
   const Section* find_section(const std::string& key) const noexcept;
 
  private:
+  Field& choice_field(std::string key, ChoiceTarget target, std::vector<std::string> choices,
+                      std::string description, std::optional<std::size_t> default_index);
+
   std::string key_;
   std::string description_;
   bool* present_ = nullptr;

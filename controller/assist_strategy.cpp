@@ -11,9 +11,10 @@ namespace hesa::controller {
 void describe(schema::Section& s, AssistConfig& c) {
   s.choice("strategy", c.strategy,
            {"zero", "hesa_phase", "spline_profile", "delayed_feedback", "bench"},
-           "assist strategy (zero = transparent)", 0);
+           "assist strategy (zero = transparent)", StrategyKind::kZero);
   s.choice("torque_unit", c.torque_unit, {"nm", "nm_per_kg"},
-           "unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass", 1);
+           "unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass",
+           TorqueUnit::kNmPerKg);
   s.real("ramp_in_s", c.ramp_in_s, 0.5, 10.0,
          "S5: ramp from zero on every entry to assist and every parameter change", 1.0);
   s.real("ramp_out_s", c.ramp_out_s, 0.05, 5.0, "ramp to zero when assistance is withdrawn", 0.3);
@@ -49,7 +50,8 @@ void describe(schema::Section& s, AssistConfig& c) {
   d.real("delay_s", c.delayed_feedback.delay_s, 0.0, 1.0, "delay of the feedback", 0.25);
 
   auto& b = s.section("bench", "bench profiles (bench_mode only)");
-  b.choice("profile", c.bench.profile, {"constant", "sine", "chirp"}, "bench torque profile", 0);
+  b.choice("profile", c.bench.profile, {"constant", "sine", "chirp"}, "bench torque profile",
+           BenchProfile::kConstant);
   b.real("amplitude_nm", c.bench.amplitude_nm, 0.0, 10.0, "amplitude", 1.0);
   b.real("offset_nm", c.bench.offset_nm, -10.0, 10.0, "constant part", 0.0);
   b.real("frequency_hz", c.bench.frequency_hz, 0.01, 50.0, "sine frequency, chirp start", 1.0);
@@ -61,7 +63,7 @@ void describe(schema::Section& s, AssistConfig& c) {
 }
 
 std::string validate(const AssistConfig& c, double safety_ramp_time_s) {
-  const auto kind = static_cast<StrategyKind>(c.strategy);
+  const auto kind = c.strategy;
   if (kind == StrategyKind::kBench && !c.bench_mode) {
     return "assist.strategy is 'bench' but assist.bench_mode is false: bench profiles are "
            "only allowed in bench mode";
@@ -92,7 +94,7 @@ double AssistController::max_delay_s() const noexcept {
 }
 
 double AssistController::scale(const AssistConfig& c) const noexcept {
-  return static_cast<TorqueUnit>(c.torque_unit) == TorqueUnit::kNmPerKg ? mass_kg_ : 1.0;
+  return c.torque_unit == TorqueUnit::kNmPerKg ? mass_kg_ : 1.0;
 }
 
 void AssistController::request_parameters(const AssistConfig& next) noexcept {
@@ -105,7 +107,7 @@ namespace {
 /// libm calls would otherwise make every strategy's tick save and restore registers.
 [[gnu::noinline]] double bench_torque(const BenchConfig& b, double t) noexcept {
   double tau = b.offset_nm;
-  switch (static_cast<BenchProfile>(b.profile)) {
+  switch (b.profile) {
     case BenchProfile::kConstant:
       tau += b.amplitude_nm;
       break;
@@ -128,7 +130,7 @@ AssistController::RawTorque AssistController::raw_torque(
   const auto& c = active_[index(side)];
   const auto& leg = legs[index(side)];
   const double k = active_scale_[index(side)];
-  const auto kind = static_cast<StrategyKind>(c.strategy);
+  const auto kind = c.strategy;
   const bool phase_ok =
       leg.phase_valid && leg.walking && leg.phase_confidence >= c.min_phase_confidence;
   switch (kind) {
@@ -214,9 +216,8 @@ double AssistController::step_leg(Side side, const std::array<LegState, kSideCou
   // New parameters at this leg's stride boundary, or at once while its gain is zero.
   if (state_.pending[i] && (legs[i].heel_strike || state_.gain[i] == 0.0)) take_pending(i);
   const auto& c = active_[i];
-  const double delayed = static_cast<StrategyKind>(c.strategy) == StrategyKind::kDelayedFeedback
-                             ? delayed_output(active_delay_ticks_[i])
-                             : 0.0;
+  const double delayed =
+      c.strategy == StrategyKind::kDelayedFeedback ? delayed_output(active_delay_ticks_[i]) : 0.0;
   const RawTorque rt = legs[i].present ? raw_torque(side, legs, delayed) : RawTorque{};
   const double raw = rt.torque;
   const bool active = enabled && rt.available && std::isfinite(raw);

@@ -57,7 +57,7 @@ struct DelayedFeedbackConfig {
 };
 
 struct BenchConfig {
-  std::size_t profile = 0;  ///< BenchProfile
+  BenchProfile profile = BenchProfile::kConstant;
   double amplitude_nm = 1.0;
   double offset_nm = 0.0;
   double frequency_hz = 1.0;  ///< sine; chirp start
@@ -67,10 +67,10 @@ struct BenchConfig {
 };
 
 struct AssistConfig {
-  std::size_t strategy = 0;     ///< StrategyKind
-  std::size_t torque_unit = 1;  ///< TorqueUnit
-  double ramp_in_s = 1.0;       ///< S5: ramp from zero on every entry and parameter change
-  double ramp_out_s = 0.3;      ///< ramp to zero when assistance is withdrawn
+  StrategyKind strategy = StrategyKind::kZero;
+  TorqueUnit torque_unit = TorqueUnit::kNmPerKg;  ///< of every strategy torque magnitude
+  double ramp_in_s = 1.0;   ///< S5: ramp from zero on every entry and parameter change
+  double ramp_out_s = 0.3;  ///< ramp to zero when assistance is withdrawn
   double min_phase_confidence = 0.6;
   bool bench_mode = false;
   HesaPhaseConfig hesa_phase;

@@ -12,7 +12,7 @@ void describe_estimation(schema::Section& s, CycleConfig& c) {
   s.choice("alignment_mode", c.alignment_mode, {"standing", "walking"},
            "standing: calibrate standing still, then the first strides; walking: no standing "
            "period, find the segment axes from walking alone",
-           0);
+           AlignmentMode::kStanding);
   describe(s, c.estimation);
 }
 
@@ -61,7 +61,7 @@ double Cycle::advance_clock(std::int64_t stamp_ns) noexcept {
 // rt-safe. Calibration follows the supervisor's mode of the previous tick.
 void Cycle::follow_calibration_mode() noexcept {
   if (state_.mode == Mode::kCalibrating && !state_.calibration_started) {
-    if (static_cast<AlignmentMode>(config_.alignment_mode) == AlignmentMode::kWalking) {
+    if (config_.alignment_mode == AlignmentMode::kWalking) {
       body_.begin_walking_alignment();
     } else {
       body_.begin_standing_calibration();

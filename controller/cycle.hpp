@@ -31,7 +31,7 @@ struct CycleConfig {
   double wearer_mass_kg = 75.0;
   SampleUnits units = SampleUnits::kRaw;
   std::array<bool, kDeviceCount> devices_present{true, true, true};
-  std::size_t alignment_mode = 0;  ///< AlignmentMode
+  AlignmentMode alignment_mode = AlignmentMode::kStanding;
   estimation::BodyEstimatorConfig estimation;
   std::array<estimation::DeviceCalibration, kDeviceCount> calibration{};
   estimation::GaitPhaseConfig gait;

@@ -9,8 +9,8 @@
 namespace hesa::estimation {
 
 void describe(schema::Section& s, GaitPhaseConfig& c) {
-  s.choice("estimator", c.method, {"phase_portrait", "adaptive_oscillator"},
-           "gait phase estimator", 0);
+  s.choice("estimator", c.method, {"phase_portrait", "adaptive_oscillator"}, "gait phase estimator",
+           PhaseMethod::kPhasePortrait);
   s.real("max_flexion_phase", c.max_flexion_phase, 0.6, 0.99,
          "gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)",
          0.92);
@@ -53,7 +53,7 @@ constexpr double kOscillatorFrequencyPull = 0.5;
 
 GaitPhaseEstimator::GaitPhaseEstimator(const GaitPhaseConfig& config)
     : config_(config),
-      method_(config.method == 1 ? PhaseMethod::kAdaptiveOscillator : PhaseMethod::kPhasePortrait),
+      method_(config.method),
       events_(config.events),
       oscillator_(config.oscillator) {
   reset();
@@ -254,8 +254,7 @@ const GaitPhaseOutput& GaitPhaseEstimator::tick(double q, double v, double dt_s)
   out.events = ev;
   out.walking = es.walking;
   out.frequency_hz = stride_frequency_hz_;
-  out.predicted_flexion_rad =
-      use_oscillator ? oscillator_.state().estimate_rad : 0.0;
+  out.predicted_flexion_rad = use_oscillator ? oscillator_.state().estimate_rad : 0.0;
   const bool ready = use_oscillator ? state_.oscillator_anchored : state_.table_learned;
   // The stride must keep progressing: when the leg stops (the wearer stops walking, the
   // portrait freezes) the time since the stride began runs ahead of the portrait's progress,

@@ -31,21 +31,22 @@ namespace hesa::estimation {
 enum class PhaseMethod : std::size_t { kPhasePortrait = 0, kAdaptiveOscillator = 1 };
 
 struct GaitPhaseConfig {
-  std::size_t method = 0;           ///< PhaseMethod
-  double max_flexion_phase = 0.92;  ///< gait phase (0 = heel strike) of maximum hip flexion (docs/gait.md)
-  double table_learning_rate = 0.5; ///< weight of the newest stride in the linearising map
+  PhaseMethod method = PhaseMethod::kPhasePortrait;
+  double max_flexion_phase =
+      0.92;  ///< gait phase (0 = heel strike) of maximum hip flexion (docs/gait.md)
+  double table_learning_rate = 0.5;  ///< weight of the newest stride in the linearising map
   GaitEventsConfig events;
   AdaptiveOscillatorConfig oscillator;
 };
 void describe(schema::Section& section, GaitPhaseConfig& config);
 
 struct GaitPhaseOutput {
-  bool valid = false;     ///< phase is meaningful (walking, converged)
-  double phase = 0.0;     ///< [0, 1), 0 at heel strike; 0 when !valid
+  bool valid = false;  ///< phase is meaningful (walking, converged)
+  double phase = 0.0;  ///< [0, 1), 0 at heel strike; 0 when !valid
   double frequency_hz = 0.0;
   double confidence = 0.0;  ///< [0, 1]
   bool walking = false;
-  std::uint8_t events = 0;  ///< GaitEvent bits of this tick
+  std::uint8_t events = 0;             ///< GaitEvent bits of this tick
   double predicted_flexion_rad = 0.0;  ///< oscillator estimate of the angle now (0 for portrait)
 };
 
@@ -56,16 +57,16 @@ struct GaitPhaseState {
   bool normalised = false;
   double centre_rad = 0.0;
   double centre_rad_s = 0.0;
-  double scale_s = 0.0;  ///< k = angle range / velocity range
-  double portrait_turns = 0.0;     ///< unwrapped portrait angle, in turns
-  double portrait_prev_x = 1.0;    ///< last normalised portrait point (angle 0 before the first)
+  double scale_s = 0.0;          ///< k = angle range / velocity range
+  double portrait_turns = 0.0;   ///< unwrapped portrait angle, in turns
+  double portrait_prev_x = 1.0;  ///< last normalised portrait point (angle 0 before the first)
   double portrait_prev_y = 0.0;
   double stride_start_turns = 0.0;
   double stride_start_s = -1.0;
-  double progress = 0.0;           ///< monotone stride progress since maximum flexion, [0, 1)
+  double progress = 0.0;  ///< monotone stride progress since maximum flexion, [0, 1)
   double output_progress = 0.0;
-  std::array<double, kPhaseTableBins + 1> table{};       ///< progress → time fraction
-  std::array<double, kPhaseTableBins> bin_entry_s{};     ///< this stride's first entry per bin
+  std::array<double, kPhaseTableBins + 1> table{};    ///< progress → time fraction
+  std::array<double, kPhaseTableBins> bin_entry_s{};  ///< this stride's first entry per bin
   bool table_learned = false;
   // Oscillator anchoring.
   double oscillator_offset = 0.0;  ///< fundamental phase at maximum flexion, turns
@@ -91,7 +92,7 @@ class GaitPhaseEstimator {
 
  private:
   [[gnu::always_inline]] inline double portrait_progress(double q, double v,
-                                                        double time_s) noexcept;
+                                                         double time_s) noexcept;
   /// update() for one method.
   template <PhaseMethod Method>
   const GaitPhaseOutput& tick(double q, double v, double dt_s) noexcept;

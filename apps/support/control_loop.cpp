@@ -111,7 +111,7 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
     const ImuDeviceConfig& d = config.devices.device[i];
     p.present[i] = d.present;
     if (!d.present) continue;
-    (d.source() == ImuSource::kSimulated ? simulated : real) += 1;
+    (d.source == ImuSource::kSimulated ? simulated : real) += 1;
   }
   if (simulated > 0 && real > 0) {
     throw std::runtime_error(options.config_path +
@@ -122,7 +122,7 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
   for (std::size_t s = 0; s < kSideCount; ++s) {
     const ActuatorConfig& a = config.actuators.hip[s];
     if (!config.actuators_present || !a.present) continue;
-    (a.protocol() == ActuatorProtocol::kSimulated ? sim_drives : real_drives) += 1;
+    (a.protocol == ActuatorProtocol::kSimulated ? sim_drives : real_drives) += 1;
   }
   simulated_devices_ = real == 0;
   const ImuDeviceConfig& torso = config.devices[DeviceId::kTorso];
@@ -180,7 +180,7 @@ void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options
     const ImuDeviceConfig& d = config.devices[id];
     if (!d.present) continue;
     const std::string key = "devices." + std::string(device_name(id));
-    const bool serial = d.source() == ImuSource::kSerial;
+    const bool serial = d.source == ImuSource::kSerial;
     const std::string& node = serial ? d.serial_port : d.i2c_bus;
     if (::access(node.c_str(), R_OK | W_OK) != 0) {
       throw std::runtime_error(
@@ -218,7 +218,7 @@ void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options
     for (std::size_t s = 0; s < kSideCount; ++s) {
       const ActuatorConfig& a = config.actuators.hip[s];
       if (!a.present) continue;
-      if (a.protocol() != ActuatorProtocol::kAkMit) {
+      if (a.protocol != ActuatorProtocol::kAkMit) {
         throw std::runtime_error(options.config_path + ": actuators." +
                                  std::string(side_name(static_cast<Side>(s))) +
                                  "_hip.protocol: cia402 is not wired into hesa run yet; use "
@@ -226,7 +226,7 @@ void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options
       }
       can::AkMitDriveConfig drive;
       drive.motor_id = a.can_node_id;
-      drive.model = a.model_index;
+      drive.model = a.model;
       can::TransmissionConfig t;
       t.gear_ratio = a.gear_ratio;
       t.inverted = a.direction < 0;
@@ -235,8 +235,8 @@ void ControlLoop::build_real(const HesaConfig& config, const RunOptions& options
       can::ActuatorLimits limits;
       limits.torque_max_nm = config.safety.torque_max_nm;
       limits.feedback_timeout_s = config.safety.stream_timeout_s;
-      p.real_drives[s] = std::make_unique<can::AkMitActuator>(
-          *p.socket_bus, drive, models.models[a.model_index], t, limits);
+      p.real_drives[s] =
+          std::make_unique<can::AkMitActuator>(*p.socket_bus, drive, models[a.model], t, limits);
       p.real_actuators->attach(static_cast<Side>(s), p.real_drives[s].get());
     }
     p.sink = std::make_unique<BusActuators>(*p.real_actuators, true);

@@ -25,10 +25,10 @@ void describe(schema::Section& s, ControlConfig& c) {
 }
 
 void describe(schema::Section& s, ImuDeviceConfig& c) {
-  s.choice("source", c.source_index, names(kImuSourceNames),
+  s.choice("source", c.source, names(kImuSourceNames),
            "where the samples come from: the built-in simulator, a yIMU on a serial port, or "
            "MPU6050 chips on an i2c-dev bus",
-           0);
+           ImuSource::kSimulated);
   s.integer_of("chips", c.chips, {1, 2}, "number of MPU6050 chips on the device (2 = dual-chip)",
                2);
   s.integer_of("accel_range_g", c.accel_range_g, {2, 4, 8, 16},
@@ -66,10 +66,10 @@ void describe(schema::Section& s, DevicesConfig& c) {
 }
 
 void describe(schema::Section& s, ActuatorConfig& c) {
-  s.choice("protocol", c.protocol_index, names(kActuatorProtocolNames),
+  s.choice("protocol", c.protocol, names(kActuatorProtocolNames),
            "drive protocol: the built-in simulated drive, CubeMars AK MIT mode, or CANopen "
            "CiA 402",
-           0);
+           ActuatorProtocol::kSimulated);
   s.integer("can_node_id", c.can_node_id, 1, 127, "CAN node id of the drive");
   s.real("gear_ratio", c.gear_ratio, 1.0, 100.0,
          "reduction from motor to output (e.g. 9 for an AK80-9)");
@@ -78,7 +78,7 @@ void describe(schema::Section& s, ActuatorConfig& c) {
                "sign check)");
   s.real("zero_offset_deg", c.zero_offset_deg, -180.0, 180.0,
          "drive output angle at the calibrated hip zero", 0.0);
-  s.choice("model", c.model_index, names(kActuatorModelNames),
+  s.choice("model", c.model, names(kActuatorModelNames),
            "drive model (its torque, speed and temperature ranges)");
 }
 
@@ -97,13 +97,14 @@ void describe(schema::Section& s, ActuatorsConfig& c) {
 void describe(schema::Section& s, TelemetryConfig& c) {
   s.boolean("enabled", c.enabled, "publish telemetry over DDS", true);
   s.integer("domain_id", c.domain_id, 0, 232, "DDS domain id", 0);
-  s.choice("transport", c.transport_index, names(kTelemetryTransportNames),
-           "shared memory and loopback only, or opt into the network", 0);
+  s.choice("transport", c.transport, names(kTelemetryTransportNames),
+           "shared memory and loopback only, or opt into the network",
+           TelemetryTransport::kShmAndLoopback);
   s.choice(
-      "state_reliability", c.state_reliability_index, names(kStateReliabilityNames),
+      "state_reliability", c.state_reliability, names(kStateReliabilityNames),
       "rt/hesa/state delivery: best_effort (a slow reader loses samples) or reliable (keep-all, "
       "for a recording monitor; the telemetry thread may wait, the control thread never)",
-      0);
+      StateReliability::kBestEffort);
   s.real("state_max_blocking_s", c.state_max_blocking_s, 0.001, 1.0,
          "reliable state: longest wait of one write for a reader's acknowledgement", 0.05);
   s.real("health_rate_hz", c.health_rate_hz, 0.1, 50.0,

@@ -13,6 +13,7 @@
 #include "common/body.hpp"
 #include "common/schema.hpp"
 #include "controller/cycle.hpp"
+#include "drivers/can/actuator_config.hpp"
 #include "safety/safety_config.hpp"
 
 namespace hesa {
@@ -37,8 +38,8 @@ inline constexpr std::array<const char*, 3> kImuSourceNames = {"simulated", "ser
 inline constexpr const char* kNoCalibrationFile = "none";
 
 struct ImuDeviceConfig {
-  bool present = false;               ///< the file has this device
-  std::size_t source_index = 0;       ///< index into kImuSourceNames; read it with source()
+  bool present = false;  ///< the file has this device
+  ImuSource source = ImuSource::kSimulated;
   std::int64_t chips = 2;             ///< 1 or 2 MPU6050 chips
   std::int64_t accel_range_g = 4;     ///< full scale, ±g: 2, 4, 8 or 16
   std::int64_t gyro_range_dps = 500;  ///< full scale, ±°/s: 250, 500, 1000 or 2000
@@ -54,8 +55,6 @@ struct ImuDeviceConfig {
   /// file's folder; kNoCalibrationFile (the default) for none. load_hesa_config() reads it into
   /// cycle.calibration[device].thermal.
   std::string calibration_file = kNoCalibrationFile;
-
-  ImuSource source() const noexcept { return static_cast<ImuSource>(source_index); }
 };
 
 struct DevicesConfig {
@@ -67,23 +66,19 @@ struct DevicesConfig {
 enum class ActuatorProtocol : std::size_t { kSimulated = 0, kAkMit = 1, kCia402 = 2 };
 inline constexpr std::array<const char*, 3> kActuatorProtocolNames = {"simulated", "ak_mit",
                                                                       "cia402"};
-enum class ActuatorModel : std::size_t { kAk80_9 = 0, kAk60_6 = 1, kAk70_10 = 2, kAk10_9 = 3 };
+/// The drive models of the AK MIT range table (can::kAkModelKeys, the same names).
+using ActuatorModel = can::AkModel;
 inline constexpr std::array<const char*, 4> kActuatorModelNames = {"ak80_9", "ak60_6", "ak70_10",
                                                                    "ak10_9"};
 
 struct ActuatorConfig {
-  bool present = false;            ///< the file has this actuator
-  std::size_t protocol_index = 0;  ///< index into kActuatorProtocolNames; read it with protocol()
-  std::int64_t can_node_id = 0;    ///< required
-  double gear_ratio = 0.0;         ///< required, output turns per motor turn inverted (e.g. 9)
-  std::int64_t direction = 0;      ///< required, +1 or -1: sign from drive torque to hip flexion
-  double zero_offset_deg = 0.0;    ///< drive position that is the calibrated hip zero
-  std::size_t model_index = 0;     ///< index into kActuatorModelNames; read it with model()
-
-  ActuatorProtocol protocol() const noexcept {
-    return static_cast<ActuatorProtocol>(protocol_index);
-  }
-  ActuatorModel model() const noexcept { return static_cast<ActuatorModel>(model_index); }
+  bool present = false;  ///< the file has this actuator
+  ActuatorProtocol protocol = ActuatorProtocol::kSimulated;
+  std::int64_t can_node_id = 0;  ///< required
+  double gear_ratio = 0.0;       ///< required, output turns per motor turn inverted (e.g. 9)
+  std::int64_t direction = 0;    ///< required, +1 or -1: sign from drive torque to hip flexion
+  double zero_offset_deg = 0.0;  ///< drive position that is the calibrated hip zero
+  ActuatorModel model = ActuatorModel::kAk80_9;
 };
 
 struct ActuatorsConfig {
@@ -95,19 +90,17 @@ enum class TelemetryTransport : std::size_t { kShmAndLoopback = 0, kNetwork = 1 
 inline constexpr std::array<const char*, 2> kTelemetryTransportNames = {"shm_and_loopback",
                                                                         "network"};
 
+/// rt/hesa/state's delivery (kStateReliabilityNames).
+enum class StateReliability : std::size_t { kBestEffort = 0, kReliable = 1 };
 inline constexpr std::array<const char*, 2> kStateReliabilityNames = {"best_effort", "reliable"};
 
 struct TelemetryConfig {
   bool enabled = true;
   std::int64_t domain_id = 0;
-  std::size_t transport_index = 0;          ///< index into kTelemetryTransportNames
-  std::size_t state_reliability_index = 0;  ///< index into kStateReliabilityNames
-  double state_max_blocking_s = 0.05;       ///< reliable state: longest wait of one write
-  double health_rate_hz = 10.0;             ///< rt/hesa/health samples per second per device
-  TelemetryTransport transport() const noexcept {
-    return static_cast<TelemetryTransport>(transport_index);
-  }
-  bool state_reliable() const noexcept { return state_reliability_index == 1; }
+  TelemetryTransport transport = TelemetryTransport::kShmAndLoopback;
+  StateReliability state_reliability = StateReliability::kBestEffort;
+  double state_max_blocking_s = 0.05;  ///< reliable state: longest wait of one write
+  double health_rate_hz = 10.0;        ///< rt/hesa/health samples per second per device
 };
 
 struct RecordingConfig {

@@ -97,19 +97,21 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     dds::ParticipantConfig pc;
     pc.domain_id = static_cast<std::uint32_t>(options.domain_id >= 0 ? options.domain_id
                                                                      : config.telemetry.domain_id);
-    pc.transport = config.telemetry.transport() == TelemetryTransport::kNetwork
+    pc.transport = config.telemetry.transport == TelemetryTransport::kNetwork
                        ? dds::Transport::kNetwork
                        : dds::Transport::kShmAndLoopback;
     pc.name = "hesa_run";
     dds::StateQos sq;
-    sq.reliable = config.telemetry.state_reliable();
+    sq.reliable = config.telemetry.state_reliability == StateReliability::kReliable;
     sq.max_blocking_s = config.telemetry.state_max_blocking_s;
     publisher = std::make_unique<dds::TelemetryPublisher>(pc, sq);
     if (!options.quiet) {
       std::fprintf(
           stderr, "hesa run: telemetry on DDS domain %u (%s), topics %s (%s), %s, %s (%.1f Hz)\n",
-          pc.domain_id, kTelemetryTransportNames[config.telemetry.transport_index],
-          dds::kStateTopic, kStateReliabilityNames[config.telemetry.state_reliability_index],
+          pc.domain_id,
+          kTelemetryTransportNames[static_cast<std::size_t>(config.telemetry.transport)],
+          dds::kStateTopic,
+          kStateReliabilityNames[static_cast<std::size_t>(config.telemetry.state_reliability)],
           dds::kEventTopic, dds::kHealthTopic, config.telemetry.health_rate_hz);
     }
   }

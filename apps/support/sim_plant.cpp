@@ -27,10 +27,10 @@ SimPlant::SimPlant(const HesaConfig& config, const sim::Scenario& scenario, std:
   for (std::size_t s = 0; s < kSideCount; ++s) {
     const ActuatorConfig& ac = config.actuators.hip[s];
     if (!config.actuators_present || !ac.present) continue;
-    const auto& ranges = models.models[ac.model_index];
+    const auto& ranges = models[ac.model];
     can::AkMitDriveConfig drive;
     drive.motor_id = ac.can_node_id;
-    drive.model = ac.model_index;
+    drive.model = ac.model;
     can::TransmissionConfig transmission;
     transmission.gear_ratio = 1.0;  // an AK reports output-shaft torque: the hip joint
     transmission.inverted = ac.direction < 0;

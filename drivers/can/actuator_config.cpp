@@ -45,8 +45,8 @@ void describe(schema::Section& s, AkModelRanges& c) {
 
 void describe(schema::Section& s, AkModelTable& c) {
   for (std::size_t i = 0; i < kAkModelCount; ++i) {
-    schema::Section& m = s.section(std::string(kAkModelKeys[i]),
-                                   std::string(kAkModelNames[i]) + " MIT-mode ranges");
+    schema::Section& m =
+        s.section(std::string(kAkModelKeys[i]), std::string(kAkModelNames[i]) + " MIT-mode ranges");
     describe(m, c.models[i]);
   }
 }
@@ -61,11 +61,12 @@ void describe(schema::Section& s, AkMitDriveConfig& c) {
   s.integer("motor_id", c.motor_id, 1, 0x7F, "CAN id of the commands; byte 0 of the replies", 1);
   s.integer("reply_can_id", c.reply_can_id, 0, 0x7FF,
             "arbitration id the drive answers on (its CAN master id)", 0);
-  s.choice("model", c.model, keys(kAkModelKeys), "which ak_models table scales the frames", 0);
+  s.choice("model", c.model, keys(kAkModelKeys), "which ak_models table scales the frames",
+           AkModel::kAk80_9);
   s.real("temperature_offset_c", c.temperature_offset_c, -100.0, 100.0,
          "reply temperature = byte 6 + this (firmware-dependent)", -40.0);
   s.choice("feedback", c.feedback, {"torque", "current"},
-           "what the firmware packs into the reply's 12-bit torque field", 0);
+           "what the firmware packs into the reply's 12-bit torque field", AkFeedback::kTorque);
   s.real("torque_constant_nm_a", c.torque_constant_nm_a, 0.0, 100.0,
          "output N*m per A, used when feedback = current", 0.0);
   s.real("startup_timeout_s", c.startup_timeout_s, 0.01, 10.0,
@@ -91,7 +92,7 @@ void describe(schema::Section& s, Cia402DriveConfig& c) {
 }
 
 void describe(schema::Section& s, ActuatorConfig& c) {
-  s.choice("protocol", c.protocol, keys(kProtocolKeys), "drive protocol", 0);
+  s.choice("protocol", c.protocol, keys(kProtocolKeys), "drive protocol", Protocol::kAkMit);
   describe(s.section("transmission", "joint <-> motor transmission"), c.transmission);
   describe(s.section("ak_mit", "CubeMars AK MIT-mode drive (protocol ak_mit)"), c.ak_mit);
   describe(s.section("cia402", "CANopen CiA 402 drive in CST mode (protocol cia402)"), c.cia402);

@@ -27,10 +27,10 @@ void describe(schema::Section& section, AkModelRanges& config);
 
 enum class AkModel : std::size_t { kAk80_9 = 0, kAk60_6, kAk70_10, kAk10_9 };
 inline constexpr std::size_t kAkModelCount = 4;
-inline constexpr std::array<std::string_view, kAkModelCount> kAkModelKeys = {
-    "ak80_9", "ak60_6", "ak70_10", "ak10_9"};
-inline constexpr std::array<std::string_view, kAkModelCount> kAkModelNames = {
-    "AK80-9", "AK60-6", "AK70-10", "AK10-9"};
+inline constexpr std::array<std::string_view, kAkModelCount> kAkModelKeys = {"ak80_9", "ak60_6",
+                                                                             "ak70_10", "ak10_9"};
+inline constexpr std::array<std::string_view, kAkModelCount> kAkModelNames = {"AK80-9", "AK60-6",
+                                                                              "AK70-10", "AK10-9"};
 
 /// The table, defaulted from REFERENCE.md §5 (firmware-dependent: confirm on the bench).
 struct AkModelTable {
@@ -43,25 +43,28 @@ struct AkModelTable {
 };
 void describe(schema::Section& section, AkModelTable& config);
 
+/// What the firmware packs into a reply's 12-bit torque field.
+enum class AkFeedback : std::size_t { kTorque = 0, kCurrent = 1 };  ///< N·m, or A
+
 struct AkMitDriveConfig {
-  std::int64_t motor_id = 1;         ///< CAN id of commands, byte 0 of replies
-  std::int64_t reply_can_id = 0;     ///< arbitration id the drive answers on (its master id)
-  std::size_t model = 0;             ///< index into kAkModelKeys
-  double temperature_offset_c = -40.0;  ///< temperature = byte 6 + this (firmware-dependent)
-  std::size_t feedback = 0;          ///< 0: byte 4–5 is torque (N·m), 1: current (A)
-  double torque_constant_nm_a = 0.0; ///< output N·m per A when feedback = current
-  double startup_timeout_s = 0.5;    ///< no reply to enter-motor-mode within this: kNoResponse
+  std::int64_t motor_id = 1;      ///< CAN id of commands, byte 0 of replies
+  std::int64_t reply_can_id = 0;  ///< arbitration id the drive answers on (its master id)
+  AkModel model = AkModel::kAk80_9;
+  double temperature_offset_c = -40.0;        ///< temperature = byte 6 + this (firmware-dependent)
+  AkFeedback feedback = AkFeedback::kTorque;  ///< what byte 4–5 of a reply holds
+  double torque_constant_nm_a = 0.0;          ///< output N·m per A when feedback = current
+  double startup_timeout_s = 0.5;  ///< no reply to enter-motor-mode within this: kNoResponse
 };
 void describe(schema::Section& section, AkMitDriveConfig& config);
 
 struct Cia402DriveConfig {
   std::int64_t node_id = 1;
-  std::int64_t host_node_id = 127;        ///< node id of the host's heartbeat (0x700 + this)
-  std::int64_t heartbeat_period_ms = 10;  ///< S15: producer period, drive and host
-  std::int64_t heartbeat_consumer_factor = 3;  ///< S15: consumer timeout = factor × period
+  std::int64_t host_node_id = 127;               ///< node id of the host's heartbeat (0x700 + this)
+  std::int64_t heartbeat_period_ms = 10;         ///< S15: producer period, drive and host
+  std::int64_t heartbeat_consumer_factor = 3;    ///< S15: consumer timeout = factor × period
   std::int64_t position_counts_per_rev = 16384;  ///< 0x6064 / 0x606C increments per revolution
-  double sdo_timeout_s = 0.05;            ///< one SDO without an answer: kNoResponse
-  double startup_timeout_s = 1.0;         ///< operation enabled not reached within this
+  double sdo_timeout_s = 0.05;                   ///< one SDO without an answer: kNoResponse
+  double startup_timeout_s = 1.0;                ///< operation enabled not reached within this
 };
 void describe(schema::Section& section, Cia402DriveConfig& config);
 
@@ -69,7 +72,7 @@ enum class Protocol : std::size_t { kAkMit = 0, kCia402 = 1 };
 inline constexpr std::array<std::string_view, 2> kProtocolKeys = {"ak_mit", "cia402"};
 
 struct ActuatorConfig {
-  std::size_t protocol = 0;  ///< Protocol
+  Protocol protocol = Protocol::kAkMit;
   TransmissionConfig transmission;
   AkMitDriveConfig ak_mit;
   Cia402DriveConfig cia402;

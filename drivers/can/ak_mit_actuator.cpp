@@ -32,7 +32,7 @@ AkMitActuator::AkMitActuator(CanBus& bus, const AkMitDriveConfig& drive,
   if (!limits_and_ratio_positive(limits, transmission)) {
     throw std::invalid_argument("AkMitActuator: torque_max_nm and gear_ratio must be > 0");
   }
-  if (drive.feedback == 1 && !(drive.torque_constant_nm_a > 0.0)) {
+  if (drive.feedback == AkFeedback::kCurrent && !(drive.torque_constant_nm_a > 0.0)) {
     throw std::invalid_argument(
         "AK feedback = current needs torque_constant_nm_a > 0 (can.actuators.*.ak_mit)");
   }
@@ -136,7 +136,7 @@ ActuatorFeedback AkMitActuator::feedback(std::int64_t now_ns) noexcept {
   fb.stamp_ns = book_.status().last_rx_ns;
   if (have_reply_) {
     double torque = reply_.torque_nm;
-    if (drive_.feedback == 1) torque *= drive_.torque_constant_nm_a;
+    if (drive_.feedback == AkFeedback::kCurrent) torque *= drive_.torque_constant_nm_a;
     fb.position_rad = transmission_.joint_angle_rad(reply_.position_rad);
     fb.velocity_rad_s = transmission_.joint_velocity_rad_s(reply_.velocity_rad_s);
     fb.torque_nm = transmission_.joint_torque_nm(torque);
@@ -148,13 +148,15 @@ ActuatorFeedback AkMitActuator::feedback(std::int64_t now_ns) noexcept {
 }
 
 std::string AkMitActuator::diagnostic() const {
-  static constexpr const char* kErrors[] = {"none",          "over-temperature",
-                                            "over-current",  "over-voltage",
-                                            "under-voltage", "encoder",
-                                            "phase-current unbalance"};
+  static constexpr const char* kErrors[] = {
+      "none",          "over-temperature", "over-current",           "over-voltage",
+      "under-voltage", "encoder",          "phase-current unbalance"};
   char head[200];
   std::snprintf(head, sizeof head, "%s motor %u (ak_mit, commands on 0x%03X, replies on 0x%03X): ",
-                kAkModelNames[drive_.model < kAkModelCount ? drive_.model : 0].data(),
+                kAkModelNames[static_cast<std::size_t>(drive_.model) < kAkModelCount
+                                  ? static_cast<std::size_t>(drive_.model)
+                                  : 0]
+                    .data(),
                 static_cast<unsigned>(motor_id_), static_cast<unsigned>(motor_id_),
                 static_cast<unsigned>(expect_.reply_can_id));
   const ActuatorStatus& st = book_.status();

@@ -45,7 +45,7 @@ std::vector<Sample> trajectory(double phase0) {
 
 controller::AssistConfig hesa_phase_config() {
   controller::AssistConfig ac;
-  ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  ac.strategy = controller::StrategyKind::kHesaPhase;
   return ac;
 }
 
@@ -67,7 +67,7 @@ constexpr std::size_t kWarmupTicks = 10000;
 void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
   const auto traj = trajectory(0.0);
   estimation::GaitPhaseConfig gc;
-  gc.method = static_cast<std::size_t>(method);
+  gc.method = method;
   estimation::GaitPhaseEstimator est(gc);
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
   std::array<LegState, kSideCount> legs{};
@@ -105,7 +105,7 @@ void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
 void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
   const std::array<std::vector<Sample>, kSideCount> traj{trajectory(0.0), trajectory(0.5)};
   estimation::GaitPhaseConfig gc;
-  gc.method = static_cast<std::size_t>(method);
+  gc.method = method;
   std::array<estimation::GaitPhaseEstimator, kSideCount> est{estimation::GaitPhaseEstimator(gc),
                                                              estimation::GaitPhaseEstimator(gc)};
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);

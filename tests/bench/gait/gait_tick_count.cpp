@@ -59,9 +59,9 @@ int main(int argc, char** argv) {
   const std::size_t n = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
   const auto traj = trajectory(0.0);
   estimation::GaitPhaseConfig gc;
-  gc.method = static_cast<std::size_t>(method);
+  gc.method = method;
   controller::AssistConfig ac;
-  ac.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  ac.strategy = controller::StrategyKind::kHesaPhase;
   Rig r{estimation::GaitPhaseEstimator(gc), controller::AssistController(ac, 75.0, kDt), {}};
   r.legs[1] = {.present = true,
                .angles_valid = true,

@@ -82,8 +82,8 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
   constexpr std::size_t kMethods = 2;
   std::array<std::array<estimation::GaitPhaseEstimator, kSideCount>, kMethods> est = [] {
     estimation::GaitPhaseConfig portrait, oscillator;
-    portrait.method = 0;
-    oscillator.method = 1;
+    portrait.method = estimation::PhaseMethod::kPhasePortrait;
+    oscillator.method = estimation::PhaseMethod::kAdaptiveOscillator;
     return std::array<std::array<estimation::GaitPhaseEstimator, kSideCount>, kMethods>{
         std::array<estimation::GaitPhaseEstimator, kSideCount>{
             estimation::GaitPhaseEstimator(portrait), estimation::GaitPhaseEstimator(portrait)},

@@ -22,7 +22,7 @@ namespace {
 
 TEST(StandingNoAssist, SixtySecondsOfWeightShiftsGiveExactlyZeroTorque) {
   HesaConfig config = load_hesa_config(std::string(HESA_SOURCE_DIR) + "/config/hesa.yaml");
-  config.cycle.assist.strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
+  config.cycle.assist.strategy = controller::StrategyKind::kHesaPhase;
   SimOptions options;
   options.scenario = "standing_60s_weight_shift";
   options.assist = true;

@@ -56,7 +56,7 @@ TEST(HesaYaml, LoadsWithSafetyMdDefaults) {
   for (std::size_t i = 0; i < kDeviceCount; ++i) {
     const ImuDeviceConfig& d = c.devices.device[i];
     EXPECT_TRUE(d.present) << kDeviceNames[i];
-    EXPECT_EQ(d.source(), ImuSource::kSimulated);
+    EXPECT_EQ(d.source, ImuSource::kSimulated);
     EXPECT_EQ(d.chips, 2);
     EXPECT_EQ(d.accel_range_g, 4);
     EXPECT_EQ(d.gyro_range_dps, 500);
@@ -66,13 +66,13 @@ TEST(HesaYaml, LoadsWithSafetyMdDefaults) {
   EXPECT_EQ(c.actuators.can_interface, "vcan0");
   for (const auto& a : c.actuators.hip) {
     EXPECT_TRUE(a.present);
-    EXPECT_EQ(a.protocol(), ActuatorProtocol::kSimulated);
-    EXPECT_EQ(a.model(), ActuatorModel::kAk80_9);
+    EXPECT_EQ(a.protocol, ActuatorProtocol::kSimulated);
+    EXPECT_EQ(a.model, ActuatorModel::kAk80_9);
   }
   EXPECT_EQ(c.actuators.hip[index(Side::kLeft)].can_node_id, 1);
   EXPECT_EQ(c.actuators.hip[index(Side::kRight)].can_node_id, 2);
   EXPECT_EQ(c.control.rate_hz, 500);
-  EXPECT_EQ(c.telemetry.transport(), TelemetryTransport::kShmAndLoopback);
+  EXPECT_EQ(c.telemetry.transport, TelemetryTransport::kShmAndLoopback);
   EXPECT_DOUBLE_EQ(c.wearer.mass_kg, 75.0);
 }
 
@@ -86,17 +86,17 @@ TEST(HesaYaml, LoadHesaConfigHelper) {
 TEST(HesaYaml, HardwareFileReadsEveryBackend) {
   const HesaConfig c =
       load_hesa_config(std::string(HESA_SOURCE_DIR) + "/tests/data/config/good/hardware.yaml");
-  EXPECT_EQ(c.devices[DeviceId::kTorso].source(), ImuSource::kSerial);
+  EXPECT_EQ(c.devices[DeviceId::kTorso].source, ImuSource::kSerial);
   EXPECT_EQ(c.devices[DeviceId::kTorso].serial_baud_rate_bps, 460800);
   EXPECT_EQ(c.devices[DeviceId::kTorso].chips, 1);
-  EXPECT_EQ(c.devices[DeviceId::kThighLeft].source(), ImuSource::kI2c);
+  EXPECT_EQ(c.devices[DeviceId::kThighLeft].source, ImuSource::kI2c);
   EXPECT_EQ(c.devices[DeviceId::kThighLeft].i2c_chip1_address, 0x69);
   EXPECT_EQ(c.devices[DeviceId::kThighLeft].chip2_rotation_xyz_deg,
             (schema::Triple{180.0, -0.5, 1.25}));
   EXPECT_FALSE(c.devices[DeviceId::kThighRight].present);
-  EXPECT_EQ(c.actuators.hip[index(Side::kLeft)].protocol(), ActuatorProtocol::kCia402);
+  EXPECT_EQ(c.actuators.hip[index(Side::kLeft)].protocol, ActuatorProtocol::kCia402);
   EXPECT_EQ(c.actuators.hip[index(Side::kRight)].direction, 1);
-  EXPECT_EQ(c.telemetry.transport(), TelemetryTransport::kNetwork);
+  EXPECT_EQ(c.telemetry.transport, TelemetryTransport::kNetwork);
   EXPECT_EQ(c.recording.directory, "/var/log/hesa runs");
   EXPECT_DOUBLE_EQ(c.safety.torque_max_nm, 8.0);
 }

@@ -50,28 +50,28 @@ TEST(AssistProfiles, BurstShape) {
 
 TEST(AssistStrategy, ZeroIsTransparent) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kZero);
+  c.strategy = StrategyKind::kZero;
   for (double p = 0.0; p < 1.0; p += 0.1) EXPECT_EQ(torque_at(c, p), 0.0);
 }
 
 TEST(AssistStrategy, HesaPhaseShape) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kHesaPhase);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNmPerKg);
+  c.strategy = StrategyKind::kHesaPhase;
+  c.torque_unit = TorqueUnit::kNmPerKg;
   c.hesa_phase.peak_torque = 0.1;
   c.hesa_phase.phase_shift = 0.35;
   EXPECT_NEAR(torque_at(c, 0.60), 0.1 * kMass, 1e-9);   // flexion peak at shift + 0.25
   EXPECT_NEAR(torque_at(c, 0.10), -0.1 * kMass, 1e-9);  // extension peak half a cycle earlier
   EXPECT_NEAR(torque_at(c, 0.35), 0.0, 1e-9);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  c.torque_unit = TorqueUnit::kNm;
   c.hesa_phase.peak_torque = 5.0;
   EXPECT_NEAR(torque_at(c, 0.60), 5.0, 1e-9);
 }
 
 TEST(AssistStrategy, SplineProfileShape) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kSplineProfile);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  c.strategy = StrategyKind::kSplineProfile;
+  c.torque_unit = TorqueUnit::kNm;
   c.spline_profile.extension_peak_torque = 6.0;
   c.spline_profile.flexion_peak_torque = 4.0;
   EXPECT_NEAR(torque_at(c, 0.05), -6.0, 1e-9);
@@ -82,8 +82,8 @@ TEST(AssistStrategy, SplineProfileShape) {
 
 TEST(AssistStrategy, DelayedFeedbackMirrorsLegsWithDelay) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kDelayedFeedback);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  c.strategy = StrategyKind::kDelayedFeedback;
+  c.torque_unit = TorqueUnit::kNm;
   c.delayed_feedback.gain = 10.0;
   c.delayed_feedback.delay_s = 0.1;
   AssistController ac(c, kMass, kDt);
@@ -110,8 +110,8 @@ TEST(AssistStrategy, DelayedFeedbackMirrorsLegsWithDelay) {
 
 TEST(AssistStrategy, S5_RampsInFromZero) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kHesaPhase);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  c.strategy = StrategyKind::kHesaPhase;
+  c.torque_unit = TorqueUnit::kNm;
   c.hesa_phase.peak_torque = 10.0;
   c.ramp_in_s = 1.0;
   AssistController ac(c, kMass, kDt);
@@ -133,7 +133,7 @@ TEST(AssistStrategy, S5_RampsInFromZero) {
 TEST(AssistStrategy, UnknownPhaseGivesZeroTorque) {
   for (auto kind : {StrategyKind::kHesaPhase, StrategyKind::kSplineProfile}) {
     AssistConfig c;
-    c.strategy = static_cast<std::size_t>(kind);
+    c.strategy = kind;
     AssistController ac(c, kMass, kDt);
     std::array<double, kSideCount> tau{};
     auto legs = walking_legs(0.6, 0.05);
@@ -153,8 +153,8 @@ TEST(AssistStrategy, UnknownPhaseGivesZeroTorque) {
 
 TEST(AssistStrategy, S5_ParameterChangeTakesEffectAtStrideBoundary) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kHesaPhase);
-  c.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  c.strategy = StrategyKind::kHesaPhase;
+  c.torque_unit = TorqueUnit::kNm;
   c.hesa_phase.peak_torque = 4.0;
   AssistController ac(c, kMass, kDt);
   std::array<double, kSideCount> tau{};
@@ -188,11 +188,11 @@ struct StrategyCase {
 std::vector<StrategyCase> torque_strategies() {
   std::vector<StrategyCase> cases;
   AssistConfig base;
-  base.torque_unit = static_cast<std::size_t>(TorqueUnit::kNm);
+  base.torque_unit = TorqueUnit::kNm;
   base.ramp_in_s = 1.0;
   {
     AssistConfig c = base;
-    c.strategy = static_cast<std::size_t>(StrategyKind::kHesaPhase);
+    c.strategy = StrategyKind::kHesaPhase;
     c.hesa_phase.peak_torque = 4.0;
     AssistConfig d = c;
     d.hesa_phase.peak_torque = 8.0;
@@ -200,7 +200,7 @@ std::vector<StrategyCase> torque_strategies() {
   }
   {
     AssistConfig c = base;
-    c.strategy = static_cast<std::size_t>(StrategyKind::kSplineProfile);
+    c.strategy = StrategyKind::kSplineProfile;
     c.spline_profile.flexion_peak_torque = 3.0;  // 0.6 is the flexion peak
     AssistConfig d = c;
     d.spline_profile.flexion_peak_torque = 6.0;
@@ -208,7 +208,7 @@ std::vector<StrategyCase> torque_strategies() {
   }
   {
     AssistConfig c = base;
-    c.strategy = static_cast<std::size_t>(StrategyKind::kDelayedFeedback);
+    c.strategy = StrategyKind::kDelayedFeedback;
     c.delayed_feedback.gain = 10.0;
     c.delayed_feedback.delay_s = 0.1;
     AssistConfig d = c;
@@ -217,9 +217,9 @@ std::vector<StrategyCase> torque_strategies() {
   }
   {
     AssistConfig c = base;
-    c.strategy = static_cast<std::size_t>(StrategyKind::kBench);
+    c.strategy = StrategyKind::kBench;
     c.bench_mode = true;
-    c.bench.profile = static_cast<std::size_t>(BenchProfile::kConstant);
+    c.bench.profile = BenchProfile::kConstant;
     c.bench.amplitude_nm = 1.0;
     AssistConfig d = c;
     d.bench.amplitude_nm = 2.0;
@@ -290,8 +290,8 @@ TEST(AssistStrategy, S5_EveryStrategyTakesNewParametersAtTheStrideBoundary) {
 
 TEST(AssistStrategy, BenchOnlyInBenchModeAndWithinItsLimit) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kBench);
-  c.bench.profile = static_cast<std::size_t>(BenchProfile::kConstant);
+  c.strategy = StrategyKind::kBench;
+  c.bench.profile = BenchProfile::kConstant;
   c.bench.amplitude_nm = 4.5;
   c.bench.torque_max_nm = 2.0;
   EXPECT_FALSE(validate(c, 0.5).empty());
@@ -305,7 +305,7 @@ TEST(AssistStrategy, BenchOnlyInBenchModeAndWithinItsLimit) {
 
 TEST(AssistStrategy, NeverNonFinite) {
   AssistConfig c;
-  c.strategy = static_cast<std::size_t>(StrategyKind::kDelayedFeedback);
+  c.strategy = StrategyKind::kDelayedFeedback;
   AssistController ac(c, kMass, kDt);
   std::array<double, kSideCount> tau{};
   auto legs = walking_legs(0.2, 0.7);

@@ -25,21 +25,21 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
   std::array<estimation::GaitPhaseEstimator, 2> est{
       estimation::GaitPhaseEstimator([] {
         estimation::GaitPhaseConfig c;
-        c.method = static_cast<std::size_t>(estimation::PhaseMethod::kPhasePortrait);
+        c.method = estimation::PhaseMethod::kPhasePortrait;
         return c;
       }()),
       estimation::GaitPhaseEstimator([] {
         estimation::GaitPhaseConfig c;
-        c.method = static_cast<std::size_t>(estimation::PhaseMethod::kAdaptiveOscillator);
+        c.method = estimation::PhaseMethod::kAdaptiveOscillator;
         return c;
       }())};
   controller::AssistConfig configs[4];
-  configs[0].strategy = static_cast<std::size_t>(controller::StrategyKind::kHesaPhase);
-  configs[1].strategy = static_cast<std::size_t>(controller::StrategyKind::kSplineProfile);
-  configs[2].strategy = static_cast<std::size_t>(controller::StrategyKind::kDelayedFeedback);
-  configs[3].strategy = static_cast<std::size_t>(controller::StrategyKind::kBench);
+  configs[0].strategy = controller::StrategyKind::kHesaPhase;
+  configs[1].strategy = controller::StrategyKind::kSplineProfile;
+  configs[2].strategy = controller::StrategyKind::kDelayedFeedback;
+  configs[3].strategy = controller::StrategyKind::kBench;
   configs[3].bench_mode = true;
-  configs[3].bench.profile = static_cast<std::size_t>(controller::BenchProfile::kChirp);
+  configs[3].bench.profile = controller::BenchProfile::kChirp;
   controller::AssistController assist(configs[0], 75.0, kDt);
 
   ASSERT_EQ(hesa::test::count_probe_allocation(), 1u) << "the allocation counter is not live";

@@ -27,7 +27,7 @@ struct Score {
 
 Score run(PhaseMethod method, const std::vector<test::GaitSample>& gait, double score_from_s) {
   GaitPhaseConfig c;
-  c.method = static_cast<std::size_t>(method);
+  c.method = method;
   c.max_flexion_phase = test::SyntheticGait::max_flexion_phase();
   GaitPhaseEstimator est(c);
   Score s;
@@ -42,7 +42,8 @@ Score run(PhaseMethod method, const std::vector<test::GaitSample>& gait, double 
     }
   }
   s.rmse = s.samples ? std::sqrt(sum / s.samples) : 1.0;
-  std::printf("method %d: rmse %.4f over %d samples, valid from %.2f s\n", static_cast<int>(method), s.rmse, s.samples, s.converged_after_s);
+  std::printf("method %d: rmse %.4f over %d samples, valid from %.2f s\n", static_cast<int>(method),
+              s.rmse, s.samples, s.converged_after_s);
   return s;
 }
 
@@ -65,7 +66,8 @@ TEST(GaitPhase, PortraitFollowsSpeedChanges) {
 }
 
 TEST(GaitPhase, AdaptiveOscillatorSteadyWalking) {
-  const auto gait = test::make_gait(60.0, kDt, [](double) { return 0.9; }, 0.3);
+  const auto gait = test::make_gait(
+      60.0, kDt, [](double) { return 0.9; }, 0.3);
   const Score s = run(PhaseMethod::kAdaptiveOscillator, gait, 20.0);
   EXPECT_GT(s.samples, 10000);
   EXPECT_LT(s.rmse, 0.03);
@@ -171,9 +173,8 @@ TEST(GaitPhase, QuietStandingWithWeightShiftIsNotWalking) {
 
 TEST(GaitPhase, StopsAndRestarts) {
   // Walk 20 s, stand 10 s, walk 20 s.
-  const auto gait = test::make_gait(50.0, kDt, [](double t) {
-    return (t < 20.0 || t >= 30.0) ? 0.9 : 0.0;
-  });
+  const auto gait =
+      test::make_gait(50.0, kDt, [](double t) { return (t < 20.0 || t >= 30.0) ? 0.9 : 0.0; });
   GaitPhaseConfig c;
   c.max_flexion_phase = test::SyntheticGait::max_flexion_phase();
   GaitPhaseEstimator est(c);
@@ -192,7 +193,8 @@ TEST(GaitPhase, StopsAndRestarts) {
 }
 
 TEST(GaitPhase, PhaseIncreasesWithinEachStride) {
-  const auto gait = test::make_gait(40.0, kDt, [](double) { return 1.0; }, 0.5);
+  const auto gait = test::make_gait(
+      40.0, kDt, [](double) { return 1.0; }, 0.5);
   GaitPhaseEstimator est(GaitPhaseConfig{});
   double last = -1.0;
   int backwards = 0;
