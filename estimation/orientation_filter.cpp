@@ -1,16 +1,19 @@
 #include "estimation/orientation_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "common/double_pair.hpp"
 #include "common/units.hpp"
+#include "estimation/quat_pair.hpp"
 
 namespace hesa::estimation {
 
 namespace {
+
+using namespace pair;  // V3, Q4 and their operations
 
 /// The one field list of OrientationFilterConfig: describe() and validate() both read it.
 struct RealKey {
@@ -42,11 +45,15 @@ constexpr RealKey kKeys[] = {
     {"rest_accel_threshold_m_s2", &OrientationFilterConfig::rest_accel_threshold_m_s2, 0.001, 10.0,
      "rest detector: RMS accel deviation from its low-pass below this"},
     {"rest_gyro_bias_max_rad_s", &OrientationFilterConfig::rest_gyro_bias_max_rad_s, 0.0001, 1.0,
-     "rest detector: low-passed gyro (the bias, if at rest) below this"},
+     "rest detector: low-passed gyro (the bias, if at rest) below this on every axis"},
     {"rest_min_time_s", &OrientationFilterConfig::rest_min_time_s, 0.05, 60.0,
      "rest detector: conditions held this long mean rest"},
     {"bias_time_constant_s", &OrientationFilterConfig::bias_time_constant_s, 0.05, 100.0,
      "at rest the gyro bias estimate follows the gyro with this time constant"},
+    {"motion_bias_time_constant_s", &OrientationFilterConfig::motion_bias_time_constant_s, 0.0,
+     10000.0, "in motion the bias integrates the tilt correction with this time constant (0: off)"},
+    {"motion_bias_limit_rad_s", &OrientationFilterConfig::motion_bias_limit_rad_s, 0.0, 1.0,
+     "the motion bias estimate stays within this of the last rest estimate, per axis"},
     {"nominal_time_step_s", &OrientationFilterConfig::nominal_time_step_s, 1e-5, 0.1,
      "time step the coefficients are first computed for (others recompute them)"},
     {"max_time_step_s", &OrientationFilterConfig::max_time_step_s, 1e-4, 1.0,
@@ -62,99 +69,6 @@ constexpr RealKey kKeys[] = {
 };
 
 constexpr std::uint32_t bit(OrientationFlag f) noexcept { return static_cast<std::uint32_t>(f); }
-
-/// Below this |‖q‖² − 1| a quaternion is renormalised by the series instead of sqrt + division.
-constexpr double kSeriesNormLimit = 1e-6;
-
-/// The factor that scales q to unit norm, and ‖q‖ − 1 (the S24 norm error, signed). A product
-/// of unit quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
-/// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
-/// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
-/// instructions on the update's critical path. q = 0 gives factor 1 (it stays 0, norm error −1).
-// The update works on its vectors and quaternions as pairs of doubles (SSE2 / NEON registers),
-// with the same operations in the same order as the Eigen expressions they replace (so the
-// results are the same to the bit): Eigen keeps a quaternion in memory to broadcast its
-// coefficients and copies its temporaries, which cost about a third of the update's
-// instructions.
-struct V3 {  // a Vec3: (x, y) and z
-  DoublePair xy;
-  double z;
-};
-struct Q4 {  // a quaternion's coefficients in Eigen's order: (x, y) and (z, w)
-  DoublePair xy;
-  DoublePair zw;
-};
-inline V3 load(const Vec3& v) noexcept { return {load_pair_unaligned(v.data()), v.z()}; }
-inline Q4 load(const Quat& q) noexcept {
-  return {load_pair_unaligned(q.coeffs().data()), load_pair_unaligned(q.coeffs().data() + 2)};
-}
-inline void store(Vec3& v, const V3& r) noexcept {
-  store_pair_unaligned(v.data(), r.xy);
-  v.z() = r.z;
-}
-inline void store(Quat& q, const Q4& r) noexcept {
-  store_pair_unaligned(q.coeffs().data(), r.xy);
-  store_pair_unaligned(q.coeffs().data() + 2, r.zw);
-}
-inline V3 operator+(const V3& a, const V3& b) noexcept { return {a.xy + b.xy, a.z + b.z}; }
-inline V3 operator-(const V3& a, const V3& b) noexcept { return {a.xy - b.xy, a.z - b.z}; }
-inline V3 operator*(double k, const V3& a) noexcept { return {k * a.xy, k * a.z}; }
-inline Q4 operator*(const Q4& a, double k) noexcept { return {a.xy * k, a.zw * k}; }
-inline DoublePair swapped(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 1, 0); }
-inline DoublePair lane0(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 0, 0); }
-inline DoublePair lane1(DoublePair v) noexcept { return __builtin_shufflevector(v, v, 1, 1); }
-/// (−v0, v1) and (v0, −v1): a sign flip, exact.
-inline DoublePair negate_lane0(DoublePair v) noexcept {
-  return reinterpret_cast<DoublePair>(reinterpret_cast<BitsPair>(v) ^
-                                      BitsPair{std::numeric_limits<std::int64_t>::min(), 0});
-}
-inline DoublePair negate_lane1(DoublePair v) noexcept {
-  return reinterpret_cast<DoublePair>(reinterpret_cast<BitsPair>(v) ^
-                                      BitsPair{0, std::numeric_limits<std::int64_t>::min()});
-}
-/// Vec3::squaredNorm(): (x² + y²) + z².
-inline double squared_norm(const V3& v) noexcept {
-  const DoublePair p = v.xy * v.xy;
-  return (p[0] + p[1]) + v.z * v.z;
-}
-/// Quaternion::squaredNorm(), summed as Eigen does: (x² + z²) + (y² + w²).
-inline double squared_norm(const Q4& q) noexcept { return lane_sum(q.xy * q.xy + q.zw * q.zw); }
-/// a ⊗ b, Eigen's SSE2 quaternion product (Geometry_SIMD.h) operation for operation.
-inline Q4 product(const Q4& a, const Q4& b) noexcept {
-  const DoublePair ax = lane0(a.xy), ay = lane1(a.xy), az = lane0(a.zw), aw = lane1(a.zw);
-  const DoublePair t1 = aw * b.xy + ay * b.zw;
-  const DoublePair t2 = az * b.xy - ax * b.zw;
-  const DoublePair t3 = aw * b.zw - ay * b.xy;
-  const DoublePair t4 = az * b.zw + ax * b.xy;
-  return {t1 + negate_lane0(swapped(t2)), swapped(swapped(t3) + negate_lane0(t4))};
-}
-/// Quaternion::_transformVector (q · v · q*, q unit): uv = 2 (q_v × v), v + w·uv + q_v × uv.
-inline V3 rotate(const Q4& q, const V3& v) noexcept {
-  const double qx = q.xy[0], qy = q.xy[1], qz = q.zw[0], qw = q.zw[1];
-  const double vx = v.xy[0], vy = v.xy[1], vz = v.z;
-  double ux = qy * vz - qz * vy, uy = qz * vx - qx * vz, uz = qx * vy - qy * vx;
-  ux += ux;
-  uy += uy;
-  uz += uz;
-  return {DoublePair{(vx + qw * ux) + (qy * uz - qz * uy), (vy + qw * uy) + (qz * ux - qx * uz)},
-          (vz + qw * uz) + (qx * uy - qy * ux)};
-}
-
-/// The factor that scales q to unit norm, and ‖q‖ − 1 (the S24 norm error, signed). A product
-/// of unit quaternions is unit up to rounding: for e = ‖q‖² − 1 below kSeriesNormLimit the series
-/// 1/‖q‖ = 1 − e/2 + 3e²/8 and ‖q‖ − 1 = e/2 − e²/8 are exact to below rounding (the next terms
-/// are < 0.32·|e|³ ≤ 3.2e-19) and need neither sqrt nor a division, both long-latency
-/// instructions on the update's critical path. q = 0 gives factor 1 (it stays 0, norm error −1).
-struct NormFactor {
-  double factor;
-  double norm_error;
-};
-inline NormFactor unit_factor(const Q4& q) noexcept {
-  const double e = squared_norm(q) - 1.0;
-  if (std::abs(e) < kSeriesNormLimit) return {1.0 - e * (0.5 - 0.375 * e), e * (0.5 - 0.125 * e)};
-  const double n = std::sqrt(e + 1.0);
-  return {n > 0.0 ? 1.0 / n : 1.0, n - 1.0};
-}
 
 }  // namespace
 
@@ -186,7 +100,8 @@ OrientationFilter::OrientationFilter(const OrientationFilterConfig& config) : co
   accel_trust_inverse_span_ = 1.0 / (config_.accel_trust_zero_m_s2 - config_.accel_trust_full_m_s2);
   rest_gyro_threshold_sq_ = config_.rest_gyro_threshold_rad_s * config_.rest_gyro_threshold_rad_s;
   rest_accel_threshold_sq_ = config_.rest_accel_threshold_m_s2 * config_.rest_accel_threshold_m_s2;
-  rest_gyro_bias_max_sq_ = config_.rest_gyro_bias_max_rad_s * config_.rest_gyro_bias_max_rad_s;
+  motion_bias_gain_ =
+      config_.motion_bias_time_constant_s > 0.0 ? 1.0 / config_.motion_bias_time_constant_s : 0.0;
   prepare_coefficients(config_.nominal_time_step_s);
 }
 
@@ -198,8 +113,8 @@ void OrientationFilter::prepare_coefficients(double dt_s) noexcept {
   // Second-order Butterworth for the specific force, cut-off f_c = 1/(2π τ), bilinear
   // transform with prewarping: K = tan(π f_c dt) = tan(dt / (2τ)).
   // First-order low-passes: α = dt / (τ + dt), stable for every dt, ≈ 1 − e^(−dt/τ) for dt ≪ τ.
-  const DoublePair x_rest = DoublePair{0.5 * dt_s, dt_s} /
-                            DoublePair{config_.accel_time_constant_s,
+  const DoublePair x_rest = DoublePair{dt_s, dt_s} /
+                            DoublePair{2.0 * config_.accel_time_constant_s,
                                        config_.rest_filter_time_constant_s + dt_s};
   const DoublePair trust = DoublePair{dt_s, dt_s} /
                            DoublePair{config_.accel_trust_time_constant_s + dt_s,
@@ -320,12 +235,17 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
     accel_dev_sq += rest_alpha_ * (squared_norm(accel - rest_accel) - accel_dev_sq);
     const bool still = gyro_sq < rest_gyro_threshold_sq_ && gyro_dev_sq < rest_gyro_threshold_sq_ &&
                        accel_dev_sq < rest_accel_threshold_sq_ &&
-                       squared_norm(rest_gyro) < rest_gyro_bias_max_sq_ &&
+                       std::max({std::abs(rest_gyro.xy[0]), std::abs(rest_gyro.xy[1]),
+                                 std::abs(rest_gyro.z)}) < config_.rest_gyro_bias_max_rad_s &&
                        (flags & bit(OrientationFlag::kGyroSaturated)) == 0;
     rest_elapsed_s = still ? rest_elapsed_s + dt_s : 0.0;
   }
   const bool at_rest = rest_elapsed_s >= config_.rest_min_time_s;
-  if (at_rest) bias = bias + bias_alpha_ * (gyro - bias);
+  V3 rest_bias = load(s.rest_gyro_bias_rad_s);
+  if (at_rest) {
+    bias = bias + bias_alpha_ * (gyro - bias);
+    rest_bias = bias;
+  }
 
   // 2. Strapdown integration of the bias-corrected rate: q ← q ⊗ exp(ω dt / 2).
   Q4 sensor_to_inertial = load(s.sensor_to_inertial);
@@ -378,7 +298,8 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   double init_elapsed_s = s.init_elapsed_s;
   std::uint64_t init_samples = s.init_samples;
   const Biquad& c = accel_lowpass_;
-  if (!kSteady && (first || init_elapsed_s < config_.init_time_s)) {
+  const bool averaging = !kSteady && (first || init_elapsed_s < config_.init_time_s);
+  if (averaging) {
     // Initialisation from gravity: a running mean of the (trusted) samples, the filter held in
     // steady state at it, so the tilt is right from the first sample and converges as 1/√N.
     if (first) {
@@ -408,6 +329,8 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   // world +z (the smallest rotation, about a horizontal axis).
   Q4 inertial_to_world = load(s.inertial_to_world);
   const double lowpass_norm = std::sqrt(squared_norm(lowpass));
+  // The correction's axis times the sine of its angle, (u_y, −u_x, 0)/L, world axes.
+  DoublePair correction_world{0.0, 0.0};
   if (lowpass_norm > 1e-6) [[likely]] {
     // u = the low-pass seen in the world, |u| = L. The smallest rotation taking u onto +z is
     // (L + u_z, u × z) = (L + u_z, u_y, −u_x, 0) normalised; its norm² is 2L(L + u_z). Scaled
@@ -422,6 +345,7 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
                                                  // normalised form
       const double k = 0.5 / lowpass_norm;
       const double w = k * cw, x = k * u.xy[1], y = -k * u.xy[0];  // its z is 0
+      correction_world = DoublePair{x, y} * 2.0;
       // (w, x, y, 0) ⊗ q: x = (w q_x + x q_w) + y q_z, y = (w q_y − x q_z) + y q_w,
       // z = (w q_z + x q_y) − y q_x, w = (w q_w − x q_x) − y q_y, two lanes at a time.
       inertial_to_world = {(w * q.xy + x * negate_lane1(swapped(q.zw))) + y * q.zw,
@@ -438,6 +362,17 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   inertial_to_world = inertial_to_world * iw_factor;
   const Q4 sensor_to_world = product(corrected, sensor_to_inertial) * iw_factor;
 
+  // 5. Gyro bias in motion: the tilt correction in sensor axes is the horizontal part of the bias
+  // error per sample; the bias integrates it, within the limit around the last rest estimate.
+  if (!at_rest && !averaging && motion_bias_gain_ > 0.0) {
+    const V3 error = rotate(conjugate(sensor_to_world), V3{correction_world, 0.0});
+    const V3 moved = bias - motion_bias_gain_ * error - rest_bias;
+    const double limit = config_.motion_bias_limit_rad_s;
+    bias = rest_bias + V3{min_pair(max_pair(moved.xy, DoublePair{-limit, -limit}),
+                                   DoublePair{limit, limit}),
+                          std::min(std::max(moved.z, -limit), limit)};
+  }
+
   // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
   // (Summed element-wise first: the quaternions' four lanes in two pair additions each.)
   const DoublePair q_xy = (sensor_to_world.xy + sensor_to_inertial.xy) + inertial_to_world.xy;
@@ -445,7 +380,7 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   // In the steady case the rest low-passes and the bias need no term of their own: a non-finite
   // ω̄ or ā makes |ω − ω̄|² or |a − ā|², so its low-pass, non-finite (α > 0), and a non-finite
   // bias makes the rate, so q_SI, non-finite. (Not so on the first sample: no integration.)
-  const V3 v_sum = kSteady ? (lowpass + memory1) + memory2
+  const V3 v_sum = kSteady ? ((bias + lowpass) + memory1) + memory2
                            : ((((bias + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
   const double state_sum = lane_sum(q_xy + q_zw) + ((v_sum.xy[0] + v_sum.xy[1]) + v_sum.z) +
                            gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
@@ -467,8 +402,8 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   }
   flags &= ~bit(OrientationFlag::kNotInitialised);
   store(s.sensor_to_world, sensor_to_world);
-  // Unchanged in the steady case: the bias while in motion, the initialisation fields.
-  if (!kSteady || at_rest) store(s.gyro_bias_rad_s, bias);
+  store(s.gyro_bias_rad_s, bias);
+  if (!kSteady || at_rest) store(s.rest_gyro_bias_rad_s, rest_bias);  // changes only at rest
   s.at_rest = at_rest;
   if (!kSteady) s.initialised = true;
   s.flags = flags;

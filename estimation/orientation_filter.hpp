@@ -19,7 +19,7 @@ namespace hesa::estimation {
 struct OrientationFilterConfig {
   /// Time constant of the tilt correction: the second-order Butterworth low-pass applied to the
   /// specific force in the inertial frame has its cut-off at 1 / (2π·τ).
-  double accel_time_constant_s = 2.5;
+  double accel_time_constant_s = 2.0;
   /// Accelerometer trust: the deviation of |specific force| from 1 g, low-passed with this time
   /// constant (so a whole movement or impact episode is weighted alike; a per-sample weight
   /// would censor one side of the acceleration cycle and bias the gravity estimate) ...
@@ -28,9 +28,9 @@ struct OrientationFilterConfig {
   /// returns slowly: an envelope of the deviation ...
   double accel_trust_attack_time_constant_s = 0.05;
   /// ... below this means full trust ...
-  double accel_trust_full_m_s2 = 15.0;
+  double accel_trust_full_m_s2 = 50.0;
   /// ... at or beyond this no trust (linear in between). Impacts, walking heel strikes.
-  double accel_trust_zero_m_s2 = 40.0;
+  double accel_trust_zero_m_s2 = 100.0;
   /// Duration of the initial averaging of the specific force (initialisation from gravity).
   double init_time_s = 1.0;
   /// Rest detector: time constant of the low-passes of gyro, accel and their squared deviations.
@@ -39,12 +39,18 @@ struct OrientationFilterConfig {
   double rest_gyro_threshold_rad_s = 0.035;
   /// ... and RMS accel deviation below this ...
   double rest_accel_threshold_m_s2 = 0.5;
-  /// ... and the low-passed gyro (a bias, if at rest) below this ...
-  double rest_gyro_bias_max_rad_s = 0.044;
+  /// ... and the low-passed gyro (a bias, if at rest) below this on every axis (an uncalibrated
+  /// MPU6050's zero-rate offset is within ±20 °/s) ...
+  double rest_gyro_bias_max_rad_s = 0.37;
   /// ... all held for this long: the device is at rest.
   double rest_min_time_s = 1.5;
   /// At rest, the bias estimate follows the gyro with this time constant.
   double bias_time_constant_s = 2.0;
+  /// In motion, the bias integrates the tilt correction seen in sensor axes with this time
+  /// constant (only the components about horizontal world axes are observable; 0: off) ...
+  double motion_bias_time_constant_s = 60.0;
+  /// ... and stays within this of the last rest estimate on each axis.
+  double motion_bias_limit_rad_s = 0.035;
   /// Time step the constructor computes the coefficients for (other steps recompute them).
   double nominal_time_step_s = 0.001;
   /// A time step outside (0, this] is rejected (sample ignored, kBadTimeStep).
@@ -100,6 +106,8 @@ struct OrientationFilterState {
   // Outputs.
   Quat sensor_to_world = Quat::Identity();  ///< world z up, heading arbitrary
   Vec3 gyro_bias_rad_s = Vec3::Zero();      ///< estimated gyro bias, sensor axes
+  /// The bias at the last rest (or as given by set_gyro_bias): the motion estimate's centre.
+  Vec3 rest_gyro_bias_rad_s = Vec3::Zero();
   bool at_rest = false;
   bool initialised = false;
   std::uint32_t flags = static_cast<std::uint32_t>(OrientationFlag::kNotInitialised);
@@ -147,6 +155,12 @@ class OrientationFilter {
   /// Restores a state (replay, tests). A non-unit quaternion in it is reported by kNormError on
   /// the next update and renormalised. // rt-safe
   void set_state(const OrientationFilterState& state) noexcept { state_ = state; }
+  /// Starts from a known gyro bias (a calibration, a rest period measured beforehand): the
+  /// estimate and the centre of its motion range. // rt-safe
+  void set_gyro_bias(const Vec3& bias_rad_s) noexcept {
+    state_.gyro_bias_rad_s = bias_rad_s;
+    state_.rest_gyro_bias_rad_s = bias_rad_s;
+  }
   /// Back to the state before the first sample. // rt-safe
   void reset() noexcept { state_ = OrientationFilterState{}; }
   const OrientationFilterConfig& config() const noexcept { return config_; }
@@ -168,7 +182,6 @@ class OrientationFilter {
   double accel_trust_inverse_span_ = 0.0;
   double rest_gyro_threshold_sq_ = 0.0;   ///< rest_gyro_threshold_rad_s², (rad/s)²
   double rest_accel_threshold_sq_ = 0.0;  ///< rest_accel_threshold_m_s2², (m/s²)²
-  double rest_gyro_bias_max_sq_ = 0.0;    ///< rest_gyro_bias_max_rad_s², (rad/s)²
   // Coefficient cache, a pure function of coefficient_dt_s_ (so not part of the state).
   double coefficient_dt_s_ = 0.0;
   Biquad accel_lowpass_;
@@ -176,6 +189,7 @@ class OrientationFilter {
   double trust_alpha_ = 0.0;
   double trust_attack_alpha_ = 0.0;
   double bias_alpha_ = 0.0;
+  double motion_bias_gain_ = 0.0;  ///< 1 / motion_bias_time_constant_s (0: off)
   OrientationFilterState state_;
 };
 
