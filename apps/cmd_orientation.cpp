@@ -3,6 +3,10 @@
 // over an imu-csv v1 file and writes one row per input row: t_s,q_w,q_x,q_y,q_z (sensor→world,
 // world z up, heading arbitrary), then the extra columns bias_{x,y,z}_rad_s, at_rest, flags.
 //
+// --bias-from-rest S: the gyro bias is the mean gyro of the file's first S seconds (the device
+// must rest then), given to the filter before the first sample (the file is read twice).
+// --bias X,Y,Z: a known gyro bias in rad/s (e.g. a calibration file's), the same way.
+//
 // --config FILE: a YAML file with an optional `orientation:` section (the keys of
 // OrientationFilterConfig, `hesa orientation --print-config` shows them with their defaults).
 // Until the device file (apps/support/hesa_config) carries the `orientation` section, this is a
@@ -13,6 +17,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/command.hpp"
 #include "common/schema.hpp"
@@ -27,6 +32,8 @@ struct OrientationOptions {
   std::string input;
   std::string output;
   std::string config_file;
+  double bias_from_rest_s = 0.0;
+  std::vector<double> bias_rad_s;
   bool print_config = false;
 };
 
@@ -63,6 +70,10 @@ int run(const OrientationOptions& o) {
     std::fprintf(stderr, "hesa orientation: --input and --output are required\n");
     return kExitUsage;
   }
+  if (o.bias_from_rest_s > 0.0 && !o.bias_rad_s.empty()) {
+    std::fprintf(stderr, "hesa orientation: give either --bias-from-rest or --bias, not both\n");
+    return kExitUsage;
+  }
   estimation::OrientationFilterConfig config;
   if (!o.config_file.empty()) {
     try {
@@ -73,6 +84,28 @@ int run(const OrientationOptions& o) {
     }
   }
   estimation::OrientationFilter filter(config);  // validates again (throws with the key)
+  if (o.bias_from_rest_s > 0.0) {
+    log::ImuCsvReader rest;
+    rest.open(o.input);
+    log::ImuCsvSample sample;
+    Vec3 sum = Vec3::Zero();
+    std::size_t n = 0;
+    double t0 = 0.0;
+    while (rest.next(sample)) {
+      if (n == 0) t0 = sample.t_s;
+      if (sample.t_s - t0 > o.bias_from_rest_s) break;
+      sum += Vec3(sample.gyr_rad_s[0], sample.gyr_rad_s[1], sample.gyr_rad_s[2]);
+      ++n;
+    }
+    if (n == 0) {
+      std::fprintf(stderr, "hesa orientation: --bias-from-rest: %s has no samples\n",
+                   o.input.c_str());
+      return kExitFailure;
+    }
+    filter.set_gyro_bias(sum / static_cast<double>(n));
+  } else if (o.bias_rad_s.size() == 3) {
+    filter.set_gyro_bias(Vec3(o.bias_rad_s[0], o.bias_rad_s[1], o.bias_rad_s[2]));
+  }
 
   log::ImuCsvReader reader;
   reader.open(o.input);  // a malformed file throws FormatError (file, line, column)
@@ -130,6 +163,12 @@ void register_orientation(CLI::App& root, Commands& commands) {
                   "flags");
   sub->add_option("--config", options->config_file,
                   "YAML file with an `orientation:` section (see --print-config)");
+  sub->add_option("--bias-from-rest", options->bias_from_rest_s,
+                  "start from the mean gyro of the first S seconds (the device rests then)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--bias", options->bias_rad_s, "start from this gyro bias, rad/s: X,Y,Z")
+      ->delimiter(',')
+      ->expected(3);
   sub->add_flag("--print-config", options->print_config,
                 "print the default `orientation:` block and exit");
   commands.push_back({sub, [options] { return run(*options); }});

@@ -70,9 +70,9 @@ void DeviceEstimator::update_bias_channels() noexcept {
   if (units == SampleUnits::kRaw) all_zero = all_zero && raw.temperature == 0.0;
   ChipReading& prev = state_.previous_raw[chip];
   auto* p = reinterpret_cast<unsigned char*>(&prev);
-  const bool identical = both_lanes((r0 == load_pair_unaligned(p)) &
-                                    (r1 == load_pair_unaligned(p + 16)) &
-                                    (r2 == load_pair_unaligned(p + 32)));
+  const bool identical =
+      both_lanes((r0 == load_pair_unaligned(p)) & (r1 == load_pair_unaligned(p + 16)) &
+                 (r2 == load_pair_unaligned(p + 32)));
   state_.identical_count[chip] = identical ? state_.identical_count[chip] + 1 : 0;
   store_pair_unaligned(p, r0);  // prev = raw
   store_pair_unaligned(p + 16, r1);
@@ -216,20 +216,22 @@ bool DeviceEstimator::finish_calibration() noexcept {
   // The standing gravity was collected before the new bias: remove its fused share.
   Vec3 g = state_.calibration_accel_sum_m_s2 / state_.calibration_count;
   const Mat3& m2 = fusion_.chip2_to_chip1();
-  const Vec3 old_b = state_.source == FusionSource::kBoth
-                         ? Vec3(0.5 * (calibration_.bias[0].accel_m_s2 + m2 * calibration_.bias[1].accel_m_s2))
-                         : calibration_.bias[0].accel_m_s2;
+  const Vec3 old_b =
+      state_.source == FusionSource::kBoth
+          ? Vec3(0.5 * (calibration_.bias[0].accel_m_s2 + m2 * calibration_.bias[1].accel_m_s2))
+          : calibration_.bias[0].accel_m_s2;
   const Vec3 new_b = state_.source == FusionSource::kBoth
                          ? Vec3(0.5 * (bias[0].accel_m_s2 + m2 * bias[1].accel_m_s2))
                          : bias[0].accel_m_s2;
-  if (!calibration_.bias_valid) g -= new_b; else g -= new_b - old_b;
+  if (!calibration_.bias_valid)
+    g -= new_b;
+  else
+    g -= new_b - old_b;
   standing_gravity_ = g;
   // The orientation filter tracks the gyro bias at rest on the samples it is given, and has
   // learnt part of the bias that is now removed upstream (measured over the whole still period):
   // restart its estimate from zero, or the bias would be removed twice.
-  OrientationFilterState os = orientation_.state();
-  os.gyro_bias_rad_s.setZero();
-  orientation_.set_state(os);
+  orientation_.set_gyro_bias(Vec3::Zero());
   set_bias(bias);
   return true;
 }

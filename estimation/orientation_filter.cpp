@@ -15,85 +15,9 @@ namespace {
 
 using namespace pair;  // V3, Q4 and their operations
 
-/// The one field list of OrientationFilterConfig: describe() and validate() both read it.
-struct RealKey {
-  const char* key;
-  double OrientationFilterConfig::*member;
-  double min;
-  double max;
-  const char* description;
-};
-
-constexpr RealKey kKeys[] = {
-    {"accel_time_constant_s", &OrientationFilterConfig::accel_time_constant_s, 0.05, 100.0,
-     "tilt correction: time constant of the low-pass on the specific force (inertial frame)"},
-    {"accel_trust_time_constant_s", &OrientationFilterConfig::accel_trust_time_constant_s, 0.0,
-     10.0, "accel trust: time constant of the low-passed deviation of |a| from 1 g (0: none)"},
-    {"accel_trust_attack_time_constant_s",
-     &OrientationFilterConfig::accel_trust_attack_time_constant_s, 0.0, 10.0,
-     "accel trust: time constant while the deviation rises (an envelope: fast attack)"},
-    {"accel_trust_full_m_s2", &OrientationFilterConfig::accel_trust_full_m_s2, 0.0, 50.0,
-     "accel trust: low-passed deviation from 1 g below this means full trust"},
-    {"accel_trust_zero_m_s2", &OrientationFilterConfig::accel_trust_zero_m_s2, 0.01, 100.0,
-     "accel trust: low-passed deviation at or above this means none (linear in between)"},
-    {"init_time_s", &OrientationFilterConfig::init_time_s, 0.0, 10.0,
-     "initialisation from gravity: the specific force is averaged over this long"},
-    {"rest_filter_time_constant_s", &OrientationFilterConfig::rest_filter_time_constant_s, 0.01,
-     10.0, "rest detector: time constant of its low-passes"},
-    {"rest_gyro_threshold_rad_s", &OrientationFilterConfig::rest_gyro_threshold_rad_s, 0.0001, 1.0,
-     "rest detector: RMS gyro deviation from its low-pass below this"},
-    {"rest_accel_threshold_m_s2", &OrientationFilterConfig::rest_accel_threshold_m_s2, 0.001, 10.0,
-     "rest detector: RMS accel deviation from its low-pass below this"},
-    {"rest_gyro_bias_max_rad_s", &OrientationFilterConfig::rest_gyro_bias_max_rad_s, 0.0001, 1.0,
-     "rest detector: low-passed gyro (the bias, if at rest) below this on every axis"},
-    {"rest_min_time_s", &OrientationFilterConfig::rest_min_time_s, 0.05, 60.0,
-     "rest detector: conditions held this long mean rest"},
-    {"bias_time_constant_s", &OrientationFilterConfig::bias_time_constant_s, 0.05, 100.0,
-     "at rest the gyro bias estimate follows the gyro with this time constant"},
-    {"motion_bias_time_constant_s", &OrientationFilterConfig::motion_bias_time_constant_s, 0.0,
-     10000.0, "in motion the bias integrates the tilt correction with this time constant (0: off)"},
-    {"motion_bias_limit_rad_s", &OrientationFilterConfig::motion_bias_limit_rad_s, 0.0, 1.0,
-     "the motion bias estimate stays within this of the last rest estimate, per axis"},
-    {"nominal_time_step_s", &OrientationFilterConfig::nominal_time_step_s, 1e-5, 0.1,
-     "time step the coefficients are first computed for (others recompute them)"},
-    {"max_time_step_s", &OrientationFilterConfig::max_time_step_s, 1e-4, 1.0,
-     "a sample whose time step is outside (0, this] is ignored and flagged"},
-    {"norm_error_limit", &OrientationFilterConfig::norm_error_limit, 1e-9, 0.5,
-     "S24: quaternion norm error that flags the orientation invalid"},
-    {"gravity_plausible_deviation_m_s2", &OrientationFilterConfig::gravity_plausible_deviation_m_s2,
-     0.1, 9.0, "S24: low-passed specific force further than this from 1 g flags it invalid"},
-    {"gyro_saturation_rad_s", &OrientationFilterConfig::gyro_saturation_rad_s, 0.0, 200.0,
-     "a gyro axis at or above this is flagged saturated (0: not checked)"},
-    {"accel_saturation_m_s2", &OrientationFilterConfig::accel_saturation_m_s2, 0.0, 2000.0,
-     "an accel axis at or above this is saturated and not used for tilt (0: not checked)"},
-};
-
 constexpr std::uint32_t bit(OrientationFlag f) noexcept { return static_cast<std::uint32_t>(f); }
 
 }  // namespace
-
-void describe(schema::Section& section, OrientationFilterConfig& config) {
-  const OrientationFilterConfig defaults{};
-  for (const auto& k : kKeys) {
-    section.real(k.key, config.*k.member, k.min, k.max, k.description, defaults.*k.member);
-  }
-  section.require_less("accel_trust_full_m_s2", "accel_trust_zero_m_s2");
-}
-
-void validate(const OrientationFilterConfig& config) {
-  for (const auto& k : kKeys) {
-    const double v = config.*k.member;
-    if (!(v >= k.min && v <= k.max)) {
-      throw std::invalid_argument("orientation." + std::string(k.key) + " = " + std::to_string(v) +
-                                  " is outside [" + std::to_string(k.min) + ", " +
-                                  std::to_string(k.max) + "]; set it within the range");
-    }
-  }
-  if (!(config.accel_trust_full_m_s2 < config.accel_trust_zero_m_s2)) {
-    throw std::invalid_argument(
-        "orientation.accel_trust_full_m_s2 must be below orientation.accel_trust_zero_m_s2");
-  }
-}
 
 OrientationFilter::OrientationFilter(const OrientationFilterConfig& config) : config_(config) {
   validate(config_);
@@ -113,12 +37,12 @@ void OrientationFilter::prepare_coefficients(double dt_s) noexcept {
   // Second-order Butterworth for the specific force, cut-off f_c = 1/(2π τ), bilinear
   // transform with prewarping: K = tan(π f_c dt) = tan(dt / (2τ)).
   // First-order low-passes: α = dt / (τ + dt), stable for every dt, ≈ 1 − e^(−dt/τ) for dt ≪ τ.
-  const DoublePair x_rest = DoublePair{dt_s, dt_s} /
-                            DoublePair{2.0 * config_.accel_time_constant_s,
-                                       config_.rest_filter_time_constant_s + dt_s};
-  const DoublePair trust = DoublePair{dt_s, dt_s} /
-                           DoublePair{config_.accel_trust_time_constant_s + dt_s,
-                                      config_.accel_trust_attack_time_constant_s + dt_s};
+  const DoublePair x_rest =
+      DoublePair{dt_s, dt_s} /
+      DoublePair{2.0 * config_.accel_time_constant_s, config_.rest_filter_time_constant_s + dt_s};
+  const DoublePair trust =
+      DoublePair{dt_s, dt_s} / DoublePair{config_.accel_trust_time_constant_s + dt_s,
+                                          config_.accel_trust_attack_time_constant_s + dt_s};
   rest_alpha_ = x_rest[1];
   trust_alpha_ = trust[0];
   trust_attack_alpha_ = trust[1];
@@ -192,8 +116,7 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   }
   const V3 gyro = load(gyro_rad_s);
   const V3 accel = load(accel_m_s2);
-  const double deviation_m_s2 =
-      std::abs(std::sqrt(squared_norm(accel)) - kStandardGravity_m_s2);
+  const double deviation_m_s2 = std::abs(std::sqrt(squared_norm(accel)) - kStandardGravity_m_s2);
   const double deviation_lowpass_m_s2 =
       first ? deviation_m_s2
             : s.accel_deviation_lowpass_m_s2 +
@@ -313,16 +236,18 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
       lowpass = lowpass + V3{d.xy / n, d.z / n};
     }
     init_elapsed_s += first ? 0.0 : dt_s;
-    memory1 = (1.0 - c.b0) * lowpass;
-    memory2 = (c.b2 - c.a2) * lowpass;
+    memory1 = V3{DoublePair{0.0, 0.0}, 0.0};  // steady state: no increment pending
+    memory2 = memory1;
   } else if (weight > 0.0) [[likely]] {  // weight 0: the filter holds (a biquad fed its own
                                          // output would not)
     const V3 input =
         weight == 1.0 ? accel_inertial : weight * accel_inertial + (1.0 - weight) * lowpass;
-    const V3 output = c.b0 * input + memory1;
-    memory1 = (c.b1 * input - c.a1 * output) + memory2;
-    memory2 = c.b2 * input - c.a2 * output;
-    lowpass = output;
+    // The Butterworth in increment form (docs/orientation-filter.md, step 4).
+    const V3 increment = c.b0 * (input - lowpass) + memory1;
+    lowpass = lowpass + increment;
+    const V3 error = input - lowpass;
+    memory1 = (c.b1 * error - (c.b2 - c.a2) * increment) + memory2;
+    memory2 = c.b2 * error;
   }
 
   // 4. Tilt correction: rotate the low-passed specific force, seen in the world, exactly onto
@@ -364,13 +289,16 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
 
   // 5. Gyro bias in motion: the tilt correction in sensor axes is the horizontal part of the bias
   // error per sample; the bias integrates it, within the limit around the last rest estimate.
+  // This sample adds the increment found at the previous one (so the rotation below is not on
+  // the chain from one sample's quaternion to the next one's integration).
+  V3 bias_step{DoublePair{0.0, 0.0}, 0.0};
   if (!at_rest && !averaging && motion_bias_gain_ > 0.0) {
-    const V3 error = rotate(conjugate(sensor_to_world), V3{correction_world, 0.0});
-    const V3 moved = bias - motion_bias_gain_ * error - rest_bias;
+    const V3 moved = (bias + load(s.motion_bias_step_rad_s)) - rest_bias;
     const double limit = config_.motion_bias_limit_rad_s;
-    bias = rest_bias + V3{min_pair(max_pair(moved.xy, DoublePair{-limit, -limit}),
-                                   DoublePair{limit, limit}),
-                          std::min(std::max(moved.z, -limit), limit)};
+    bias = rest_bias +
+           V3{min_pair(max_pair(moved.xy, DoublePair{-limit, -limit}), DoublePair{limit, limit}),
+              std::min(std::max(moved.z, -limit), limit)};
+    bias_step = -motion_bias_gain_ * rotate(conjugate(sensor_to_world), V3{correction_world, 0.0});
   }
 
   // One sum over everything that becomes state: a NaN or ±Inf anywhere makes it non-finite.
@@ -380,8 +308,9 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   // In the steady case the rest low-passes and the bias need no term of their own: a non-finite
   // ω̄ or ā makes |ω − ω̄|² or |a − ā|², so its low-pass, non-finite (α > 0), and a non-finite
   // bias makes the rate, so q_SI, non-finite. (Not so on the first sample: no integration.)
-  const V3 v_sum = kSteady ? ((bias + lowpass) + memory1) + memory2
-                           : ((((bias + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
+  const V3 v_sum =
+      kSteady ? (((bias + bias_step) + lowpass) + memory1) + memory2
+              : (((((bias + bias_step) + lowpass) + memory1) + memory2) + rest_gyro) + rest_accel;
   const double state_sum = lane_sum(q_xy + q_zw) + ((v_sum.xy[0] + v_sum.xy[1]) + v_sum.z) +
                            gyro_dev_sq + accel_dev_sq + deviation_lowpass_m_s2;
   if (!std::isfinite(state_sum)) [[unlikely]] {
@@ -403,6 +332,7 @@ inline void OrientationFilter::step(const Vec3& gyro_rad_s, const Vec3& accel_m_
   flags &= ~bit(OrientationFlag::kNotInitialised);
   store(s.sensor_to_world, sensor_to_world);
   store(s.gyro_bias_rad_s, bias);
+  store(s.motion_bias_step_rad_s, bias_step);
   if (!kSteady || at_rest) store(s.rest_gyro_bias_rad_s, rest_bias);  // changes only at rest
   s.at_rest = at_rest;
   if (!kSteady) s.initialised = true;

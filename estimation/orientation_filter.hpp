@@ -48,7 +48,7 @@ struct OrientationFilterConfig {
   double bias_time_constant_s = 2.0;
   /// In motion, the bias integrates the tilt correction seen in sensor axes with this time
   /// constant (only the components about horizontal world axes are observable; 0: off) ...
-  double motion_bias_time_constant_s = 60.0;
+  double motion_bias_time_constant_s = 600.0;
   /// ... and stays within this of the last rest estimate on each axis.
   double motion_bias_limit_rad_s = 0.035;
   /// Time step the constructor computes the coefficients for (other steps recompute them).
@@ -108,6 +108,8 @@ struct OrientationFilterState {
   Vec3 gyro_bias_rad_s = Vec3::Zero();      ///< estimated gyro bias, sensor axes
   /// The bias at the last rest (or as given by set_gyro_bias): the motion estimate's centre.
   Vec3 rest_gyro_bias_rad_s = Vec3::Zero();
+  /// The motion estimate's increment found at the last sample, added at the next one.
+  Vec3 motion_bias_step_rad_s = Vec3::Zero();
   bool at_rest = false;
   bool initialised = false;
   std::uint32_t flags = static_cast<std::uint32_t>(OrientationFlag::kNotInitialised);
@@ -120,7 +122,9 @@ struct OrientationFilterState {
   Quat sensor_to_inertial = Quat::Identity();  ///< gyro strapdown integration
   Quat inertial_to_world = Quat::Identity();   ///< tilt correction
   Vec3 accel_lowpass_in_inertial_m_s2 = Vec3::Zero();
-  Vec3 accel_filter_memory1 = Vec3::Zero();  ///< biquad state (transposed direct form II)
+  /// Butterworth state beside its output (increment form of the transposed direct form II:
+  /// zero in the steady state).
+  Vec3 accel_filter_memory1 = Vec3::Zero();
   Vec3 accel_filter_memory2 = Vec3::Zero();
   double init_elapsed_s = 0.0;
   std::uint64_t init_samples = 0;
@@ -160,6 +164,7 @@ class OrientationFilter {
   void set_gyro_bias(const Vec3& bias_rad_s) noexcept {
     state_.gyro_bias_rad_s = bias_rad_s;
     state_.rest_gyro_bias_rad_s = bias_rad_s;
+    state_.motion_bias_step_rad_s.setZero();
   }
   /// Back to the state before the first sample. // rt-safe
   void reset() noexcept { state_ = OrientationFilterState{}; }

@@ -38,10 +38,10 @@ OrientationFilterReference::OrientationFilterReference(const OrientationFilterCo
 void OrientationFilterReference::set_gyro_bias(const Vec3& bias_rad_s) noexcept {
   state_.gyro_bias_rad_s = bias_rad_s;
   state_.rest_gyro_bias_rad_s = bias_rad_s;
+  state_.motion_bias_step_rad_s.setZero();
 }
 
-void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel,
-                                        double dt) noexcept {
+void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel, double dt) noexcept {
   const OrientationFilterConfig& c = config_;
   OrientationFilterState& s = state_;
   std::uint32_t flags = s.initialised ? 0u : bit(OrientationFlag::kNotInitialised);
@@ -78,9 +78,9 @@ void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel,
   }
   double weight = 1.0;
   if (envelope > c.accel_trust_full_m_s2) {
-    weight = std::clamp((c.accel_trust_zero_m_s2 - envelope) /
-                            (c.accel_trust_zero_m_s2 - c.accel_trust_full_m_s2),
-                        0.0, 1.0);
+    weight = std::clamp(
+        (c.accel_trust_zero_m_s2 - envelope) / (c.accel_trust_zero_m_s2 - c.accel_trust_full_m_s2),
+        0.0, 1.0);
     flags |= bit(OrientationFlag::kAccelDistrusted);
   }
   if (c.accel_saturation_m_s2 > 0.0 && accel.cwiseAbs().maxCoeff() >= c.accel_saturation_m_s2) {
@@ -151,14 +151,16 @@ void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel,
       }
       init_elapsed += dt;
     }
-    memory1 = (1.0 - f.b0) * lowpass;
-    memory2 = (f.b2 - f.a2) * lowpass;
+    memory1 = Vec3::Zero();
+    memory2 = Vec3::Zero();
   } else if (weight > 0.0) {  // weight 0: the low-pass holds its output
+    // The Butterworth's transposed direct form II, written for the increment of the output:
+    // y ← y + Δ, Δ = b0 (x − y) + p1, p1 ← b1 (x − y) − (b2 − a2) Δ + p2, p2 ← b2 (x − y).
     const Vec3 input = weight * accel_i + (1.0 - weight) * lowpass;
-    const Vec3 output = f.b0 * input + memory1;
-    memory1 = f.b1 * input - f.a1 * output + memory2;
-    memory2 = f.b2 * input - f.a2 * output;
-    lowpass = output;
+    const Vec3 increment = f.b0 * (input - lowpass) + memory1;
+    lowpass += increment;
+    memory1 = f.b1 * (input - lowpass) - (f.b2 - f.a2) * increment + memory2;
+    memory2 = f.b2 * (input - lowpass);
   }
 
   // 5. Tilt correction: the smallest rotation taking the low-pass, seen in the world, onto +z.
@@ -181,17 +183,19 @@ void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel,
 
   // 6. Gyro bias in motion: the tilt correction, seen in the sensor frame, is the horizontal
   // part of the bias error per sample; the bias integrates it (time constant τ_m), bounded
-  // around the last rest estimate.
+  // around the last rest estimate. Each increment is added one sample after it is found.
+  Vec3 bias_step = Vec3::Zero();
   if (!at_rest && !initialising && c.motion_bias_time_constant_s > 0.0) {
-    bias -= (q_sw.conjugate() * correction_w) / c.motion_bias_time_constant_s;
     const Vec3 limit = Vec3::Constant(c.motion_bias_limit_rad_s);
-    bias = rest_bias + (bias - rest_bias).cwiseMax(-limit).cwiseMin(limit);
+    bias =
+        rest_bias + (bias + s.motion_bias_step_rad_s - rest_bias).cwiseMax(-limit).cwiseMin(limit);
+    bias_step = -(q_sw.conjugate() * correction_w) / c.motion_bias_time_constant_s;
   }
 
   // 7. Commit only if every new state value is finite.
-  if (!finite(q_sw) || !finite(q_si) || !finite(q_iw) || !finite(bias) || !finite(lowpass) ||
-      !finite(memory1) || !finite(memory2) || !finite(gyro_lp) || !finite(accel_lp) ||
-      !std::isfinite(gyro_dev_sq + accel_dev_sq + envelope)) {
+  if (!finite(q_sw) || !finite(q_si) || !finite(q_iw) || !finite(bias) || !finite(bias_step) ||
+      !finite(lowpass) || !finite(memory1) || !finite(memory2) || !finite(gyro_lp) ||
+      !finite(accel_lp) || !std::isfinite(gyro_dev_sq + accel_dev_sq + envelope)) {
     s.flags = flags | bit(OrientationFlag::kStateNonFinite);
     ++s.ignored_samples;
     return;
@@ -205,6 +209,7 @@ void OrientationFilterReference::update(const Vec3& gyro, const Vec3& accel,
   s.sensor_to_world = q_sw;
   s.gyro_bias_rad_s = bias;
   s.rest_gyro_bias_rad_s = rest_bias;
+  s.motion_bias_step_rad_s = bias_step;
   s.at_rest = at_rest;
   s.initialised = true;
   s.flags = flags;

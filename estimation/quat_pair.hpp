@@ -10,9 +10,9 @@
 
 namespace hesa::estimation::pair {
 
-// OrientationFilter's update works on its vectors and quaternions as pairs of doubles (SSE2 / NEON registers),
-// with the same operations in the same order as the Eigen expressions they replace (so the
-// results are the same to the bit): Eigen keeps a quaternion in memory to broadcast its
+// OrientationFilter's update works on its vectors and quaternions as pairs of doubles (SSE2 / NEON
+// registers), with the same operations in the same order as the Eigen expressions they replace (so
+// the results are the same to the bit): Eigen keeps a quaternion in memory to broadcast its
 // coefficients and copies its temporaries, which cost about a third of the update's
 // instructions.
 struct V3 {  // a Vec3: (x, y) and z

@@ -15,9 +15,16 @@
 
 namespace hesa::test {
 
-inline const char* const kBroadTrials[] = {
-    "02_undisturbed_slow_rotation_B", "07_undisturbed_fast_rotation_B",
-    "15_undisturbed_fast_translation_A", "25_disturbed_tapping_B"};
+inline const char* const kBroadTrials[] = {"02_undisturbed_slow_rotation_B",
+                                           "06_undisturbed_fast_rotation_A",
+                                           "07_undisturbed_fast_rotation_B",
+                                           "08_undisturbed_fast_rotation_with_breaks_A",
+                                           "11_undisturbed_slow_translation_B",
+                                           "15_undisturbed_fast_translation_A",
+                                           "16_undisturbed_fast_translation_B",
+                                           "21_undisturbed_fast_combined",
+                                           "25_disturbed_tapping_B",
+                                           "28_disturbed_stationary_magnet_A"};
 
 struct BroadTrial {
   std::vector<double> t_s;

@@ -1,6 +1,6 @@
-// Orientation accuracy on the four BROAD trials, one parameter set for all (the
-// defaults), mean inclination RMSE ≤ 1.0° (goal ≤ 0.7°), scored as ../shared/data/README.md
-// says. Two-sided: a sudden improvement is also a change someone should look at.
+// Orientation on the ten BROAD trials, one parameter set for all (the defaults), scored as
+// ../shared/data/README.md says. Two-sided: a sudden improvement is also a change someone should
+// look at. `test_broad_orientation --gtest_filter=*AllTen*` prints the per-trial table.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,21 +18,28 @@ struct Band {
   double min_deg;
   double max_deg;
 };
-// Measured with the default config (BENCHMARKS.md, "Estimation"): 0.460, 1.044, 0.629, 0.330 (mean
-// 0.616).
-constexpr Band kBands[] = {{"02_undisturbed_slow_rotation_B", 0.25, 0.80},
-                           {"07_undisturbed_fast_rotation_B", 0.60, 1.50},
-                           {"15_undisturbed_fast_translation_A", 0.25, 0.90},
-                           {"25_disturbed_tapping_B", 0.15, 0.70}};
+// Measured with the default config (BENCHMARKS.md, orientation): 0.434, 0.805, 1.025, 1.709,
+// 0.448, 0.462, 0.636, 1.677, 0.388, 1.193 (mean 0.878). Upper bounds: the measured figure plus
+// a margin, never above 1.8° (no trial above it) and trial 16 at most 1.0°.
+constexpr Band kBands[] = {{"02_undisturbed_slow_rotation_B", 0.25, 0.60},
+                           {"06_undisturbed_fast_rotation_A", 0.50, 1.00},
+                           {"07_undisturbed_fast_rotation_B", 0.60, 1.25},
+                           {"08_undisturbed_fast_rotation_with_breaks_A", 1.00, 1.80},
+                           {"11_undisturbed_slow_translation_B", 0.25, 0.60},
+                           {"15_undisturbed_fast_translation_A", 0.25, 0.65},
+                           {"16_undisturbed_fast_translation_B", 0.35, 0.85},
+                           {"21_undisturbed_fast_combined", 1.00, 1.80},
+                           {"25_disturbed_tapping_B", 0.20, 0.55},
+                           {"28_disturbed_stationary_magnet_A", 0.70, 1.45}};
 
-TEST(BroadOrientation, AllFourTrialsOneParameterSetMeetTheInclinationTarget) {
+TEST(BroadOrientation, AllTenTrialsOneParameterSet) {
   const estimation::OrientationFilterConfig config{};  // the one parameter set
   double sum_deg = 0.0;
   for (const auto& band : kBands) {
     const BroadTrial trial = load_broad_trial(band.trial);
     ASSERT_GT(trial.t_s.size(), 10000u) << band.trial;
     const BroadScore s = score_broad_trial(trial, config);
-    std::printf("BROAD %-36s inclination RMSE %.3f deg (max %.2f, %zu scored samples)\n",
+    std::printf("BROAD %-44s inclination RMSE %.3f deg (max %.2f, %zu scored samples)\n",
                 band.trial, s.rms_deg, s.max_deg, s.scored);
     EXPECT_GT(s.scored, 20000u) << band.trial;
     EXPECT_EQ(s.ignored, 0u) << band.trial;
@@ -40,11 +47,11 @@ TEST(BroadOrientation, AllFourTrialsOneParameterSetMeetTheInclinationTarget) {
     EXPECT_LE(s.rms_deg, band.max_deg) << band.trial;
     sum_deg += s.rms_deg;
   }
-  const double mean_deg = sum_deg / 4.0;
-  std::printf("BROAD mean inclination RMSE %.3f deg\n", mean_deg);
-  EXPECT_LE(mean_deg, 1.0);  // the requirement
-  EXPECT_LE(mean_deg, 0.7);  // the goal, reached: keep it
-  EXPECT_GT(mean_deg, 0.2);  // two-sided
+  const double mean_deg = sum_deg / static_cast<double>(std::size(kBands));
+  std::printf("BROAD mean inclination RMSE %.3f deg over %zu trials\n", mean_deg,
+              std::size(kBands));
+  EXPECT_LE(mean_deg, 0.90);  // measured 0.878 (VQF on the same ten: 0.875)
+  EXPECT_GT(mean_deg, 0.5);   // two-sided
 }
 
 // The score must not depend on the filter's arbitrary heading: turning the estimate's world
@@ -89,7 +96,7 @@ TEST(BroadOrientation, TruthAndEstimateAgreeInTheVerticalAtRest) {
 // `hesa orientation` runs the same filter: its output file, scored against the truth, gives the
 // library's score for the trial, and it has the formats.md §2 columns.
 TEST(BroadOrientation, HesaOrientationCommandWritesTheSameEstimate) {
-  const std::string name = kBroadTrials[3];
+  const std::string name = "25_disturbed_tapping_B";
   const std::string input = require_data_file("broad/" + name + ".imu.csv");
   const std::string output = std::string(HESA_BINARY_DIR) + "/test_broad_orientation_25.csv";
   // Single-quoted words: the build and data paths may hold spaces.
