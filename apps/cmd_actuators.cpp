@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
 #include "common/units.hpp"
@@ -341,10 +342,10 @@ void register_actuators(CLI::App& root, Commands& commands) {
   check
       ->add_option("--torque-max-nm", opts->torque_max_nm,
                    "S1 torque limit (joint N*m) with --drive: bounds commands, written to 0x6072")
-      ->check(CLI::Range(0.1, 60.0));
+      ->check(finite_range(0.1, 60.0));
   check->add_option("--timeout-s", opts->timeout_s, "start-up time allowed per check")
       ->capture_default_str()
-      ->check(CLI::Range(0.05, 30.0));
+      ->check(finite_range(0.05, 30.0));
   check->add_flag("--emulate", opts->emulate, "run against drive emulators on an in-process bus");
   check->add_option("--emulate-missing", opts->emulate_missing,
                     "with --emulate: no emulator on this side (left/right)");

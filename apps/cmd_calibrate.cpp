@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/support/output_files.hpp"
 #include "apps/support/thermal_calibration.hpp"
@@ -20,9 +21,11 @@ void register_calibrate(CLI::App& root, Commands& commands) {
   cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--reference-temperature-c", o->reference_temperature_c,
                   "temperature the polynomial is expanded about")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_range(-40.0, 85.0));
   cmd->add_option("--min-span-c", o->min_span_c, "smallest temperature ramp accepted")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_range(0.1, 125.0));
   commands.push_back({cmd, [o] {
                         check_outputs({o->input}, {o->output}, o->force);
                         const ThermalCalibrationResult r = run_thermal_calibration(*o);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "apps/command.hpp"
+#include "apps/support/config_limits.hpp"
 #include "apps/support/hesa_config.hpp"
 #include "config/loader.hpp"
 #include "config/schema_doc.hpp"
@@ -24,7 +25,9 @@ int run_check(const ConfigOptions& o) {
   describe(root, *config);
   try {
     const config::LoadReport r = config::load_file(o.file, root);
+    check_limits(*config, o.file);
     load_calibration_files(*config, o.file);
+    std::fputs(override_notes(*config).c_str(), stdout);
     std::printf("%s: ok (%zu keys; %zu safety keys)\n", o.file.c_str(), r.keys, r.safety_keys);
     return kExitOk;
   } catch (const config::ConfigError& e) {

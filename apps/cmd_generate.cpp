@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
@@ -128,7 +129,7 @@ void register_generate(CLI::App& root, Commands& commands) {
                 "replace existing output files (an output that is an input is always refused)");
   cmd->add_option("--seed", o->seed, "random seed (same seed, same files)")->capture_default_str();
   cmd->add_option("--rate-hz", o->rate_hz, "device sample rate")
-      ->check(CLI::Range(50.0, 2000.0))
+      ->check(finite_range(50.0, 2000.0))
       ->capture_default_str();
   cmd->add_option("--truth-every", o->truth_every, "write every N-th tick to the truth file")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}))

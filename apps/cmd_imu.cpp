@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/imu_devices.hpp"
 #include "drivers/imu/mpu6050_registers.hpp"
@@ -203,7 +204,7 @@ void register_imu(CLI::App& root, Commands& commands) {
       "absent or stale)");
   status->add_option("--config", so->config, "the YAML device file")->required();
   status->add_option("--duration-s", so->duration_s, "listen this long before printing")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0.001, kMaxDurationS));
   status->add_flag("--watch", so->watch, "print every second until Ctrl-C");
   commands.push_back({status, [so] { return run_status(*so); }});
 
@@ -216,9 +217,9 @@ void register_imu(CLI::App& root, Commands& commands) {
       ->check(CLI::Range(0, 254));
   emulate->add_option("--chips", eo->chips, "1 or 2")->check(CLI::Range(1, 2));
   emulate->add_option("--rate-hz", eo->rate_hz, "frames per second")
-      ->check(CLI::Range(1.0, 8000.0));
+      ->check(finite_range(1.0, 8000.0));
   emulate->add_option("--duration-s", eo->duration_s, "stop after this long (0: at Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_range(0.0, kMaxDurationS));
   emulate->add_option("--baud", eo->baud, "line rate to set");
   emulate->add_option("--accel-range-g", eo->accel_range_g, "range the values are scaled for");
   emulate->add_option("--gyro-range-dps", eo->gyro_range_dps, "range the values are scaled for");

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "drivers/dds/generated/ExoState.h"
 #include "drivers/dds/telemetry.hpp"
@@ -204,9 +205,11 @@ void register_monitor(CLI::App& root, Commands& commands) {
   sub->add_flag("--reliable", o->reliable,
                 "ask for reliable state delivery (a recording monitor; needs "
                 "telemetry.state_reliability: reliable in the controller's config)");
-  sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)");
+  sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)")
+      ->check(finite_range(0.0, kMaxDurationS));
   sub->add_option("--samples", o->samples, "stop after this many state samples (0: no limit)");
-  sub->add_option("--wait", o->wait_s, "give up after this many seconds without a sample");
+  sub->add_option("--wait", o->wait_s, "give up after this many seconds without a sample")
+      ->check(finite_range(0.0, kMaxDurationS));
   sub->add_flag("--quiet", o->quiet, "no live view");
   commands.push_back({sub, [o]() { return run_monitor(*o); }});
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/imu_devices.hpp"
 #include "apps/support/output_files.hpp"
@@ -143,7 +144,7 @@ void register_record(CLI::App& root, Commands& commands) {
   cmd->add_option("--output", o->output, "the raw-log v1 file to write")->required();
   cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--duration-s", o->duration_s, "stop after this many seconds (0: at Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_range(0.0, kMaxDurationS));
   commands.push_back({cmd, [o] { return run_record(*o); }});
 }
 

@@ -5,8 +5,10 @@
 
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/input_checks.hpp"
 #include "apps/support/output_files.hpp"
 #include "apps/support/replay.hpp"
+#include "drivers/log/raw_log.hpp"
 
 namespace hesa::app {
 namespace {
@@ -24,6 +26,13 @@ struct ReplayArgs {
 int run(const ReplayArgs& a) {
   check_outputs({a.input, a.ticks, a.config}, {a.output}, a.force);
   const HesaConfig config = load_hesa_config(a.config);
+  std::string start_notes;
+  check_log_fits_config(config, a.config, a.input, &start_notes);
+  if (!a.ticks.empty()) {
+    log::RawLogReader reader;
+    check_recording_config(config, a.config, reader.open(a.input).metadata, a.input, &start_notes);
+  }
+  if (!start_notes.empty()) std::fprintf(stderr, "%s", start_notes.c_str());
   ReplayOptions options;
   options.assist = a.assist;
   options.tick_log = a.ticks;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
 #include "apps/support/runner.hpp"
@@ -129,7 +130,8 @@ void register_run(CLI::App& root, Commands& commands) {
       root.add_subcommand("run", "run the controller in real time (devices, drives, telemetry)");
   sub->add_option("--config", a->config, "device file")->capture_default_str();
   sub->add_option("--duration", a->duration_s,
-                  "stop after this many seconds (0: until SIGINT/SIGTERM)");
+                  "stop after this many seconds (0: until SIGINT/SIGTERM)")
+      ->check(finite_range(0.0, kMaxDurationS));
   sub->add_option("--domain", a->domain, "DDS domain id (default: telemetry.domain_id)")
       ->check(CLI::Range(0, 232));
   sub->add_option("--record", a->record, "write the run recording to this directory");
@@ -138,7 +140,8 @@ void register_run(CLI::App& root, Commands& commands) {
   sub->add_option("--seed", a->seed, "simulated wearer's random seed");
   sub->add_option("--publish-every", a->publish_every, "publish every n-th tick's state")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--cpu", a->cpu, "pin the control thread to this CPU");
+  sub->add_option("--cpu", a->cpu, "pin the control thread to this CPU")
+      ->check(CLI::Range(0, 1023));
   sub->add_flag("--no-realtime", a->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   sub->add_flag("--quiet", a->quiet, "no start-up messages");
   sub->add_flag("--force", a->force,

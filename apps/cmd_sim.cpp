@@ -20,6 +20,8 @@
 #include "apps/support/sim_runner.hpp"
 #include "common/units.hpp"
 #include "drivers/log/replay_out.hpp"
+#include "sim/fault_injection.hpp"
+#include "sim/scenario.hpp"
 
 namespace hesa::app {
 namespace {
@@ -92,6 +94,10 @@ int run_one(const SimArgs& a) {
   o.seed = a.seed;
   o.assist = !a.no_assist;
   for (const auto& f : a.faults) o.faults.push_back(sim::parse_fault_spec(f));
+  if (!o.faults.empty()) {
+    const sim::Scenario scenario = sim::resolve_scenario(a.scenario);
+    for (const auto& f : o.faults) sim::check_fault_within(f, scenario.duration_s(), scenario.name);
+  }
   o.raw_log_path = a.output_dir + "/raw.csv";
   o.tick_log_path = a.output_dir + "/ticks.csv";
   o.replay_out_path = a.output_dir + "/replay.csv";

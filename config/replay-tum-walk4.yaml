@@ -71,6 +71,8 @@ safety:
   trunk_rate_limit_deg_s: 47.0
   trunk_tilt_limit_deg: 25.0
   rejected_frames_limit_per_s: 10
+  # S37: the 50 ms stream timeout is looser than the shipped 20 ms; accepted for this log only.
+  engineering_override: "replay of a ~100 Hz recorded log with 21 ms gaps: 50 ms stream timeout; no drives"
 
 estimation:
   alignment_mode: walking       # no standing period, unaligned sensors

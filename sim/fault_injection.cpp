@@ -15,6 +15,16 @@ std::optional<FaultKind> fault_kind_from_name(std::string_view name) noexcept {
   return std::nullopt;
 }
 
+void check_fault_within(const FaultSpec& f, double scenario_duration_s,
+                        const std::string& scenario_name) {
+  if (f.start_s < scenario_duration_s) return;
+  throw std::invalid_argument(
+      "fault " + std::string(kFaultKindNames[static_cast<std::size_t>(f.kind)]) + "@" +
+      std::to_string(f.start_s) + ": starts at or after the end of scenario " + scenario_name +
+      " (" + std::to_string(scenario_duration_s) +
+      " s): it would never be injected; give a start below the scenario's duration");
+}
+
 FaultSpec parse_fault_spec(const std::string& text) {
   auto fail = [&](const std::string& why) {
     std::string kinds;
@@ -39,12 +49,23 @@ FaultSpec parse_fault_spec(const std::string& text) {
   try {
     std::size_t used = 0;
     const auto plus = rest.find('+');
-    f.start_s = std::stod(rest.substr(0, plus), &used);
-    if (plus != std::string::npos) f.duration_s = std::stod(rest.substr(plus + 1));
+    const std::string start = rest.substr(0, plus);
+    f.start_s = std::stod(start, &used);
+    if (used != start.size()) fail("start '" + start + "' is not a number of seconds");
+    if (plus != std::string::npos) {
+      const std::string duration = rest.substr(plus + 1);
+      f.duration_s = std::stod(duration, &used);
+      if (used != duration.size()) fail("duration '" + duration + "' is not a number of seconds");
+    }
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const std::exception&) {
     fail("start or duration is not a number");
   }
-  if (!(f.start_s >= 0.0) || !(f.duration_s > 0.0)) fail("start must be >= 0, duration > 0");
+  if (!std::isfinite(f.start_s) || !(f.start_s >= 0.0) || !std::isfinite(f.duration_s) ||
+      !(f.duration_s > 0.0)) {
+    fail("start must be a finite number >= 0 and duration a finite number > 0");
+  }
   if (!target.empty()) {
     if (target == "left" || target == "right") {
       f.side = target == "left" ? Side::kLeft : Side::kRight;
@@ -152,10 +173,17 @@ void FaultInjector::apply_tick(TickInput& in, double t_s) noexcept {
   for (const FaultSpec& f : faults_) {
     if (!active(f, t_s)) continue;
     switch (f.kind) {
-      case FaultKind::kEmergencyStop: in.op.emergency_stop = true; break;
-      case FaultKind::kOperatorLinkLoss: in.op.link_alive = false; break;
-      case FaultKind::kControlOverrun: in.previous_tick_overran = true; break;
-      default: break;
+      case FaultKind::kEmergencyStop:
+        in.op.emergency_stop = true;
+        break;
+      case FaultKind::kOperatorLinkLoss:
+        in.op.link_alive = false;
+        break;
+      case FaultKind::kControlOverrun:
+        in.previous_tick_overran = true;
+        break;
+      default:
+        break;
     }
   }
 }
@@ -167,17 +195,26 @@ HardwareFaults FaultInjector::hardware(double t_s) const noexcept {
     if (!active(f, t_s)) continue;
     const std::size_t s = index(f.side);
     switch (f.kind) {
-      case FaultKind::kFeedbackLoss: h.drive_silent[s] = true; break;
-      case FaultKind::kBusOff: h.bus_off = true; break;
-      case FaultKind::kDriveFault: h.drive_error_code[s] = 2; break;  // over-current
-      case FaultKind::kDriveOverTemperature: h.drive_temperature_c[s] = 120.0; break;
+      case FaultKind::kFeedbackLoss:
+        h.drive_silent[s] = true;
+        break;
+      case FaultKind::kBusOff:
+        h.bus_off = true;
+        break;
+      case FaultKind::kDriveFault:
+        h.drive_error_code[s] = 2;
+        break;  // over-current
+      case FaultKind::kDriveOverTemperature:
+        h.drive_temperature_c[s] = 120.0;
+        break;
       case FaultKind::kRangeOfMotion:
         // A push toward flexion that rises over 0.8 s to 350 Nm: against the wearer's hip
         // stiffness it drives the thigh well past the flexion soft limit, slowly enough that
         // the thigh gyro stays within its full scale.
         h.external_hip_torque_nm[s] = 350.0 * std::fmin(1.0, (t_s - f.start_s) / 0.8);
         break;
-      default: break;
+      default:
+        break;
     }
   }
   return h;

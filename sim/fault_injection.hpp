@@ -38,17 +38,17 @@ enum class FaultKind : std::uint8_t {
 };
 inline constexpr std::size_t kFaultKindCount = 17;
 inline constexpr std::array<std::string_view, kFaultKindCount> kFaultKindNames = {
-    "imu_dropout",     "imu_stuck",        "imu_saturation",        "imu_nan",
-    "timestamp_jump",  "dead_chip",        "chip_disagreement",     "sequence_gaps",
-    "feedback_loss",   "bus_off",          "drive_fault",           "drive_over_temperature",
-    "control_overrun", "range_of_motion",  "overspeed",             "emergency_stop",
+    "imu_dropout",       "imu_stuck",       "imu_saturation",    "imu_nan",
+    "timestamp_jump",    "dead_chip",       "chip_disagreement", "sequence_gaps",
+    "feedback_loss",     "bus_off",         "drive_fault",       "drive_over_temperature",
+    "control_overrun",   "range_of_motion", "overspeed",         "emergency_stop",
     "operator_link_loss"};
 std::optional<FaultKind> fault_kind_from_name(std::string_view name) noexcept;
 
 struct FaultSpec {
   FaultKind kind = FaultKind::kImuDropout;
-  double start_s = 0.0;       ///< simulated time of onset
-  double duration_s = 1e9;    ///< how long the fault condition lasts (then it clears)
+  double start_s = 0.0;                     ///< simulated time of onset
+  double duration_s = 1e9;                  ///< how long the fault condition lasts (then it clears)
   DeviceId device = DeviceId::kThighRight;  ///< for device faults
   Side side = Side::kRight;                 ///< for drive and motion faults
 };
@@ -56,19 +56,24 @@ struct FaultSpec {
 /// Parses "KIND@START[+DURATION][:DEVICE|SIDE]", e.g. "imu_dropout@12.5+0.5:thigh_left".
 FaultSpec parse_fault_spec(const std::string& text);
 
+/// Throws std::invalid_argument when `fault` starts at or after the end of a scenario of
+/// `scenario_duration_s` (it would never be injected and the run would report success).
+void check_fault_within(const FaultSpec& fault, double scenario_duration_s,
+                        const std::string& scenario_name);
+
 /// What the simulated hardware must do this tick because of active faults.
 struct HardwareFaults {
   std::array<bool, kSideCount> drive_silent{};
   std::array<std::uint8_t, kSideCount> drive_error_code{};
-  std::array<double, kSideCount> drive_temperature_c{};  ///< NaN: leave to the thermal model
+  std::array<double, kSideCount> drive_temperature_c{};     ///< NaN: leave to the thermal model
   std::array<double, kSideCount> external_hip_torque_nm{};  ///< pushes the wearer's thigh
   bool bus_off = false;
 };
 
 class FaultInjector {
  public:
-  explicit FaultInjector(std::vector<FaultSpec> faults, double accel_range_g,
-                         double gyro_range_dps, SampleUnits units);
+  explicit FaultInjector(std::vector<FaultSpec> faults, double accel_range_g, double gyro_range_dps,
+                         SampleUnits units);
   /// The faults active at time t.
   bool active(const FaultSpec& f, double t_s) const noexcept {
     return t_s >= f.start_s && t_s < f.start_s + f.duration_s;

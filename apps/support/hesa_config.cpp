@@ -1,8 +1,10 @@
 #include "apps/support/hesa_config.hpp"
 
+#include <cstdio>
 #include <vector>
 
 #include "apps/support/calibration_file.hpp"
+#include "apps/support/config_limits.hpp"
 #include "config/loader.hpp"
 
 namespace hesa {
@@ -130,8 +132,10 @@ void describe(schema::Section& root, HesaConfig& c) {
   describe(root.section("wearer", "the person wearing the exoskeleton"), c.wearer);
   describe(root.section("control", "the control loop", &c.control_present), c.control);
   describe(root.section("devices", "the yIMU devices (formats.md device names)"), c.devices);
-  describe(root.section("safety", "the supervisor's limits (SAFETY.md): every key required"),
-           c.safety);
+  schema::Section& safety =
+      root.section("safety", "the supervisor's limits (SAFETY.md): every key required");
+  describe(safety, c.safety);
+  describe_engineering_override(safety, c.engineering_override);
   describe(root.section("actuators", "the hip drives", &c.actuators_present), c.actuators);
   describe(root.section("telemetry", "DDS telemetry", &c.telemetry_present), c.telemetry);
   describe(root.section("recording", "raw-log recording", &c.recording_present), c.recording);
@@ -153,7 +157,9 @@ HesaConfig load_hesa_config(const std::string& path) {
   schema::Section root;
   describe(root, c);
   config::load_file(path, root);
+  check_limits(c, path);
   load_calibration_files(c, path);
+  std::fputs(override_notes(c).c_str(), stderr);
   return c;
 }
 

@@ -117,6 +117,7 @@ struct HesaConfig {
   ControlConfig control;
   DevicesConfig devices;
   SafetyConfig safety;
+  std::string engineering_override = "none";  ///< safety.engineering_override (S37)
   bool actuators_present = false;
   ActuatorsConfig actuators;
   bool telemetry_present = false;

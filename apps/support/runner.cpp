@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/support/input_checks.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/output_files.hpp"
 #include "controller/runtime/realtime.hpp"
@@ -129,6 +130,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     rc.accel_range_g = loop.accel_range_g();
     rc.gyro_range_dps = loop.gyro_range_dps();
     rc.metadata = {{"source", "hesa run: " + loop.description()}, {"config", options.config_path}};
+    for (auto& kv : recording_metadata(config)) rc.metadata.push_back(std::move(kv));
     rec = std::make_unique<Recording>(RecordingPaths{dir + "/raw.csv", dir + "/ticks.csv",
                                                      dir + "/replay_out.csv", dir + "/events.csv"},
                                       rc, true);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/support/input_checks.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/setup.hpp"
 #include "apps/support/sim_plant.hpp"
@@ -116,6 +117,7 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   rc.gyro_range_dps = static_cast<int>(torso.gyro_range_dps);
   rc.metadata = {{"source", "hesa sim, scenario " + scenario.name},
                  {"seed", std::to_string(options.seed)}};
+  for (auto& kv : recording_metadata(config)) rc.metadata.push_back(std::move(kv));
   Recording recording({options.raw_log_path, options.tick_log_path, options.replay_out_path,
                        options.event_log_path},
                       rc, false);

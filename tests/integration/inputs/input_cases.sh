@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# One case of tests/integration/inputs/CMakeLists.txt: input_cases.sh CASE.
+# Environment: HESA (the binary), HESA_SOURCE_DIR, HESA_DATA_DIR or HESA_DEFAULT_DATA_DIR.
+set -u
+case_name=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+config="$HESA_SOURCE_DIR/config/hesa.yaml"
+data=${HESA_DATA_DIR:-$HESA_DEFAULT_DATA_DIR}
+
+fail() { echo "FAIL: $*"; exit 1; }
+# expect RC PATTERN -- CMD...: runs CMD, checks its exit code and that its output has PATTERN.
+expect() {
+  local rc=$1 pattern=$2
+  shift 3
+  local out
+  out=$("$@" 2>&1)
+  local got=$?
+  echo "\$ $*"; echo "$out" | tail -n 20
+  [ "$got" -eq "$rc" ] || fail "exit code $got, expected $rc"
+  [[ $out == *"$pattern"* ]] || fail "output lacks: $pattern"
+}
+variant() {  # variant OUT SED-EXPR: config/hesa.yaml edited
+  sed "$2" "$config" > "$1"
+  cmp -s "$1" "$config" && fail "sed '$2' changed nothing"
+  return 0
+}
+sim_short() {  # sim_short DIR CONFIG: a default_30s run, its outputs in DIR
+  "$HESA" sim --config "$2" --scenario default_30s --output-dir "$1" --no-plot --quiet \
+    > "$1.log" 2>&1 || { cat "$1.log"; fail "hesa sim failed"; }
+}
+
+case $case_name in
+S37_config_check_refuses_torque_max_above_drive_peak)
+  variant "$tmp/t60.yaml" 's/torque_max_nm: 12.0/torque_max_nm: 60.0/'
+  expect 1 "safety.torque_max_nm: 60 Nm is above the peak torque of actuators.left_hip (AK80-9" -- \
+    "$HESA" config check "$tmp/t60.yaml"
+  ;;
+S37_sim_refuses_to_start_on_torque_max_above_drive_peak)
+  variant "$tmp/t60.yaml" 's/torque_max_nm: 12.0/torque_max_nm: 60.0/'
+  expect 1 "safety.torque_max_nm: 60 Nm is above the peak torque" -- \
+    "$HESA" sim --config "$tmp/t60.yaml" --output-dir "$tmp/out" --no-plot --quiet
+  [ -e "$tmp/out/raw.csv" ] && fail "hesa sim started"
+  expect 1 "safety.torque_max_nm: 60 Nm is above the peak torque" -- \
+    "$HESA" run --config "$tmp/t60.yaml" --duration 1 --quiet
+  variant "$tmp/tilt.yaml" 's/trunk_tilt_limit_deg: 25.0/trunk_tilt_limit_deg: 90.0/'
+  expect 1 "safety.trunk_tilt_limit_deg: 90 is looser than the shipped default 25" -- \
+    "$HESA" sim --config "$tmp/tilt.yaml" --output-dir "$tmp/out" --no-plot --quiet
+  ;;
+S37_override_is_printed_at_start_and_recorded)
+  variant "$tmp/o.yaml" 's/trunk_tilt_limit_deg: 25.0 /trunk_tilt_limit_deg: 30.0 /;s/^  rejected_frames_limit_per_s: 10 .*/&\n  engineering_override: "tilt study, J. Doe"/'
+  expect 0 "safety.trunk_tilt_limit_deg = 30 (shipped 25)" -- "$HESA" config check "$tmp/o.yaml"
+  expect 0 "ENGINEERING OVERRIDE (safety.engineering_override): tilt study, J. Doe" -- \
+    "$HESA" sim --config "$tmp/o.yaml" --scenario default_30s --output-dir "$tmp/out" \
+    --no-plot --quiet
+  grep -q '^# engineering_override: tilt study, J. Doe$' "$tmp/out/raw.csv" ||
+    fail "the recording does not carry the override"
+  ;;
+run_duration_non_finite_or_negative_refused)
+  for d in inf nan -5 -inf 1e300; do
+    expect 2 "--duration: value $d is not a finite number in [0" -- \
+      "$HESA" run --config "$config" --duration "$d" --quiet
+  done
+  ;;
+numeric_options_refuse_nan_and_inf)
+  expect 2 "is not a finite number" -- "$HESA" monitor --duration nan
+  expect 2 "is not a finite number" -- "$HESA" monitor --wait inf
+  expect 2 "is not a finite number" -- "$HESA" record --config "$config" --output "$tmp/r.csv" \
+    --duration-s nan
+  expect 2 "is not a finite number" -- "$HESA" generate --output "$tmp/g.csv" --rate-hz nan
+  expect 2 "is not a finite number" -- "$HESA" imu status --config "$config" --duration-s nan
+  expect 2 "is not a finite number" -- "$HESA" imu emulate --port "$tmp/pty" --rate-hz nan
+  expect 2 "is not a finite number" -- "$HESA" imu emulate --port "$tmp/pty" --duration-s inf
+  expect 2 "is not a finite number" -- "$HESA" actuators check --emulate \
+    --drive right:ak_mit:1:ak80_9 --torque-max-nm nan
+  expect 2 "is not a finite number" -- "$HESA" actuators check --emulate \
+    --drive right:ak_mit:1:ak80_9 --timeout-s nan
+  expect 2 "is not a finite number" -- "$HESA" calibrate --thermal "$tmp/x.csv" \
+    --output "$tmp/c.yaml" --min-span-c nan
+  expect 2 "is not a finite number" -- "$HESA" calibrate --thermal "$tmp/x.csv" \
+    --output "$tmp/c.yaml" --reference-temperature-c inf
+  expect 2 "--cpu" -- "$HESA" run --config "$config" --cpu -3 --duration 1 --quiet
+  expect 1 "start must be a finite number" -- "$HESA" sim --config "$config" \
+    --fault imu_dropout@inf --output-dir "$tmp/out" --no-plot --quiet
+  expect 1 "start '5x' is not a number of seconds" -- "$HESA" sim --config "$config" \
+    --fault imu_dropout@5x --output-dir "$tmp/out" --no-plot --quiet
+  ;;
+sim_fault_after_scenario_end_refused)
+  expect 1 "starts at or after the end of scenario default_30s" -- "$HESA" sim \
+    --config "$config" --fault imu_dropout@999 --output-dir "$tmp/out" --no-plot --quiet
+  [ -e "$tmp/out/raw.csv" ] && fail "hesa sim ran"
+  expect 1 "starts at or after the end of scenario default_30s" -- "$HESA" sim \
+    --config "$config" --fault imu_dropout@30 --output-dir "$tmp/out" --no-plot --quiet
+  ;;
+S23_single_chip_log_with_dual_chip_file_refused)
+  "$HESA" generate --scenario default_30s --single-chip --output "$tmp/single.csv" --quiet ||
+    fail "hesa generate failed"
+  expect 1 "device torso: the file says chips: 2, the log has" -- "$HESA" replay \
+    --config "$config" --input "$tmp/single.csv" --output "$tmp/out1.csv" --quiet
+  [ -e "$tmp/out1.csv" ] && fail "hesa replay ran"
+  "$HESA" generate --scenario default_30s --output "$tmp/dual.csv" --quiet || fail "generate"
+  expect 0 "final mode" -- "$HESA" replay --config "$config" --input "$tmp/dual.csv" \
+    --output "$tmp/out2.csv" --quiet
+  ;;
+S23_real_walking_log_with_dual_chip_file_names_the_matching_file)
+  log="$data/walking/tum_walk4.raw.csv"
+  [ -f "$log" ] || fail "real walking log $log not found (set HESA_DATA_DIR)"
+  expect 1 "use config/replay-tum-walk4.yaml" -- "$HESA" replay --config "$config" \
+    --input "$log" --output "$tmp/out3.csv" --quiet
+  expect 1 "samples/s in the log, below control.rate_hz 500" -- "$HESA" replay \
+    --config "$config" --input "$log" --output "$tmp/out4.csv" --quiet
+  expect 0 "final mode" -- "$HESA" replay --config "$HESA_SOURCE_DIR/config/replay-tum-walk4.yaml" \
+    --input "$log" --output "$tmp/out5.csv" --quiet
+  ;;
+torso_only_log_refused_naming_the_missing_devices)
+  "$HESA" generate --scenario default_30s --output "$tmp/dual.csv" --quiet || fail "generate"
+  grep -v ',thigh_left,\|,thigh_right,' "$tmp/dual.csv" > "$tmp/torso.csv"
+  expect 1 "device thigh_left of the device file has no rows" -- "$HESA" replay \
+    --config "$config" --input "$tmp/torso.csv" --output "$tmp/out6.csv" --quiet
+  expect 1 "device thigh_right of the device file has no rows" -- "$HESA" replay \
+    --config "$config" --input "$tmp/torso.csv" --output "$tmp/out7.csv" --quiet
+  ;;
+ticks_from_another_config_refused)
+  sim_short "$tmp/run" "$config"
+  grep -q '^# config_id: [0-9a-f]\{16\}$' "$tmp/run/raw.csv" || fail "no config_id in raw.csv"
+  expect 0 "final mode" -- "$HESA" replay --config "$config" --input "$tmp/run/raw.csv" \
+    --ticks "$tmp/run/ticks.csv" --output "$tmp/out8.csv" --quiet
+  variant "$tmp/other.yaml" 's/peak_torque: 0.08 /peak_torque: 0.04 /'
+  expect 1 "was recorded with another device file" -- "$HESA" replay --config "$tmp/other.yaml" \
+    --input "$tmp/run/raw.csv" --ticks "$tmp/run/ticks.csv" --output "$tmp/out9.csv" --quiet
+  # Without --ticks another device file is a legitimate what-if replay.
+  expect 0 "final mode" -- "$HESA" replay --config "$tmp/other.yaml" \
+    --input "$tmp/run/raw.csv" --output "$tmp/out10.csv" --quiet
+  ;;
+ticks_without_config_id_replay_with_a_note)
+  sim_short "$tmp/run" "$config"
+  grep -v '^# config_id: ' "$tmp/run/raw.csv" > "$tmp/old.csv"
+  expect 0 "no config_id metadata (recorded before recordings carried one)" -- "$HESA" replay \
+    --config "$config" --input "$tmp/old.csv" --ticks "$tmp/run/ticks.csv" \
+    --output "$tmp/out11.csv" --quiet
+  ;;
+*)
+  fail "unknown case $case_name"
+  ;;
+esac
+echo PASS
