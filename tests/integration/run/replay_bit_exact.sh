@@ -9,9 +9,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # This shared VM overruns now and then; the default S11 limits (2 consecutive, 0.1 % in 1 s)
 # would then latch deadline_overrun and the run would never assist: loosened to the schema's
-# maxima here, since this test is about replay, not S11.
+# maxima here, since this test is about replay, not S11 (S37: with an engineering override).
 sed -e 's|overrun_consecutive_limit: 2 |overrun_consecutive_limit: 10 |' \
-    -e 's|overrun_share_limit: 0.001 |overrun_share_limit: 0.1 |' config/hesa.yaml >"$tmp/hesa.yaml"
+    -e 's|overrun_share_limit: 0.001 |overrun_share_limit: 0.1 |' \
+    -e 's|^  rejected_frames_limit_per_s: 10 .*|&\n  engineering_override: "replay test on a shared VM: S11 loosened"|' \
+    config/hesa.yaml >"$tmp/hesa.yaml"
 grep -q "overrun_share_limit: 0.1 " "$tmp/hesa.yaml" || { echo "FAIL: could not loosen S11"; exit 1; }
 "$HESA" run --config "$tmp/hesa.yaml" --duration 20 --domain 152 --record "$tmp/rec" >"$tmp/run.out" 2>&1
 cat "$tmp/run.out"
