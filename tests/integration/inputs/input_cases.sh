@@ -139,6 +139,23 @@ ticks_without_config_id_replay_with_a_note)
     --config "$config" --input "$tmp/old.csv" --ticks "$tmp/run/ticks.csv" \
     --output "$tmp/out11.csv" --quiet
   ;;
+S23_dual_chip_device_losing_chip2_is_faulty | S23_chip_reading_all_zeros_is_faulty)
+  "$HESA" generate --scenario default_30s --output "$tmp/dual.csv" --quiet || fail "generate"
+  # thigh_left's chip 2 from 15 s on: no cells (stopped reporting) or all zeros.
+  cells=",,,,,,"
+  [ "$case_name" = S23_chip_reading_all_zeros_is_faulty ] && cells="0,0,0,0,0,0,0"
+  awk -F, -v OFS=, -v cells="$cells" '
+    /^#/ || /^t_ns/ { print; next }
+    first == "" { first = $1 }
+    $2 == "thigh_left" && $1 - first > 15e9 {
+      print $1, $2, $3, $4, $5, $6, $7, $8, $9, $10, cells; next }
+    { print }' "$tmp/dual.csv" > "$tmp/lost.csv"
+  grep -q ",thigh_left,.*,$cells\$" "$tmp/lost.csv" || fail "no row edited"
+  expect 0 "faults: none" -- "$HESA" replay --config "$config" --input "$tmp/dual.csv" \
+    --output "$tmp/out1.csv" --assist --quiet
+  expect 0 "chip_disagreement" -- "$HESA" replay --config "$config" --input "$tmp/lost.csv" \
+    --output "$tmp/out2.csv" --assist --quiet
+  ;;
 *)
   fail "unknown case $case_name"
   ;;
