@@ -56,17 +56,17 @@ std::vector<DriveAtJoint> drives(const HesaConfig& c) {
   for (std::size_t i = 0; i < kSideCount; ++i) {
     const ActuatorConfig& a = c.actuators.hip[i];
     if (!a.present) continue;
-    const auto model = static_cast<can::AkModel>(a.model_index);
+    const can::AkModel model = a.model;
     const can::AkModelRanges& r = table[model];
     DriveAtJoint d;
     d.peak_torque_nm = r.torque_limit_nm * a.gear_ratio;
     // The MIT-mode velocity range (REFERENCE.md section 5) bounds what an AK drive can report;
     // a CiA 402 drive's speed range is its own setting, not in the table.
-    d.speed_limit_deg_s = a.protocol() == ActuatorProtocol::kCia402
+    d.speed_limit_deg_s = a.protocol == ActuatorProtocol::kCia402
                               ? std::numeric_limits<double>::infinity()
                               : r.velocity_limit_rad_s / a.gear_ratio * kDegPerRad;
     d.hip = "actuators." + std::string(kSideNames[i]) + "_hip";
-    d.model = std::string(can::kAkModelNames[a.model_index]);
+    d.model = std::string(can::kAkModelNames[static_cast<std::size_t>(a.model)]);
     d.gear_ratio = a.gear_ratio;
     out.push_back(d);
   }
@@ -83,9 +83,10 @@ std::string check_ranges(const schema::Section& s, const std::string& path) {
       v = *f.real;
     } else if (f.integer != nullptr) {
       v = static_cast<double>(*f.integer);
-    } else if (f.choice != nullptr) {
-      if (*f.choice >= f.choices.size())
-        return key + " = " + number(static_cast<double>(*f.choice)) + " is not one of its " +
+    } else if (f.choice) {
+      const std::size_t index = *f.choice;
+      if (index >= f.choices.size())
+        return key + " = " + number(static_cast<double>(index)) + " is not one of its " +
                number(static_cast<double>(f.choices.size())) + " choices";
       continue;
     } else {

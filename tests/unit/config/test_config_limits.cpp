@@ -204,7 +204,7 @@ TEST(ConfigLimits, S37_live_strategy_change_checked_against_the_same_limits) {
   next.hesa_phase.second_harmonic_ratio = 1.0;  // the shape reaches 2 x peak = 15 Nm
   EXPECT_NE(check_strategy_change(running, next), "");
   next = running.cycle.assist;
-  next.torque_unit = static_cast<std::size_t>(controller::TorqueUnit::kNm);
+  next.torque_unit = controller::TorqueUnit::kNm;
   next.hesa_phase.peak_torque = 0.08;  // 0.08 Nm: fine
   EXPECT_EQ(check_strategy_change(running, next), "");
   next.hesa_phase.peak_torque = 40.0;  // outside the schema's range, never loaded
@@ -216,7 +216,7 @@ TEST(ConfigLimits, S37_live_strategy_change_checked_against_the_same_limits) {
   next.ramp_in_s = 0.1;  // S5
   EXPECT_NE(check_strategy_change(running, next), "");
   next = running.cycle.assist;
-  next.strategy = static_cast<std::size_t>(controller::StrategyKind::kDelayedFeedback);
+  next.strategy = controller::StrategyKind::kDelayedFeedback;
   next.delayed_feedback.gain = 1.0;  // 75 Nm
   EXPECT_NE(check_strategy_change(running, next).find("assist.delayed_feedback.gain"),
             std::string::npos);
