@@ -4,11 +4,8 @@
 set -u
 root=${1:?usage: check_file_length.sh REPO_ROOT}
 limit=400
-# Longer than the limit today; each is split, and removed from this list, with its next change.
-not_yet=(
-  estimation/orientation_filter.cpp
-  tests/unit/orientation/test_orientation_filter.cpp
-)
+# Files allowed over the limit (none: keep it so; a file listed here says why).
+not_yet=()
 cd "$root" || exit 2
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   mapfile -t files < <(git ls-files -- '*.cpp' '*.hpp' '*.h')
@@ -30,4 +27,4 @@ for f in "${files[@]}"; do
   fi
 done
 [ "$long" -eq 0 ] || exit 1
-echo "checked ${#files[@]} source files: none over $limit lines (but the listed ones)"
+echo "checked ${#files[@]} source files: none over $limit lines"

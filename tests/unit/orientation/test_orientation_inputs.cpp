@@ -19,10 +19,8 @@ namespace {
 constexpr double kG = kStandardGravity_m_s2;
 const Vec3 kUp = Vec3::UnitZ();
 
-
 /// Rotation angle of q (rad, in [0, π]).
 double angle_rad(const Quat& q) { return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())); }
-
 
 bool has(const OrientationFilter& f, OrientationFlag flag) {
   return has_flag(f.state().flags, flag);
