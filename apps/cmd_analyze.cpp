@@ -16,6 +16,7 @@
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
 #include "apps/support/imu_report.hpp"
+#include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "estimation/imu_characterisation.hpp"
 
@@ -32,6 +33,7 @@ struct AnalyzeOptions {
   std::string thermal;
   bool suggest_config = false;
   bool no_plots = false;
+  bool force = false;
 };
 
 struct LoadedDevice {
@@ -99,7 +101,7 @@ int run_analyze(const AnalyzeOptions& o) {
         "gnuplot-nox), or pass --no-plots for the report without plots");
   }
   const fs::path dir(o.output);
-  fs::create_directories(dir);
+  prepare_output_directory(o.output, o.force);  // a report never mixes with an older one
   const auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   // One progress line per phase (stderr), each said when the phase starts.
@@ -186,6 +188,7 @@ void register_analyze(CLI::App& root, Commands& commands) {
   cmd->add_flag("--suggest-config", o->suggest_config,
                 "print the filter and rest-detection parameters the measurements imply");
   cmd->add_flag("--no-plots", o->no_plots, "report without PNG plots (no gnuplot needed)");
+  cmd->add_flag("--force", o->force, "write into an existing, non-empty --output directory");
   commands.push_back({cmd, [o] { return run_analyze(*o); }});
 }
 

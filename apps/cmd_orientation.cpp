@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "apps/command.hpp"
+#include "apps/support/output_files.hpp"
 #include "common/schema.hpp"
 #include "config/loader.hpp"
 #include "drivers/log/imu_csv.hpp"
@@ -35,6 +36,7 @@ struct OrientationOptions {
   double bias_from_rest_s = 0.0;
   std::vector<double> bias_rad_s;
   bool print_config = false;
+  bool force = false;
 };
 
 /// The default `orientation:` block (what --print-config prints and the docs quote).
@@ -107,6 +109,7 @@ int run(const OrientationOptions& o) {
     filter.set_gyro_bias(Vec3(o.bias_rad_s[0], o.bias_rad_s[1], o.bias_rad_s[2]));
   }
 
+  check_outputs({o.input, o.config_file}, {o.output}, o.force);
   log::ImuCsvReader reader;
   reader.open(o.input);  // a malformed file throws FormatError (file, line, column)
   std::ofstream out(o.output, std::ios::binary);
@@ -169,6 +172,8 @@ void register_orientation(CLI::App& root, Commands& commands) {
   sub->add_option("--bias", options->bias_rad_s, "start from this gyro bias, rad/s: X,Y,Z")
       ->delimiter(',')
       ->expected(3);
+  sub->add_flag("--force", options->force,
+                "replace an existing output file (an output that is an input is always refused)");
   sub->add_flag("--print-config", options->print_config,
                 "print the default `orientation:` block and exit");
   commands.push_back({sub, [options] { return run(*options); }});

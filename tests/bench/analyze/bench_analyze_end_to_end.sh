@@ -28,12 +28,12 @@ for i in $(seq 1 "$runs"); do
   out=$(mktemp -d "$dir/report.XXXXXX")
   load_before=$(cut -d' ' -f1 /proc/loadavg)
   t=$( { time "$hesa" analyze --config "$root/config/hesa.yaml" --input "$log" --device torso \
-           --output "$out" --suggest-config > /dev/null 2> "$out/stderr.txt"; } 2>&1 )
+           --output "$out" --suggest-config > /dev/null 2> "$out.stderr.txt"; } 2>&1 )
   load_after=$(cut -d' ' -f1 /proc/loadavg)
   read -r wall user sys <<< "$t"
   cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.2f", u + s }')
   echo "run $i: wall ${wall} s, CPU ${cpu} s (user ${user}, sys ${sys}), load ${load_before} -> ${load_after}"
-  echo "       $(tail -n 1 "$out/stderr.txt")"
+  echo "       $(tail -n 1 "$out.stderr.txt")"
   [ -s "$out/report.md" ] && [ -s "$out/allan_acc.png" ] || { echo "run $i: no report" >&2; exit 1; }
-  rm -rf "$out"
+  rm -rf "$out" "$out.stderr.txt"
 done
