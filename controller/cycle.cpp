@@ -100,8 +100,11 @@ void Cycle::estimate_device(DeviceId id, const DeviceBatch& batch) noexcept {
     f.gyro_disagreement_rad_s = std::max(f.gyro_disagreement_rad_s, ds.gyro_disagreement_rad_s);
     // S23: a dead chip of a dual-chip device is the extreme disagreement — the redundancy
     // the design buys is gone — not a reason to carry on quietly on the other chip.
-    if (batch.samples[k].has_chip2 && (ds.flags.test(estimation::DeviceFlag::kChip1Dead) ||
-                                       ds.flags.test(estimation::DeviceFlag::kChip2Dead))) {
+    // A dual-chip device whose chip 2 stopped reporting (samples without it) is the same.
+    const bool dual_chip =
+        batch.samples[k].has_chip2 || config_.estimation.devices[index(id)].expected_chips == 2;
+    if (dual_chip && (ds.flags.test(estimation::DeviceFlag::kChip1Dead) ||
+                      ds.flags.test(estimation::DeviceFlag::kChip2Dead))) {
       f.accel_disagreement_m_s2 = std::numeric_limits<double>::infinity();
       f.gyro_disagreement_rad_s = std::numeric_limits<double>::infinity();
     }

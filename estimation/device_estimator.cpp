@@ -114,6 +114,9 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
     if (dead) flags.set(c == 0 ? DeviceFlag::kChip1Dead : DeviceFlag::kChip2Dead);
     use[c] = chips[c].finite && !dead;
   }
+  // S23: chip 2 of a dual-chip device that stopped reporting is a dead chip, not a single-chip
+  // device.
+  if (!sample.has_chip2 && config_.expected_chips == 2) flags.set(DeviceFlag::kChip2Dead);
   if (!use[0] && !use[1]) {
     flags.set(DeviceFlag::kInvalidSample);
     state_.flags = flags;
@@ -138,6 +141,12 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
     if (resting_before) {
       for (std::size_t c = 0; c < chip_count; ++c) {
         if (use[c]) calibrators_[c].add(to_imu_si(chips[c].si, chips[c].temperature_c), dt);
+      }
+      if (use[0] && use[1]) {
+        state_.calibration_difference_sum_m_s2 +=
+            chips[0].si.head<3>().matrix() -
+            fusion_.chip2_to_chip1() * chips[1].si.head<3>().matrix();
+        state_.calibration_difference_count += 1.0;
       }
     } else {
       for (auto& cal : calibrators_) cal.discard_pose();
@@ -167,6 +176,8 @@ bool DeviceEstimator::update(const DeviceSample& sample, SampleUnits units) noex
   } else if (state_.calibrating) {
     state_.calibration_accel_sum_m_s2.setZero();
     state_.calibration_count = 0.0;
+    state_.calibration_difference_sum_m_s2.setZero();
+    state_.calibration_difference_count = 0.0;
   }
 
   // Filters and orientation.
@@ -196,6 +207,8 @@ void DeviceEstimator::begin_calibration() noexcept {
   state_.calibrating = true;
   state_.calibration_accel_sum_m_s2.setZero();
   state_.calibration_count = 0.0;
+  state_.calibration_difference_sum_m_s2.setZero();
+  state_.calibration_difference_count = 0.0;
 }
 
 bool DeviceEstimator::finish_calibration() noexcept {
@@ -233,6 +246,19 @@ bool DeviceEstimator::finish_calibration() noexcept {
   // restart its estimate from zero, or the bias would be removed twice.
   orientation_.set_gyro_bias(Vec3::Zero());
   set_bias(bias);
+  // The chips' offset difference seen standing, after the new biases; one larger than the S23
+  // threshold is not taken out (the device stays disagreeing: a chip that far off is faulty).
+  if (state_.calibration_difference_count > 0.0) {
+    const Mat3& to_chip1 = fusion_.chip2_to_chip1();
+    const Vec3 offset =
+        state_.calibration_difference_sum_m_s2 / state_.calibration_difference_count -
+        (bias[0].accel_m_s2 - to_chip1 * bias[1].accel_m_s2);
+    ImuChannels channels = ImuChannels::Zero();
+    if (offset.allFinite() && offset.norm() <= config_.disagreement_accel_m_s2) {
+      channels.head<3>() = offset.array();
+    }
+    fusion_.set_difference_offset(channels);
+  }
   return true;
 }
 

@@ -25,18 +25,18 @@ namespace hesa::estimation {
 /// Status bits of one device after its latest update.
 enum class DeviceFlag : std::uint16_t {
   kNone = 0,
-  kSaturated = 1u << 0,        ///< a channel of a used chip at full scale this sample
-  kDisagreement = 1u << 1,     ///< chips disagree above the warning thresholds this sample
-  kNotCalibrated = 1u << 2,    ///< no static bias yet
-  kInvalidSample = 1u << 3,    ///< no usable chip (non-finite or dead): sample rejected
-  kBadTimestamp = 1u << 4,     ///< stamp not after the previous one: sample rejected
-  kChip1Dead = 1u << 5,        ///< all-zero or stuck (constant) chip 1, left out of the fusion
+  kSaturated = 1u << 0,      ///< a channel of a used chip at full scale this sample
+  kDisagreement = 1u << 1,   ///< chips disagree above the warning thresholds this sample
+  kNotCalibrated = 1u << 2,  ///< no static bias yet
+  kInvalidSample = 1u << 3,  ///< no usable chip (non-finite or dead): sample rejected
+  kBadTimestamp = 1u << 4,   ///< stamp not after the previous one: sample rejected
+  kChip1Dead = 1u << 5,      ///< all-zero or stuck (constant) chip 1, left out of the fusion
   kChip2Dead = 1u << 6,
   kResting = 1u << 7,
   kCalibrating = 1u << 8,
   kOrientationInvalid = 1u << 9,  ///< not initialised yet or recovered from a non-finite state
-  kTimeGap = 1u << 10,         ///< dt above max_dt_s (integrated with max_dt_s)
-  kNoTemperature = 1u << 11,   ///< temperature missing: no thermal compensation this sample
+  kTimeGap = 1u << 10,            ///< dt above max_dt_s (integrated with max_dt_s)
+  kNoTemperature = 1u << 11,      ///< temperature missing: no thermal compensation this sample
 };
 using DeviceFlags = BitSet<DeviceFlag>;
 
@@ -47,9 +47,13 @@ struct DeviceEstimatorConfig {
   RestDetectorConfig rest;
   StaticBiasConfig static_bias;
   DeviceOrientationFilterConfig orientation;
-  double max_dt_s = 0.1;                      ///< longer steps are flagged and clamped
-  std::int64_t dead_chip_samples = 100;       ///< identical raw readings in a row = dead chip
-  double disagreement_accel_m_s2 = 2.0;       ///< warning flag (the supervisor owns S23)
+  double max_dt_s = 0.1;                 ///< longer steps are flagged and clamped
+  std::int64_t dead_chip_samples = 100;  ///< identical raw readings in a row = dead chip
+  /// Chips the device has (the device file's devices.<name>.chips, copied in by the composition
+  /// root; not a key here): 2 makes a sample without chip 2 a dead chip 2 (S23: no silent
+  /// single-chip fallback); 0 takes each sample as it comes.
+  std::int64_t expected_chips = 0;
+  double disagreement_accel_m_s2 = 2.0;                 ///< warning flag (the supervisor owns S23)
   double disagreement_gyro_rad_s = 0.3490658503988659;  ///< 20 °/s
 };
 
@@ -69,13 +73,13 @@ struct DeviceCalibration {
 
 struct DeviceEstimatorState {
   Quat sensor_to_world = Quat::Identity();
-  ImuSi measurement;              ///< compensated, fused, filtered; device axes
+  ImuSi measurement;  ///< compensated, fused, filtered; device axes
   double accel_disagreement_m_s2 = 0.0;
   double gyro_disagreement_rad_s = 0.0;
   FusionSource source = FusionSource::kNone;
   SaturationMask chip1_saturated = 0;
   SaturationMask chip2_saturated = 0;
-  DeviceFlags flags;              ///< of the latest update (kNotCalibrated persists)
+  DeviceFlags flags;  ///< of the latest update (kNotCalibrated persists)
   std::int64_t last_stamp_ns = 0;
   bool has_stamp = false;
   std::uint64_t accepted_samples = 0;
@@ -85,6 +89,10 @@ struct DeviceEstimatorState {
   bool calibrating = false;
   Vec3 calibration_accel_sum_m_s2 = Vec3::Zero();  ///< fused, bias-free gravity, standing
   double calibration_count = 0.0;
+  /// Standing: sum of a1 − M·a2 before bias removal, and its count (the chips' offset difference
+  /// that finish_calibration() takes out of the S23 disagreement).
+  Vec3 calibration_difference_sum_m_s2 = Vec3::Zero();
+  double calibration_difference_count = 0.0;
 };
 
 class DeviceEstimator {

@@ -32,8 +32,8 @@ enum class FusionSource : std::uint8_t { kBoth, kChip1Only, kChip2Only, kNone };
 struct FusionOutput {
   ImuSi fused;  ///< chip 1's axes (the device axes)
   FusionSource source = FusionSource::kNone;
-  double accel_disagreement_m_s2 = 0.0;  ///< ‖a1 − M·a2‖, 0 with fewer than two chips
-  double gyro_disagreement_rad_s = 0.0;  ///< ‖g1 − M·g2‖
+  double accel_disagreement_m_s2 = 0.0;  ///< ‖a1 − M·a2 − offset‖, 0 with fewer than two chips
+  double gyro_disagreement_rad_s = 0.0;  ///< ‖g1 − M·g2 − offset‖
 };
 
 class DualChipFusion {
@@ -51,6 +51,13 @@ class DualChipFusion {
                                            double temperature2_c, bool use2) const noexcept;
 
   const Mat3& chip2_to_chip1() const noexcept { return chip2_to_chip1_; }
+
+  /// The constant part of c1 − M·c2 measured while standing (the chips' zero-g offsets
+  /// differ by up to ~0.1 g per axis on MPU-6050s), taken out of the disagreement: S23 then
+  /// checks that the chips agree in what they measure, not in their factory offsets. Zero until
+  /// set; the fused output is not changed by it.
+  void set_difference_offset(const ImuChannels& offset) noexcept { difference_offset_ = offset; }
+  const ImuChannels& difference_offset() const noexcept { return difference_offset_; }
 
  private:
   /// M·v, by index and sign when M is a signed permutation (every right-angle mounting, the
@@ -72,6 +79,7 @@ class DualChipFusion {
   }
 
   Mat3 chip2_to_chip1_ = Mat3::Identity();
+  ImuChannels difference_offset_ = ImuChannels::Zero();
   bool signed_permutation_ = false;
   std::array<Eigen::Index, 3> axis_{0, 1, 2};
   std::array<double, 3> sign_{1.0, 1.0, 1.0};
@@ -90,7 +98,7 @@ inline FusionOutput DualChipFusion::fuse(const ImuChannels& c1, double t1, bool 
     out.fused = to_imu_si(0.5 * (c1 + m2), 0.5 * (t1 + t2));
     // ‖a1 − M·a2‖ and ‖g1 − M·g2‖ side by side, summed (x² + y²) + z² as before: the squares'
     // pairs (ax ay) (az gx) (gy gz) regrouped as (ax gx) (ay gy) (az gz), one square root pair.
-    const ImuChannels d = (c1 - m2).square();
+    const ImuChannels d = (c1 - m2 - difference_offset_).square();
     const DoublePair p0 = load_pair(d.data()), p1 = load_pair(d.data() + 2),
                      p2 = load_pair(d.data() + 4);
     const DoublePair xs = __builtin_shufflevector(p0, p1, 0, 3);

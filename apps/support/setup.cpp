@@ -20,6 +20,7 @@ controller::CycleConfig make_cycle_config(const HesaConfig& file, SampleUnits un
     est.conversion.accel_range_g = static_cast<double>(dev.accel_range_g);
     est.conversion.gyro_range_dps = static_cast<double>(dev.gyro_range_dps);
     est.fusion.chip2_rotation_xyz_deg = dev.chip2_rotation_xyz_deg;
+    est.expected_chips = dev.chips;  // S23: a dual-chip device refuses single-chip samples
     if (recorded && units == SampleUnits::kRaw) {
       if ((recorded->accel_range_g != dev.accel_range_g ||
            recorded->gyro_range_dps != dev.gyro_range_dps) &&
