@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   const std::size_t n = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
   const auto traj = trajectory(0.0);
   estimation::GaitPhaseConfig gc;
-  gc.method = method;
+  gc.method = static_cast<estimation::PhaseMethod>(method);
   controller::AssistConfig ac;
   ac.strategy = controller::StrategyKind::kHesaPhase;
   Rig r{estimation::GaitPhaseEstimator(gc), controller::AssistController(ac, 75.0, kDt), {}};
