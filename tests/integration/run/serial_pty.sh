@@ -31,6 +31,11 @@ for d in ("torso", "thigh_left", "thigh_right"):
 old_t = "  stream_timeout_s: 0.02 "
 assert old_t in s, "config/hesa.yaml no longer has safety.stream_timeout_s: 0.02"
 s = s.replace(old_t, "  stream_timeout_s: 0.2  ", 1)
+# Looser than the shipped default: S37 wants the reason.
+old_r = "  rejected_frames_limit_per_s: 10 "
+assert old_r in s, "config/hesa.yaml no longer has safety.rejected_frames_limit_per_s: 10"
+i = s.index("\n", s.index(old_r)) + 1
+s = s[:i] + '  engineering_override: "serial pty test: stream timeout for burst reads of ptys"\n' + s[i:]
 a, t = s.index("\nactuators:"), s.index("\ntelemetry:")
 s = s[:a] + "\n" + s[t:]
 open(tmp + "/serial.yaml", "w").write(s)

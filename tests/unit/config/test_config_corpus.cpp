@@ -16,6 +16,10 @@
 namespace hesa {
 namespace {
 
+/// safety.engineering_override (S37): the reason for a looser-than-shipped value; optional by
+/// design, and a text, so it is not one of SAFETY.md's required numbers tested here.
+constexpr const char* kOverrideKey = "engineering_override";
+
 namespace fs = std::filesystem;
 const fs::path kBadDir = fs::path(HESA_SOURCE_DIR) / "tests/data/config/bad";
 const fs::path kDefaultFile = fs::path(HESA_SOURCE_DIR) / "config/hesa.yaml";
@@ -155,6 +159,7 @@ class S34_every_safety_key : public ::testing::Test {
 TEST_F(S34_every_safety_key, MissingIsRefusedByName) {
   std::size_t count = 0;
   for (const auto& f : safety_->fields()) {
+    if (f.key == kOverrideKey) continue;  // the S37 override's reason: optional, not a number
     ASSERT_TRUE(f.required) << f.key << ": a safety key has no default";
     std::size_t line = 0;
     const std::string msg = refusal_of(with_line(f.key, "", line));
@@ -168,6 +173,7 @@ TEST_F(S34_every_safety_key, MissingIsRefusedByName) {
 
 TEST_F(S34_every_safety_key, OutOfRangeNonFiniteAndWrongTypeAreRefusedWithLine) {
   for (const auto& f : safety_->fields()) {
+    if (f.key == kOverrideKey) continue;  // the S37 override's reason: optional, not a number
     SCOPED_TRACE(f.key);
     const bool integer = f.type == schema::Type::kInteger;
     const std::string above = integer ? std::to_string(static_cast<long long>(f.max) + 1)
@@ -197,6 +203,7 @@ TEST_F(S34_every_safety_key, OutOfRangeNonFiniteAndWrongTypeAreRefusedWithLine) 
 
 TEST_F(S34_every_safety_key, AtItsBoundsIsAccepted) {
   for (const auto& f : safety_->fields()) {
+    if (f.key == kOverrideKey) continue;  // the S37 override's reason: optional, not a number
     SCOPED_TRACE(f.key);
     for (double bound : {f.min, f.max}) {
       // Bounds that break an ordering (derate start vs limit, ratio min vs max) are refused by
