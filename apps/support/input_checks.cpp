@@ -52,6 +52,7 @@ std::array<LogDeviceSummary, kDeviceCount> summarise_raw_log(const std::string& 
                                                              double max_seconds) {
   log::RawLogReader reader;
   reader.open(raw_path);
+  reader.tolerate_torn_tail(true);  // a cut recording is the replay's to report (S32)
   std::array<LogDeviceSummary, kDeviceCount> out{};
   std::array<std::vector<double>, kDeviceCount> intervals;
   std::array<std::int64_t, kDeviceCount> last{};
