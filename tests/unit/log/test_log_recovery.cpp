@@ -106,9 +106,10 @@ TEST(S32LogRecovery, JumpInTheStrictParserIsRefusedToo) {
       "# units: si\n"
       "t_ns,device,seq,a1x,a1y,a1z,g1x,g1y,g1z,temp1,a2x,a2y,a2z,g2x,g2y,g2z,temp2\n";
   const std::string cells = ",0.1,9.8,0.2,0.01,0.02,0.03,30.5,,,,,,,\n";
+  const std::string text =
+      si_header + "1000000000,torso,0" + cells + "900000000000,torso,1" + cells;
   RawLogReader reader;
-  reader.open_string(si_header + "1000000000,torso,0" + cells + "900000000000,torso,1" + cells,
-                     "jump.csv");
+  reader.open_string(text, "jump.csv");  // the reader does not copy: text outlives it
   DeviceSample s;
   ASSERT_TRUE(reader.next(s));
   try {
