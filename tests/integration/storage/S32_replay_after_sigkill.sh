@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$HESA_SOURCE_DIR"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/full_disk.sh"
 "$HESA" run --config config/hesa.yaml --duration 60 --domain 175 --record "$tmp/rec" \
   --no-realtime --quiet >"$tmp/run.out" 2>&1 &
 pid=$!
@@ -19,13 +20,5 @@ cat "$tmp/replay.out"
 # Killed between two flushes, the files may also end on whole lines with the tick log behind
 # the raw log: then the replay simply ends with the tick log. Either way it must be exact.
 grep "the raw log ends first\|the last line is torn" "$tmp/replay.out" || echo "(the tick log ends first: no cut to report)"
-# Compare the rows both files hold whole: the recorded replay-out may end earlier (its last
-# rows were still buffered) or in a torn line.
-n=$(($(wc -l <"$tmp/replay.csv") - 1))
-m=$(($(wc -l <"$tmp/rec/replay_out.csv") - 1))
-[ "$m" -lt "$n" ] && n=$m
-[ "$n" -gt 1000 ] || { echo "FAIL: only $n rows replayed"; exit 1; }
-head -n "$n" "$tmp/rec/replay_out.csv" >"$tmp/recorded.head"
-head -n "$n" "$tmp/replay.csv" >"$tmp/replayed.head"
-cmp "$tmp/recorded.head" "$tmp/replayed.head" || { echo "FAIL: replay differs from the run"; exit 1; }
+replay_matches_recording
 echo "PASS: $n ticks replay exactly"

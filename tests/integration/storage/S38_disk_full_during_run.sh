@@ -28,13 +28,5 @@ cp -r "$tmp/full/rec" "$tmp/rec"
 "$HESA" replay --config config/hesa.yaml --input "$tmp/rec/raw.csv" --ticks "$tmp/rec/ticks.csv" \
   --output "$tmp/replay.csv" --quiet >"$tmp/replay.out" 2>&1 || { cat "$tmp/replay.out"; echo "FAIL: replay refused"; exit 1; }
 cat "$tmp/replay.out"
-# Compare the rows both files hold whole: the recorded replay-out may end earlier (its last
-# rows were still buffered) or in a torn line.
-n=$(($(wc -l <"$tmp/replay.csv") - 1))
-m=$(($(wc -l <"$tmp/rec/replay_out.csv") - 1))
-[ "$m" -lt "$n" ] && n=$m
-[ "$n" -gt 1000 ] || { echo "FAIL: only $n rows replayed"; exit 1; }
-head -n "$n" "$tmp/rec/replay_out.csv" >"$tmp/recorded.head"
-head -n "$n" "$tmp/replay.csv" >"$tmp/replayed.head"
-cmp "$tmp/recorded.head" "$tmp/replayed.head" || { echo "FAIL: replay differs from the run"; exit 1; }
+replay_matches_recording
 echo "PASS: recording stopped after $ticks ticks; $n ticks replay exactly"
