@@ -157,8 +157,9 @@ std::vector<LooserValue> looser_than_shipped(const SafetyConfig& safety) {
   std::vector<LooserValue> out;
   const auto& table = shipped_safety_values();
   for (const auto& [key, value] : safety_values(safety)) {
+    const auto& name = key;  // a lambda may not capture a structured binding (C++20, clang 14)
     const auto it = std::find_if(table.begin(), table.end(),
-                                 [&](const ShippedSafetyValue& s) { return key == s.key; });
+                                 [&](const ShippedSafetyValue& s) { return name == s.key; });
     if (it == table.end()) {
       // Fail closed: a safety key without a shipped value counts as looser.
       out.push_back({"safety." + key, value, std::nan("")});

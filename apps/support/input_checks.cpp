@@ -31,8 +31,8 @@ std::string config_identity(const HesaConfig& config) {
   *copy = config;  // describe() applies defaults to its targets
   const std::string text = config::to_yaml(root);
   std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    h ^= c;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;
   }
   char buf[17];
