@@ -45,6 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const hesa::schema::Section* safety = first->root.find_section("safety");
   for (const auto& f : safety->fields()) {
+    if (f.real == nullptr && f.integer == nullptr) continue;  // a text: engineering_override
     const double v = f.real ? *f.real : static_cast<double>(*f.integer);
     if (!std::isfinite(v) || v < f.min || v > f.max) finding("accepted an out-of-range", f.key);
   }
