@@ -56,7 +56,6 @@ class SnapshotObserver final : public runtime::TickObserver {
   }
   SnapshotQueue& queue() noexcept { return *queue_; }
   std::uint64_t dropped() const noexcept { return dropped_; }
-  const TickOutput& last_output() const noexcept { return scratch_->out; }
 
  private:
   const controller::Cycle& cycle_;

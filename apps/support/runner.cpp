@@ -266,7 +266,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     rusage usage_end{};
     getrusage(RUSAGE_THREAD, &usage_end);
     const runtime::RealTimeClock& clock = loop.clock();
-    report.control_sleeps = clock.sleeps();
+    report.control_sleeps = clock.ticks();  // one sleep per tick
     report.control_voluntary_switches =
         static_cast<std::uint64_t>(usage_end.ru_nvcsw - usage_start.ru_nvcsw);
     report.control_involuntary_switches =

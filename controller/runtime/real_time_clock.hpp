@@ -41,9 +41,9 @@ class RealTimeClock final : public TickClock {
   void tick_done() noexcept override;
 
   const LoopStats& stats() const noexcept { return stats_; }
+  /// Ticks run, which is also the number of sleeps (one per tick).
   std::uint64_t ticks() const noexcept { return ticks_; }
   std::uint64_t missed_periods() const noexcept { return missed_periods_; }
-  std::uint64_t sleeps() const noexcept { return ticks_; }
   const std::array<OverrunRecord, kOverrunRecords>& overrun_records() const noexcept {
     return records_;
   }
