@@ -38,12 +38,15 @@ DeviceEstimator::DeviceEstimator(const DeviceEstimatorConfig& config,
                    StaticBiasCalibrator(config.static_bias)} {
   if (!(config.max_dt_s > 0.0)) throw std::invalid_argument("estimation.max_dt_s must be > 0");
   nominal_dt_s_ = 1.0 / config.filters.sample_rate_hz;
+  // S23 before any offset is known: the chips' factory offsets are not a disagreement.
+  fusion_.set_factory_tolerance(!calibration.bias_valid);
   update_bias_channels();
 }
 
 void DeviceEstimator::set_bias(const std::array<ChipBias, kChipCount>& bias) noexcept {
   calibration_.bias = bias;
   calibration_.bias_valid = true;
+  fusion_.set_factory_tolerance(false);
   update_bias_channels();
 }
 

@@ -122,6 +122,7 @@ class DeviceEstimator {
   void set_bias(const std::array<ChipBias, kChipCount>& bias) noexcept;
   const DeviceOrientationFilter& orientation_filter() const noexcept { return orientation_; }
   const RestDetector& rest_detector() const noexcept { return rest_; }
+  const DualChipFusion& fusion() const noexcept { return fusion_; }
 
  private:
   bool chip_dead(std::size_t chip, const ChipReading& raw, SampleUnits units) noexcept;

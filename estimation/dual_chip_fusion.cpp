@@ -47,6 +47,13 @@ DualChipFusion::DualChipFusion(const DualChipFusionConfig& c)
     }
     permutation = permutation && ones == 1;
   }
+  // Chip 2's zero-g tolerance seen along chip 1's axes (|M| per entry), plus chip 1's own.
+  Vec3 chip_tolerance_m_s2;
+  for (std::size_t i = 0; i < 3; ++i) {
+    chip_tolerance_m_s2[static_cast<Eigen::Index>(i)] =
+        kAccelZeroGToleranceG[i] * kStandardGravity_m_s2;
+  }
+  zero_g_tolerance_ = chip_tolerance_m_s2 + chip2_to_chip1_.cwiseAbs() * chip_tolerance_m_s2;
   signed_permutation_ = permutation;
   diagonal_ = permutation && axis_ == std::array<Eigen::Index, 3>{0, 1, 2};
   if (diagonal_) {

@@ -15,6 +15,11 @@
 
 namespace hesa::estimation {
 
+/// MPU-6050 factory tolerances (Product Specification rev 3.4, table 6.2): zero-g output
+/// ±50 mg on x and y, ±80 mg on z; initial sensitivity tolerance ±3 %.
+inline constexpr std::array<double, 3> kAccelZeroGToleranceG{0.05, 0.05, 0.08};
+inline constexpr double kAccelSensitivityTolerance = 0.03;
+
 struct DualChipFusionConfig {
   /// Rotation chip 2 → chip 1 as intrinsic rotations about x, y, z (R = Rx·Ry·Rz), degrees;
   /// the same convention as devices.<name>.chip2_rotation_xyz_deg of the device file.
@@ -56,8 +61,22 @@ class DualChipFusion {
   /// differ by up to ~0.1 g per axis on MPU-6050s), taken out of the disagreement: S23 then
   /// checks that the chips agree in what they measure, not in their factory offsets. Zero until
   /// set; the fused output is not changed by it.
-  void set_difference_offset(const ImuChannels& offset) noexcept { difference_offset_ = offset; }
+  /// Also ends the factory-tolerance allowance below: the offset difference is now measured.
+  void set_difference_offset(const ImuChannels& offset) noexcept {
+    difference_offset_ = offset;
+    factory_tolerance_ = false;
+  }
   const ImuChannels& difference_offset() const noexcept { return difference_offset_; }
+
+  /// While neither chip's offset is known (no calibration file, standing calibration not done),
+  /// the accelerometer difference is judged beyond what the chips' factory tolerances explain:
+  /// per axis, |a1 − M·a2| less (zero-g tolerance of chip 1 + |M|·that of chip 2 + the
+  /// sensitivity tolerance × (|a1| + |M·a2|)), floored at 0. A dead chip (zeros: the full
+  /// gravity, 9.8 m/s², against a ~1.3 m/s² allowance on the vertical axis) still disagrees.
+  void set_factory_tolerance(bool on) noexcept { factory_tolerance_ = on; }
+  bool factory_tolerance() const noexcept { return factory_tolerance_; }
+  /// The zero-g part of that allowance per chip-1 axis, m/s² (MPU-6050 datasheet).
+  const Vec3& zero_g_difference_tolerance_m_s2() const noexcept { return zero_g_tolerance_; }
 
  private:
   /// M·v, by index and sign when M is a signed permutation (every right-angle mounting, the
@@ -80,6 +99,8 @@ class DualChipFusion {
 
   Mat3 chip2_to_chip1_ = Mat3::Identity();
   ImuChannels difference_offset_ = ImuChannels::Zero();
+  bool factory_tolerance_ = false;
+  Vec3 zero_g_tolerance_ = Vec3::Zero();  ///< set in the constructor from the mounting
   bool signed_permutation_ = false;
   std::array<Eigen::Index, 3> axis_{0, 1, 2};
   std::array<double, 3> sign_{1.0, 1.0, 1.0};
@@ -98,7 +119,14 @@ inline FusionOutput DualChipFusion::fuse(const ImuChannels& c1, double t1, bool 
     out.fused = to_imu_si(0.5 * (c1 + m2), 0.5 * (t1 + t2));
     // ‖a1 − M·a2‖ and ‖g1 − M·g2‖ side by side, summed (x² + y²) + z² as before: the squares'
     // pairs (ax ay) (az gx) (gy gz) regrouped as (ax gx) (ay gy) (az gz), one square root pair.
-    const ImuChannels d = (c1 - m2 - difference_offset_).square();
+    ImuChannels d = c1 - m2 - difference_offset_;
+    if (factory_tolerance_) {
+      const Eigen::Array3d allowance =
+          zero_g_tolerance_.array() +
+          kAccelSensitivityTolerance * (c1.head<3>().abs() + m2.head<3>().abs());
+      d.head<3>() = (d.head<3>().abs() - allowance).max(0.0);
+    }
+    d = d.square();
     const DoublePair p0 = load_pair(d.data()), p1 = load_pair(d.data() + 2),
                      p2 = load_pair(d.data() + 4);
     const DoublePair xs = __builtin_shufflevector(p0, p1, 0, 3);

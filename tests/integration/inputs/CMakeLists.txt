@@ -15,7 +15,8 @@ foreach(case
     ticks_from_another_config_refused
     ticks_without_config_id_replay_with_a_note
     S23_chip_reading_all_zeros_is_faulty
-    S23_dual_chip_device_losing_chip2_is_faulty)
+    S23_dual_chip_device_losing_chip2_is_faulty
+    normal_sim_run_replay_and_run_raise_no_warnings)
   add_test(NAME ${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_cases.sh ${case})
   set_tests_properties(${case} PROPERTIES LABELS integration ENVIRONMENT "${inputs_env}"
                        TIMEOUT 300)

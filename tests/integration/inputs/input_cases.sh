@@ -156,6 +156,25 @@ S23_dual_chip_device_losing_chip2_is_faulty | S23_chip_reading_all_zeros_is_faul
   expect 0 "chip_disagreement" -- "$HESA" replay --config "$config" --input "$tmp/lost.csv" \
     --output "$tmp/out2.csv" --assist --quiet
   ;;
+normal_sim_run_replay_and_run_raise_no_warnings)
+  # A normal run raises no warning: S23's chip cross-check before the standing calibration
+  # (the chips' factory offsets) and after it (noise), in simulated time over several seeds,
+  # in the replay of a generated log, and in `hesa run` with simulated devices (its overruns
+  # depend on the machine's load and are not counted here).
+  warnings() { grep -c ',limit,chip_disagreement_warning,\|,limit,can_error_passive,' "$1"; }
+  for seed in 1 2 3 4 5; do
+    "$HESA" sim --config "$config" --scenario default_30s --seed "$seed" --output-dir "$tmp/s$seed" \
+      --no-plot --quiet > "$tmp/s$seed.log" 2>&1 || { cat "$tmp/s$seed.log"; fail "hesa sim"; }
+    n=$(warnings "$tmp/s$seed/events.csv")
+    echo "hesa sim seed $seed: $n warnings"
+    [ "$n" -eq 0 ] || { grep ',limit,' "$tmp/s$seed/events.csv" | head; fail "seed $seed warns"; }
+  done
+  expect 0 "final mode" -- "$HESA" run --config "$config" --duration 6 --no-realtime \
+    --domain 201 --record "$tmp/run" --quiet
+  n=$(warnings "$tmp/run/events.csv")
+  echo "hesa run: $n warnings"
+  [ "$n" -eq 0 ] || fail "hesa run warns"
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

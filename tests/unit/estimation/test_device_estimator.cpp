@@ -24,7 +24,8 @@ TEST(DeviceEstimator, StandingCalibrationRemovesBothChipsBiases) {
   std::int64_t t = 0;
   est.begin_calibration();
   for (int k = 0; k < 1000; ++k, t += kPeriodNs) {
-    ASSERT_TRUE(est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), b1, b2, rng), SampleUnits::kRaw));
+    ASSERT_TRUE(
+        est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), b1, b2, rng), SampleUnits::kRaw));
     EXPECT_TRUE(est.state().flags.test(DeviceFlag::kNotCalibrated));
   }
   EXPECT_GT(est.calibration_duration_s(), 3.5);
@@ -63,9 +64,11 @@ TEST(DeviceEstimator, NanSampleIsRejectedWithFlagsAndNoNan) {
   std::mt19937 rng(3);
   std::int64_t t = 0;
   for (int k = 0; k < 50; ++k, t += kPeriodNs) {
-    est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), SampleUnits::kRaw);
+    est.update(testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng),
+               SampleUnits::kRaw);
   }
-  DeviceSample bad = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  DeviceSample bad =
+      testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
   bad.chip1.gyro[0] = std::numeric_limits<double>::quiet_NaN();
   bad.chip2.accel[2] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(est.update(bad, SampleUnits::kRaw));
@@ -104,7 +107,8 @@ TEST(DeviceEstimator, SaturatedChannelIsFlagged) {
   DeviceEstimator est(DeviceEstimatorConfig{}, DeviceCalibration{});
   std::mt19937 rng(5);
   // 12 rad/s ≈ 690 °/s on x: beyond ±500 °/s.
-  const auto s = testing::raw_dual_sample(0, kUp, Vec3(12.0, 0.0, 0.0), Vec3::Zero(), Vec3::Zero(), rng);
+  const auto s =
+      testing::raw_dual_sample(0, kUp, Vec3(12.0, 0.0, 0.0), Vec3::Zero(), Vec3::Zero(), rng);
   EXPECT_EQ(s.chip1.gyro[0], 32767.0);
   EXPECT_TRUE(est.update(s, SampleUnits::kRaw));
   EXPECT_TRUE(est.state().flags.test(DeviceFlag::kSaturated));
@@ -120,17 +124,20 @@ TEST(DeviceEstimator, DeadChipAllZerosOrConstantIsLeftOut) {
   std::int64_t t = 0;
   // Chip 2 all zeros: dead at once, chip 1 carries the device, disagreement not computed.
   for (int k = 0; k < 5; ++k, t += kPeriodNs) {
-    DeviceSample s = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+    DeviceSample s =
+        testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
     s.chip2 = ChipReading{};
     EXPECT_TRUE(est.update(s, SampleUnits::kRaw));
     EXPECT_TRUE(est.state().flags.test(DeviceFlag::kChip2Dead));
     EXPECT_EQ(est.state().source, FusionSource::kChip1Only);
   }
   // Chip 1 frozen at a constant reading: dead after dead_chip_samples identical readings.
-  const DeviceSample frozen = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+  const DeviceSample frozen =
+      testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
   int dead_at = -1;
   for (int k = 0; k < 40; ++k, t += kPeriodNs) {
-    DeviceSample s = testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
+    DeviceSample s =
+        testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng);
     s.chip1 = frozen.chip1;
     est.update(s, SampleUnits::kRaw);
     if (dead_at < 0 && est.state().flags.test(DeviceFlag::kChip1Dead)) dead_at = k;
@@ -157,12 +164,70 @@ TEST(DeviceEstimator, ChipDisagreementIsPublished) {
   EXPECT_TRUE(est.state().flags.test(DeviceFlag::kDisagreement));
 }
 
+// S23 before the standing calibration: two chips whose zero-g offsets sit at opposite ends of
+// the MPU-6050's factory tolerance (±50 mg x/y, ±80 mg z) differ by 0.21 g = 2.09 m/s², above
+// the 2 m/s² threshold, without being faulty. Until the offsets are known the check allows for
+// the tolerance; a chip reading half the gravity, or a jump after the calibration, still
+// disagrees.
+TEST(DeviceEstimator, S23_factory_offset_difference_is_no_disagreement_before_calibration) {
+  DeviceEstimatorConfig cfg;
+  DeviceEstimator est(cfg, DeviceCalibration{});
+  EXPECT_TRUE(est.fusion().factory_tolerance());
+  std::mt19937 rng(11);
+  const double a_lsb_per_g = 32768.0 / 4.0;
+  // chip 2 in its own axes (180° about x): +x, −y, −z of chip 1's offsets' opposites.
+  const std::array<double, 3> offset1_g{0.05, 0.05, 0.08}, offset2_g{-0.05, 0.05, 0.08};
+  const auto with_offsets = [&](DeviceSample s, double chip2_gain) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      s.chip1.accel[i] += std::round(offset1_g[i] * a_lsb_per_g);
+      s.chip2.accel[i] = std::round(s.chip2.accel[i] * chip2_gain + offset2_g[i] * a_lsb_per_g);
+    }
+    return s;
+  };
+  std::int64_t t = 0;
+  double largest = 0.0;
+  est.begin_calibration();
+  for (int k = 0; k < 1000; ++k, t += kPeriodNs) {
+    const DeviceSample s = with_offsets(
+        testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), 1.0);
+    ASSERT_TRUE(est.update(s, SampleUnits::kRaw));
+    largest = std::max(largest, est.state().accel_disagreement_m_s2);
+    EXPECT_FALSE(est.state().flags.test(DeviceFlag::kDisagreement)) << "sample " << k;
+  }
+  EXPECT_LT(largest, 0.1);
+  // A chip 2 reading half the gravity is no factory tolerance.
+  {
+    DeviceEstimator fresh(cfg, DeviceCalibration{});
+    const DeviceSample s = with_offsets(
+        testing::raw_dual_sample(0, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), 0.5);
+    fresh.update(s, SampleUnits::kRaw);
+    EXPECT_GT(fresh.state().accel_disagreement_m_s2, 3.0);
+    EXPECT_TRUE(fresh.state().flags.test(DeviceFlag::kDisagreement));
+  }
+  // After the calibration the offset difference is measured and the allowance ends.
+  ASSERT_TRUE(est.finish_calibration());
+  EXPECT_FALSE(est.fusion().factory_tolerance());
+  for (int k = 0; k < 10; ++k, t += kPeriodNs) {
+    const DeviceSample s = with_offsets(
+        testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), 1.0);
+    est.update(s, SampleUnits::kRaw);
+    EXPECT_LT(est.state().accel_disagreement_m_s2, 0.1);
+  }
+  DeviceSample shifted = with_offsets(
+      testing::raw_dual_sample(t, kUp, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), rng), 1.0);
+  shifted.chip2.accel[2] += std::round(0.25 * a_lsb_per_g);  // 2.45 m/s² along z
+  est.update(shifted, SampleUnits::kRaw);
+  EXPECT_TRUE(est.state().flags.test(DeviceFlag::kDisagreement));
+}
+
 TEST(DeviceEstimator, StateRoundTripGivesTheSameAnswer) {
   DeviceEstimator a(DeviceEstimatorConfig{}, DeviceCalibration{});
   std::mt19937 rng(8);
   std::vector<DeviceSample> log;
   for (int k = 0; k < 400; ++k) {
-    log.push_back(testing::raw_dual_sample(k * kPeriodNs, kUp, Vec3(0.1, 0.2 * std::sin(k * 0.05), 0.0), Vec3::Zero(), Vec3::Zero(), rng));
+    log.push_back(testing::raw_dual_sample(k * kPeriodNs, kUp,
+                                           Vec3(0.1, 0.2 * std::sin(k * 0.05), 0.0), Vec3::Zero(),
+                                           Vec3::Zero(), rng));
   }
   for (int k = 0; k < 400; ++k) a.update(log[static_cast<std::size_t>(k)], SampleUnits::kRaw);
   DeviceEstimator b(DeviceEstimatorConfig{}, DeviceCalibration{});
@@ -193,18 +258,30 @@ TEST(DeviceEstimator, FusedDeviceIsQuieterAndMoreStableThanEitherChip) {
   DeviceEstimator fused(cfg, DeviceCalibration{});
   DeviceEstimator alone1(cfg, DeviceCalibration{});
   DeviceEstimator alone2(cfg, DeviceCalibration{});
-  struct Acc { double s = 0, s2 = 0, bin = 0, b = 0, b2 = 0; int k = 0, nb = 0; };
+  struct Acc {
+    double s = 0, s2 = 0, bin = 0, b = 0, b2 = 0;
+    int k = 0, nb = 0;
+  };
   std::array<Acc, 3> acc{};
   const auto add = [](Acc& a, double v) {
-    a.s += v; a.s2 += v * v; a.bin += v;
-    if (++a.k % 200 == 0) { const double m = a.bin / 200.0; a.b += m; a.b2 += m * m; ++a.nb; a.bin = 0; }
+    a.s += v;
+    a.s2 += v * v;
+    a.bin += v;
+    if (++a.k % 200 == 0) {
+      const double m = a.bin / 200.0;
+      a.b += m;
+      a.b2 += m * m;
+      ++a.nb;
+      a.bin = 0;
+    }
   };
   for (int k = 0; k < 120000; ++k) {  // 10 min at 200 Hz
     for (int i = 0; i < 3; ++i) {
       m1[i] = phi * m1[i] + sigma_w * n(rng);
       m2[i] = phi * m2[i] + sigma_w * n(rng);
     }
-    const DeviceSample s = testing::raw_dual_sample(k * kPeriodNs, kUp, Vec3::Zero(), m1, m2, rng, 3.0);
+    const DeviceSample s =
+        testing::raw_dual_sample(k * kPeriodNs, kUp, Vec3::Zero(), m1, m2, rng, 3.0);
     DeviceSample s1 = s, s2 = s;
     s1.has_chip2 = false;
     s2.has_chip2 = false;
@@ -223,10 +300,11 @@ TEST(DeviceEstimator, FusedDeviceIsQuieterAndMoreStableThanEitherChip) {
     const double bm = acc[i].b / acc[i].nb;
     instability[i] = std::sqrt(acc[i].b2 / acc[i].nb - bm * bm);
   }
-  std::printf("[ metric ] gyro z std (mrad/s): fused %.3f, chip1 %.3f, chip2 %.3f; 1-s mean std: "
-              "fused %.3f, chip1 %.3f, chip2 %.3f\n",
-              1e3 * noise[0], 1e3 * noise[1], 1e3 * noise[2], 1e3 * instability[0],
-              1e3 * instability[1], 1e3 * instability[2]);
+  std::printf(
+      "[ metric ] gyro z std (mrad/s): fused %.3f, chip1 %.3f, chip2 %.3f; 1-s mean std: "
+      "fused %.3f, chip1 %.3f, chip2 %.3f\n",
+      1e3 * noise[0], 1e3 * noise[1], 1e3 * noise[2], 1e3 * instability[0], 1e3 * instability[1],
+      1e3 * instability[2]);
   for (std::size_t c = 1; c < 3; ++c) {
     EXPECT_LT(noise[0], 0.8 * noise[c]);
     EXPECT_GT(noise[0], 0.6 * noise[c]);  // ≈ 1/√2: two-sided
