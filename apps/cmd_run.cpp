@@ -106,14 +106,15 @@ int run_run(const RunArgs& a) {
         "hesa run: recorded %llu ticks to %s (raw.csv, ticks.csv, replay_out.csv, events.csv)\n",
         static_cast<unsigned long long>(r.recorded_ticks), r.recording_dir.c_str());
   }
-  if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
-  if (!r.storage_error.empty()) {
-    std::fprintf(stderr,
-                 "hesa run: the recording stopped early (%s): assistance was ramped out and the "
-                 "run ended; the files in %s hold the run up to that tick\n",
-                 r.storage_error.c_str(), r.recording_dir.c_str());
-    return kExitFailure;
+  if (r.simulated_lagging_ticks > 0) {
+    std::fprintf(stdout,
+                 "hesa run: the simulated wearer fell behind the clock at %llu ticks (more "
+                 "missed periods than it catches up in one tick): its samples came late\n",
+                 static_cast<unsigned long long>(r.simulated_lagging_ticks));
   }
+  if (!r.notes.empty()) std::fprintf(stderr, "%s", r.notes.c_str());
+  // A storage fault was said when it happened (the recording stopped: FILE, tick, reason).
+  if (!r.storage_error.empty()) return kExitFailure;
   if (r.telemetry_dropped > 0 && !r.recording_dir.empty()) {
     std::fprintf(stderr,
                  "hesa run: the recording in %s misses %llu ticks (telemetry queue full): it "

@@ -293,6 +293,10 @@ const runtime::RealTimeClock& ControlLoop::clock() const noexcept { return *part
 std::uint64_t ControlLoop::ticks() const noexcept { return parts_->driver->ticks(); }
 std::uint64_t ControlLoop::dropped() const noexcept { return parts_->snapshots->dropped(); }
 SnapshotQueue& ControlLoop::queue() noexcept { return parts_->snapshots->queue(); }
+std::uint64_t ControlLoop::simulated_lagging_ticks() const noexcept {
+  if (!parts_->plant) return 0;
+  return static_cast<const SimWearerSource&>(*parts_->source).lagging_ticks();
+}
 
 bool ControlLoop::device_present(DeviceId device) const noexcept {
   return parts_->present[index(device)];

@@ -230,7 +230,13 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     }
     if (rec && !rec->failed()) {
       rec->finish(s.out.tick);
-      if (rec->failed()) report.storage_error = rec->failure();
+      if (rec->failed()) {
+        report.storage_error = rec->failure();
+        std::fprintf(stderr,
+                     "hesa run: the recording failed at the end of the run: %s (the files in %s "
+                     "are readable up to that point)\n",
+                     rec->failure().c_str(), report.recording_dir.c_str());
+      }
     }
   });
 
@@ -300,6 +306,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
   control.join();
   telemetry.join();
   report.telemetry_dropped = loop.dropped();
+  report.simulated_lagging_ticks = loop.simulated_lagging_ticks();
   if (rec) {
     report.recorded_ticks = rec->rows();
     report.notes = rec->notes();

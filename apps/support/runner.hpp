@@ -92,6 +92,9 @@ class ControlLoop {
   const runtime::RealTimeClock& clock() const noexcept;
   std::uint64_t ticks() const noexcept;
   std::uint64_t dropped() const noexcept;
+  /// Ticks at which the simulated wearer fell behind the real-time clock (more missed periods
+  /// than it catches up in one tick); 0 with real devices.
+  std::uint64_t simulated_lagging_ticks() const noexcept;
   SnapshotQueue& queue() noexcept;
   bool simulated_devices() const noexcept { return simulated_devices_; }
   /// "simulated wearer (scenario default_30s)", "serial /dev/ttyUSB0 …".
@@ -129,6 +132,7 @@ struct RunReport {
   std::size_t overrun_record_count = 0;
   std::uint64_t deadline_overrun_tick = 0;  ///< tick at which S11 latched; 0: it did not
   std::uint64_t health_published = 0;
+  std::uint64_t simulated_lagging_ticks = 0;  ///< ControlLoop::simulated_lagging_ticks()
   /// The control thread in its loop (getrusage(RUSAGE_THREAD) before and after): a voluntary
   /// context switch is the thread blocking; each sleep accounts for at most one, so more
   /// switches than sleeps would mean it waited on something else (a lock, a queue, I/O).

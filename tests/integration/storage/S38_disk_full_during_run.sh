@@ -20,6 +20,8 @@ cat "$tmp/run.out"
 grep -q "terminate called\|Aborted" "$tmp/run.out" && { echo "FAIL: crashed"; exit 1; }
 grep -q "the recording stopped: $tmp/full/rec/[a-z_]*\.csv: write failed .* at tick [0-9]*: No space left on device; assistance ramps out" "$tmp/run.out" \
   || { echo "FAIL: no message naming the file, tick and reason"; exit 1; }
+stopped=$(grep -c "the recording stopped" "$tmp/run.out")
+[ "$stopped" -eq 1 ] || { echo "FAIL: the storage fault is said $stopped times, expected once"; exit 1; }
 grep -q "final mode .*, drives disabled" "$tmp/run.out" || { echo "FAIL: drives not disabled"; exit 1; }
 ticks=$(sed -n 's/^hesa run: ticks \([0-9]*\),.*/\1/p' "$tmp/run.out")
 [ "$ticks" -lt 25000 ] || { echo "FAIL: the run did not end early ($ticks ticks)"; exit 1; }
