@@ -3,6 +3,7 @@
 // state samples it receives, --health-csv the device-health samples.
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/cli_checks.hpp"
 #include "apps/command.hpp"
@@ -140,6 +142,22 @@ int run_monitor(const MonitorOptions& o) {
   msg::DeviceHealth h;
   HealthView health;
   int drawn_lines = 0;  // lines of the live view below the cursor's line
+  // Two controllers on one domain (two `hesa run`, or a run and a test) publish on the same
+  // topic: their samples would be shown and recorded mixed. Writers matched by discovery and
+  // writers whose samples arrived are both watched; a new one is said at once.
+  std::vector<dds::WriterId> writers;
+  int most_writers = 1;
+  const auto warn_writers = [&](int count, const char* how) {
+    if (count <= most_writers) return;
+    most_writers = count;
+    std::fprintf(stderr,
+                 "hesa monitor: WARNING: %d writers publish %s on domain %d (%s): more than one "
+                 "controller runs on this domain and their samples are mixed; give each "
+                 "`hesa run` its own --domain (or telemetry.domain_id)\n",
+                 count, dds::kStateTopic, o.domain_id, how);
+    drawn_lines = 0;
+  };
+  dds::WriterId writer{};
   while (!g_stop) {
     const auto now = std::chrono::steady_clock::now();
     if (o.duration_s > 0 && std::chrono::duration<double>(now - start).count() > o.duration_s) {
@@ -163,7 +181,12 @@ int run_monitor(const MonitorOptions& o) {
       health.add(h);
       if (health_csv) write_health_csv_row(health_csv.get(), h);
     }
-    if (!sub.take_state(s, 200)) continue;
+    warn_writers(sub.matched_state_writers(), "matched by discovery");
+    if (!sub.take_state(s, 200, &writer)) continue;
+    if (std::find(writers.begin(), writers.end(), writer) == writers.end()) {
+      writers.push_back(writer);
+      warn_writers(static_cast<int>(writers.size()), "samples received from each");
+    }
     last_sample = std::chrono::steady_clock::now();
     if (received > 0 && s.tick() <= last_tick) ++out_of_order;
     last_tick = s.tick();
@@ -187,9 +210,15 @@ int run_monitor(const MonitorOptions& o) {
     if (o.samples > 0 && received >= o.samples) break;
   }
   std::fprintf(stderr,
-               "hesa monitor: received %lld state samples, %lld out of order; %lld device-health "
-               "samples\n",
-               received, out_of_order, health_received);
+               "hesa monitor: received %lld state samples from %zu writer(s), %lld out of order; "
+               "%lld device-health samples\n",
+               received, writers.size(), out_of_order, health_received);
+  if (most_writers > 1) {
+    std::fprintf(stderr,
+                 "hesa monitor: WARNING: up to %d writers published on domain %d: the samples "
+                 "shown%s are mixed from several controllers\n",
+                 most_writers, o.domain_id, csv ? " and recorded" : "");
+  }
   return kExitOk;
 }
 

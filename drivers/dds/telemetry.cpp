@@ -281,17 +281,24 @@ TelemetrySubscriber::TelemetrySubscriber(const ParticipantConfig& config, bool r
     : impl_(std::make_unique<Impl>(config, reliable_state)) {}
 TelemetrySubscriber::~TelemetrySubscriber() = default;
 
-bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms) {
+bool TelemetrySubscriber::take_state(msg::ExoState& out, int timeout_ms, WriterId* writer) {
   fdds::SampleInfo info;
-  if (impl_->state_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
-      info.valid_data) {
+  const auto taken = [&] {
+    if (impl_->state_reader->take_next_sample(&out, &info) != ReturnCode_t::RETCODE_OK ||
+        !info.valid_data) {
+      return false;
+    }
+    if (writer != nullptr) {
+      for (std::size_t i = 0; i < writer->size(); ++i)
+        (*writer)[i] = info.publication_handle.value[i];
+    }
     return true;
-  }
+  };
+  if (taken()) return true;
   const eprosima::fastrtps::Duration_t timeout(
       timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u);
   if (!impl_->state_reader->wait_for_unread_message(timeout)) return false;
-  return impl_->state_reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK &&
-         info.valid_data;
+  return taken();
 }
 
 bool TelemetrySubscriber::take_event(msg::FaultEvent& out) {

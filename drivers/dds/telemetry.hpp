@@ -5,6 +5,7 @@
 // and never calls into DDS).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -76,6 +77,9 @@ class TelemetryPublisher {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Which writer published a received sample (its DDS publication handle: the writer's GUID).
+using WriterId = std::array<std::uint8_t, 16>;
+
 class TelemetrySubscriber {
  public:
   /// `reliable_state`: ask for reliable state delivery (matches a reliable writer and holds it
@@ -86,7 +90,8 @@ class TelemetrySubscriber {
   TelemetrySubscriber& operator=(const TelemetrySubscriber&) = delete;
 
   /// Takes the next received state sample, waiting at most timeout_ms. false on timeout.
-  bool take_state(msg::ExoState& out, int timeout_ms);
+  /// `writer`, when given, is set to the publishing writer's id.
+  bool take_state(msg::ExoState& out, int timeout_ms, WriterId* writer = nullptr);
   /// Takes the next received event without waiting.
   bool take_event(msg::FaultEvent& out);
   /// Takes the next received device-health sample without waiting.
