@@ -3,7 +3,8 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/apps/version.h
 # apps/support: the composition root's shared parts (the device-file aggregate HesaConfig and its
 # schema), used by the hesa command and by tests.
 hesa_library(app_support DIR ${CMAKE_CURRENT_SOURCE_DIR}/support
-  DEPS hesa::common hesa::estimation hesa::safety hesa::controller hesa::config hesa::drivers
+  DEPS hesa::common hesa::estimation hesa::gait hesa::analysis hesa::safety hesa::controller
+       hesa::config hesa::drivers
        hesa::sim hesa::controller_runtime hesa::dds)
 # Every apps/cmd_*.cpp registers its own subcommand (HESA_REGISTER_COMMAND).
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -1,6 +1,6 @@
 // `hesa analyze`: static characterisation of one yIMU device from a raw log (thesis
-// 2.1.4–2.1.7, 2.5.1–2.5.5). The math is estimation/imu_characterisation.hpp; this file reads
-// the log and runs it; apps/support/imu_report.hpp writes the report, the plot data and the
+// 2.1.4–2.1.7, 2.5.1–2.5.5). The math is analysis/imu_characterisation.hpp; this file reads
+// the log and runs it; analysis/imu_report.hpp writes the report, the plot data and the
 // PNG plots. docs/analyze.md.
 #include <algorithm>
 #include <chrono>
@@ -13,12 +13,12 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/imu_characterisation.hpp"
+#include "analysis/imu_report.hpp"
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
-#include "apps/support/imu_report.hpp"
 #include "apps/support/output_files.hpp"
 #include "drivers/log/raw_log.hpp"
-#include "estimation/imu_characterisation.hpp"
 
 namespace hesa::app {
 namespace {
@@ -37,7 +37,7 @@ struct AnalyzeOptions {
 };
 
 struct LoadedDevice {
-  estimation::DeviceSeries series;
+  analysis::DeviceSeries series;
   log::RawLogHeader header;
 };
 
@@ -74,7 +74,7 @@ LoadedDevice load_device(const std::string& path, DeviceId id, const ImuDeviceCo
   }
   estimation::DualChipFusionConfig fusion;
   fusion.chip2_rotation_xyz_deg = device.chip2_rotation_xyz_deg;
-  out.series = estimation::build_device_series(samples, out.header.units, conversion, fusion);
+  out.series = analysis::build_device_series(samples, out.header.units, conversion, fusion);
   return out;
 }
 
@@ -95,7 +95,7 @@ int run_analyze(const AnalyzeOptions& o) {
                  o.device.c_str());
     return kExitFailure;
   }
-  if (!o.no_plots && !gnuplot_available()) {  // before the work, not after it
+  if (!o.no_plots && !analysis::gnuplot_available()) {  // before the work, not after it
     throw std::runtime_error(
         "gnuplot not found on PATH: the PNG plots need it (Debian: apt-get install "
         "gnuplot-nox), or pass --no-plots for the report without plots");
@@ -114,39 +114,38 @@ int run_analyze(const AnalyzeOptions& o) {
                file_mb(o.input).c_str(), o.device.c_str());
   const LoadedDevice dev = load_device(o.input, *id, device);
   const auto t_read = std::chrono::steady_clock::now();
-  const std::size_t channels = estimation::kAnalysisChannelCount * (dev.series.has_chip2 ? 3 : 1);
+  const std::size_t channels = analysis::kAnalysisChannelCount * (dev.series.has_chip2 ? 3 : 1);
   std::fprintf(stderr,
                "hesa analyze: read in %.2f s: %zu samples of %s at %.0f Hz; analysing %zu "
                "channels on %u threads ...\n",
                seconds(t0, t_read), dev.series.samples, o.device.c_str(), dev.series.rate_hz,
                channels, std::min<unsigned>(threads, static_cast<unsigned>(channels)));
-  const estimation::CharacterisationConfig cfg;
-  const estimation::DeviceCharacterisation result =
-      estimation::characterise_device(dev.series, cfg);
+  const analysis::CharacterisationConfig cfg;
+  const analysis::DeviceCharacterisation result = analysis::characterise_device(dev.series, cfg);
   const auto t_analyse = std::chrono::steady_clock::now();
   std::fprintf(stderr, "hesa analyze: analysed in %.2f s; writing the report%s ...\n",
                seconds(t_read, t_analyse), o.no_plots ? "" : " and plots");
-  std::unique_ptr<estimation::TemperatureCharacterisation> thermal;
+  std::unique_ptr<analysis::TemperatureCharacterisation> thermal;
   if (!o.thermal.empty()) {
     std::fprintf(stderr, "hesa analyze: reading the thermal log %s%s ...\n", o.thermal.c_str(),
                  file_mb(o.thermal).c_str());
     const LoadedDevice th = load_device(o.thermal, *id, device);
     try {
-      thermal = std::make_unique<estimation::TemperatureCharacterisation>(
-          estimation::characterise_temperature(th.series));
+      thermal = std::make_unique<analysis::TemperatureCharacterisation>(
+          analysis::characterise_temperature(th.series));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(o.thermal + ": " + e.what());
     }
   }
-  std::vector<estimation::SuggestedParameter> suggested;
-  if (o.suggest_config) suggested = estimation::suggest_parameters(result);
+  std::vector<analysis::SuggestedParameter> suggested;
+  if (o.suggest_config) suggested = analysis::suggest_parameters(result);
   const bool plots = !o.no_plots;
   if (plots) {
-    write_imu_plot_data(dir, result);
-    make_imu_plots(dir, result);
+    analysis::write_imu_plot_data(dir, result);
+    analysis::make_imu_plots(dir, result);
   }
-  write_imu_report(dir, ImuReportSource{o.input, o.device, o.thermal}, dev.series, result, cfg,
-                   thermal.get(), plots, suggested);
+  analysis::write_imu_report(dir, analysis::ImuReportSource{o.input, o.device, o.thermal},
+                             dev.series, result, cfg, thermal.get(), plots, suggested);
   if (o.suggest_config) {
     std::ofstream y(dir / "suggested-config.yaml");
     y << "# hesa analyze --suggest-config: " << o.input << ", device " << o.device << "\n";
@@ -159,9 +158,10 @@ int run_analyze(const AnalyzeOptions& o) {
         std::printf("%s:\n", sec.c_str());
         section = sec;
       }
-      y << "  " << p.key.substr(dot + 1) << ": " << num(p.value, 3) << "  # " << p.why << "\n";
-      std::printf("  %s: %s  # %s\n", p.key.substr(dot + 1).c_str(), num(p.value, 3).c_str(),
-                  p.why.c_str());
+      y << "  " << p.key.substr(dot + 1) << ": " << analysis::num(p.value, 3) << "  # " << p.why
+        << "\n";
+      std::printf("  %s: %s  # %s\n", p.key.substr(dot + 1).c_str(),
+                  analysis::num(p.value, 3).c_str(), p.why.c_str());
     }
   }
   const auto t_end = std::chrono::steady_clock::now();

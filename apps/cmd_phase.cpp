@@ -1,5 +1,5 @@
 // `hesa phase --input ANGLES.csv --output OUT.csv [--config FILE] [--estimator NAME] [--quiet]`
-// The controller's gait phase estimator (estimation/gait_phase.hpp) alone, over one
+// The controller's gait phase estimator (gait/gait_phase.hpp) alone, over one
 // hip's angle file `t_s,hip_flexion_deg,hip_flexion_velocity_deg_s`, writing one row per input
 // row: `t_s,gait_phase,walking` (docs/gait.md, "hesa phase"; formats: docs/log-formats.md).
 //
@@ -20,8 +20,8 @@
 #include "common/schema.hpp"
 #include "common/units.hpp"
 #include "drivers/log/angle_csv.hpp"
-#include "estimation/gait_events.hpp"
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_events.hpp"
+#include "gait/gait_phase.hpp"
 
 namespace hesa::app {
 namespace {
@@ -36,9 +36,9 @@ struct PhaseArgs {
 };
 
 /// The names of gait.estimator, from the schema itself (the one list of them).
-std::vector<std::string> estimator_names(estimation::GaitPhaseConfig& scratch) {
+std::vector<std::string> estimator_names(gait::GaitPhaseConfig& scratch) {
   schema::Section s("gait", "");
-  estimation::describe(s, scratch);
+  gait::describe(s, scratch);
   const schema::Field* f = s.find_field("estimator");
   if (f == nullptr) throw std::logic_error("gait schema has no `estimator` key");
   return f->choices;
@@ -47,8 +47,8 @@ std::vector<std::string> estimator_names(estimation::GaitPhaseConfig& scratch) {
 /// Longest time step the estimator takes as it is meant to: its running angle range moves on
 /// by one of GaitEventsState::kSlots slots per row at most, so a longer step stretches the
 /// range window beyond gait.events.range_window_s.
-double max_time_step_s(const estimation::GaitPhaseConfig& gait) {
-  return gait.events.range_window_s / static_cast<double>(estimation::GaitEventsState::kSlots);
+double max_time_step_s(const gait::GaitPhaseConfig& gait) {
+  return gait.events.range_window_s / static_cast<double>(gait::GaitEventsState::kSlots);
 }
 
 struct Counts {
@@ -58,7 +58,7 @@ struct Counts {
   std::size_t heel_strikes = 0;
 };
 
-Counts convert(const PhaseArgs& a, const estimation::GaitPhaseConfig& gait,
+Counts convert(const PhaseArgs& a, const gait::GaitPhaseConfig& gait,
                const std::string& estimator_name, double first_step_s, bool& output_opened) {
   log::AngleCsvReader reader;
   reader.open(a.input);  // a malformed file throws FormatError (file, line, column)
@@ -69,7 +69,7 @@ Counts convert(const PhaseArgs& a, const estimation::GaitPhaseConfig& gait,
                                    {"input", a.input},
                                    {"config", a.config},
                                    {"estimator", estimator_name}});
-  estimation::GaitPhaseEstimator estimator(gait);
+  gait::GaitPhaseEstimator estimator(gait);
   const double max_step_s = max_time_step_s(gait);
 
   std::ifstream size_probe(a.input, std::ios::binary | std::ios::ate);
@@ -80,7 +80,7 @@ Counts convert(const PhaseArgs& a, const estimation::GaitPhaseConfig& gait,
   log::AngleSample s;
   double last_t_s = 0.0;
   bool first = true;
-  const auto heel = static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike);
+  const auto heel = static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike);
   while (reader.next(s)) {
     const double dt_s = first ? first_step_s : s.t_s - last_t_s;
     if (!first && dt_s > max_step_s) {
@@ -89,7 +89,7 @@ Counts convert(const PhaseArgs& a, const estimation::GaitPhaseConfig& gait,
                     "time step %.6g s since the previous row is longer than the estimator's "
                     "longest step %.6g s (gait.events.range_window_s / %d); resample the "
                     "angles to at least %.4g Hz (the controller runs at %.4g Hz)",
-                    dt_s, max_step_s, estimation::GaitEventsState::kSlots, 1.0 / max_step_s,
+                    dt_s, max_step_s, gait::GaitEventsState::kSlots, 1.0 / max_step_s,
                     1.0 / first_step_s);
       throw log::FormatError(reader.source(), reader.line_number(), 1, "t_s", msg);
     }
@@ -125,8 +125,8 @@ int run(const PhaseArgs& a) {
   check_outputs({a.input, a.config}, {a.output}, a.force);
   const HesaConfig file = load_hesa_config(a.config);  // throws ConfigError (file, line, key)
   controller::CycleConfig cycle = make_cycle_config(file, SampleUnits::kSi, std::nullopt);
-  estimation::GaitPhaseConfig gait = cycle.gait;
-  estimation::GaitPhaseConfig scratch;
+  gait::GaitPhaseConfig gait = cycle.gait;
+  gait::GaitPhaseConfig scratch;
   const std::vector<std::string> names = estimator_names(scratch);
   if (!a.estimator.empty()) {
     std::size_t i = 0;
@@ -138,7 +138,7 @@ int run(const PhaseArgs& a) {
                    list.c_str());
       return kExitUsage;
     }
-    gait.method = static_cast<estimation::PhaseMethod>(i);
+    gait.method = static_cast<gait::PhaseMethod>(i);
   }
   const auto method_index = static_cast<std::size_t>(gait.method);
   const std::string estimator_name = method_index < names.size() ? names[method_index] : "?";

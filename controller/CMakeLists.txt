@@ -1,5 +1,5 @@
 # The pure controller (strategies, ramps, the Cycle): no Linux, Fast DDS or YAML.
-hesa_library(controller DEPS hesa::common hesa::estimation hesa::safety
+hesa_library(controller DEPS hesa::common hesa::estimation hesa::gait hesa::safety
   EXCLUDE "/controller/runtime/")
 # The real-time runner (threads, SCHED_FIFO, mlockall): the one part of controller/ that may
 # use Linux headers.

@@ -24,7 +24,8 @@ void describe(schema::Section& s, AssistConfig& c) {
             "allow bench profiles (constant, sine, chirp); never on a wearer", false);
 
   auto& h = s.section("hesa_phase", "tau = peak * (sin 2pi(phase - shift) + r2 sin 4pi(...))");
-  h.real("peak_torque", c.hesa_phase.peak_torque, 0.0, 30.0, "peak torque, in torque_unit", 0.08);
+  h.real("peak_torque", c.hesa_phase.peak_torque.in_unit, 0.0, 30.0,
+         "peak torque, in the unit of assist.torque_unit", 0.08);
   h.real("phase_shift", c.hesa_phase.phase_shift, 0.0, 1.0,
          "cycle fraction: flexion torque peaks at phase_shift + 0.25", 0.35);
   h.real("second_harmonic_ratio", c.hesa_phase.second_harmonic_ratio, -1.0, 1.0,
@@ -37,16 +38,17 @@ void describe(schema::Section& s, AssistConfig& c) {
   p.real("extension_onset", sp.extension_onset, 0.0, 1.0, "extension burst start, cycle", 0.90);
   p.real("extension_peak", sp.extension_peak, 0.0, 1.0, "extension burst peak, cycle", 0.05);
   p.real("extension_offset", sp.extension_offset, 0.0, 1.0, "extension burst end, cycle", 0.30);
-  p.real("extension_peak_torque", sp.extension_peak_torque, 0.0, 30.0,
-         "extension burst magnitude, in torque_unit", 0.10);
+  p.real("extension_peak_torque", sp.extension_peak_torque.in_unit, 0.0, 30.0,
+         "extension burst magnitude, in the unit of assist.torque_unit", 0.10);
   p.real("flexion_onset", sp.flexion_onset, 0.0, 1.0, "flexion burst start, cycle", 0.45);
   p.real("flexion_peak", sp.flexion_peak, 0.0, 1.0, "flexion burst peak, cycle", 0.60);
   p.real("flexion_offset", sp.flexion_offset, 0.0, 1.0, "flexion burst end, cycle", 0.80);
-  p.real("flexion_peak_torque", sp.flexion_peak_torque, 0.0, 30.0,
-         "flexion burst magnitude, in torque_unit", 0.08);
+  p.real("flexion_peak_torque", sp.flexion_peak_torque.in_unit, 0.0, 30.0,
+         "flexion burst magnitude, in the unit of assist.torque_unit", 0.08);
 
   auto& d = s.section("delayed_feedback", "tau_R = k y(t - dt), tau_L = -k y(t - dt)");
-  d.real("gain", c.delayed_feedback.gain, 0.0, 30.0, "kappa, in torque_unit", 0.15);
+  d.real("gain", c.delayed_feedback.gain.in_unit, 0.0, 30.0,
+         "kappa, in the unit of assist.torque_unit", 0.15);
   d.real("delay_s", c.delayed_feedback.delay_s, 0.0, 1.0, "delay of the feedback", 0.25);
 
   auto& b = s.section("bench", "bench profiles (bench_mode only)");
@@ -93,8 +95,8 @@ double AssistController::max_delay_s() const noexcept {
   return static_cast<double>(AssistState::kDelayCapacity - 1) * dt_s_;
 }
 
-double AssistController::scale(const AssistConfig& c) const noexcept {
-  return c.torque_unit == TorqueUnit::kNmPerKg ? mass_kg_ : 1.0;
+TorqueScale AssistController::scale(const AssistConfig& c) const noexcept {
+  return {c.torque_unit, mass_kg_};
 }
 
 void AssistController::request_parameters(const AssistConfig& next) noexcept {
@@ -129,7 +131,7 @@ AssistController::RawTorque AssistController::raw_torque(
     Side side, const std::array<LegState, kSideCount>& legs, double delayed_y) const noexcept {
   const auto& c = active_[index(side)];
   const auto& leg = legs[index(side)];
-  const double k = active_scale_[index(side)];
+  const TorqueScale& scale = active_scale_[index(side)];
   const auto kind = c.strategy;
   const bool phase_ok =
       leg.phase_valid && leg.walking && leg.phase_confidence >= c.min_phase_confidence;
@@ -139,9 +141,9 @@ AssistController::RawTorque AssistController::raw_torque(
     case StrategyKind::kHesaPhase: {
       if (!phase_ok) return {0.0, false};
       const auto& h = c.hesa_phase;
-      return {k * h.peak_torque *
-                  phase_oscillator_shape(leg.gait_phase, h.phase_shift, h.second_harmonic_ratio,
-                                         h.second_harmonic_shift),
+      return {scale.nm(h.peak_torque) * phase_oscillator_shape(leg.gait_phase, h.phase_shift,
+                                                               h.second_harmonic_ratio,
+                                                               h.second_harmonic_shift),
               true};
     }
     case StrategyKind::kSplineProfile: {
@@ -151,7 +153,9 @@ AssistController::RawTorque AssistController::raw_torque(
           burst_shape(leg.gait_phase, sp.extension_onset, sp.extension_peak, sp.extension_offset);
       const double flex =
           burst_shape(leg.gait_phase, sp.flexion_onset, sp.flexion_peak, sp.flexion_offset);
-      return {k * (flex * sp.flexion_peak_torque - ext * sp.extension_peak_torque), true};
+      return {scale.nm(
+                  {flex * sp.flexion_peak_torque.in_unit - ext * sp.extension_peak_torque.in_unit}),
+              true};
     }
     case StrategyKind::kDelayedFeedback: {
       const auto& l = legs[index(Side::kLeft)];
@@ -159,7 +163,7 @@ AssistController::RawTorque AssistController::raw_torque(
       const bool ok =
           l.present && r.present && l.angles_valid && r.angles_valid && (l.walking || r.walking);
       if (!ok) return {0.0, false};
-      const double tau = k * c.delayed_feedback.gain * delayed_y;
+      const double tau = scale.nm(c.delayed_feedback.gain) * delayed_y;
       return {side == Side::kRight ? tau : -tau, true};
     }
     case StrategyKind::kBench:

@@ -33,8 +33,29 @@ enum class StrategyKind : std::size_t {
 enum class TorqueUnit : std::size_t { kNm = 0, kNmPerKg = 1 };
 enum class BenchProfile : std::size_t { kConstant = 0, kSine = 1, kChirp = 2 };
 
+/// A strategy torque magnitude as the device file states it, in the unit `assist.torque_unit`
+/// names (Nm, or Nm per kg of wearer mass). It is not a torque: only TorqueScale::nm() turns it
+/// into one, so a number in Nm/kg can never reach the drives as Nm.
+struct TorqueMagnitude {
+  double in_unit = 0.0;
+};
+
+/// The conversion of TorqueMagnitude to Nm for one `assist.torque_unit` and wearer mass.
+class TorqueScale {
+ public:
+  TorqueScale() = default;
+  TorqueScale(TorqueUnit unit, double mass_kg) noexcept
+      : nm_per_unit_(unit == TorqueUnit::kNmPerKg ? mass_kg : 1.0) {}
+  [[nodiscard]] double nm(TorqueMagnitude m) const noexcept { return nm_per_unit_ * m.in_unit; }
+  /// Nm per unit: the wearer's mass for Nm/kg, else 1.
+  [[nodiscard]] double nm_per_unit() const noexcept { return nm_per_unit_; }
+
+ private:
+  double nm_per_unit_ = 1.0;
+};
+
 struct HesaPhaseConfig {
-  double peak_torque = 0.08;  ///< in torque_unit
+  TorqueMagnitude peak_torque{0.08};
   double phase_shift = 0.35;  ///< cycle fraction: + torque peaks at shift + 0.25
   double second_harmonic_ratio = 0.0;
   double second_harmonic_shift = 0.0;
@@ -44,16 +65,16 @@ struct SplineProfileConfig {
   double extension_onset = 0.90;  ///< cycle fractions; 0 = heel strike
   double extension_peak = 0.05;
   double extension_offset = 0.30;
-  double extension_peak_torque = 0.10;  ///< magnitude, applied in the extension direction
+  TorqueMagnitude extension_peak_torque{0.10};  ///< applied in the extension direction
   double flexion_onset = 0.45;
   double flexion_peak = 0.60;
   double flexion_offset = 0.80;
-  double flexion_peak_torque = 0.08;  ///< magnitude, applied in the flexion direction
+  TorqueMagnitude flexion_peak_torque{0.08};  ///< applied in the flexion direction
 };
 
 struct DelayedFeedbackConfig {
-  double gain = 0.15;     ///< κ, in torque_unit
-  double delay_s = 0.25;  ///< Δt
+  TorqueMagnitude gain{0.15};  ///< κ, per unit of y
+  double delay_s = 0.25;       ///< Δt
 };
 
 struct BenchConfig {
@@ -134,7 +155,7 @@ class AssistController {
   [[gnu::always_inline]] inline RawTorque raw_torque(Side side,
                                                      const std::array<LegState, kSideCount>& legs,
                                                      double delayed_y) const noexcept;
-  double scale(const AssistConfig& c) const noexcept;
+  TorqueScale scale(const AssistConfig& c) const noexcept;
   /// Leg i takes the pending parameters (at its stride boundary) and ramps in again.
   [[gnu::noinline]] void take_pending(std::size_t i) noexcept;
   /// y(t − delay) = sin q_R − sin q_L, 0 while the history is short or was invalid then.
@@ -146,8 +167,8 @@ class AssistController {
   /// Gain change per tick of the ramps of active_[i]: dt / ramp_in_s, dt / ramp_out_s.
   std::array<double, kSideCount> active_ramp_in_step_{};
   std::array<double, kSideCount> active_ramp_out_step_{};
-  /// scale(active_[i]): the wearer's mass for Nm/kg, else 1.
-  std::array<double, kSideCount> active_scale_{};
+  /// scale(active_[i]): Nm from active_[i]'s torque unit and the wearer's mass.
+  std::array<TorqueScale, kSideCount> active_scale_{};
   AssistConfig pending_;
   double mass_kg_;
   double dt_s_;

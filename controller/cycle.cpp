@@ -19,8 +19,7 @@ void describe_estimation(schema::Section& s, CycleConfig& c) {
 Cycle::Cycle(const CycleConfig& config)
     : config_(config),
       body_(config.estimation, config.calibration, config.devices_present),
-      gait_{estimation::GaitPhaseEstimator(config.gait),
-            estimation::GaitPhaseEstimator(config.gait)},
+      gait_{gait::GaitPhaseEstimator(config.gait), gait::GaitPhaseEstimator(config.gait)},
       assist_(config.assist, config.wearer_mass_kg, config.period_s),
       sign_check_(config.safety.sign_check_torque_nm, config.safety.sign_check_duration_s),
       supervisor_(config.safety, config.period_s),
@@ -128,8 +127,7 @@ void Cycle::phase(double dt_s, std::array<LegState, kSideCount>& legs) noexcept 
       leg.stride_frequency_hz = p.frequency_hz;
       leg.phase_confidence = p.confidence;
       leg.walking = p.walking;
-      leg.heel_strike =
-          (p.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
+      leg.heel_strike = (p.events & static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike)) != 0;
     } else {
       g.reset();
       leg.phase_valid = false;

@@ -15,7 +15,7 @@
 #include "controller/assist_strategy.hpp"
 #include "controller/sign_check.hpp"
 #include "estimation/body_estimator.hpp"
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 #include "safety/safety_config.hpp"
 #include "safety/supervisor.hpp"
 
@@ -34,7 +34,7 @@ struct CycleConfig {
   AlignmentMode alignment_mode = AlignmentMode::kStanding;
   estimation::BodyEstimatorConfig estimation;
   std::array<estimation::DeviceCalibration, kDeviceCount> calibration{};
-  estimation::GaitPhaseConfig gait;
+  gait::GaitPhaseConfig gait;
   AssistConfig assist;
   SafetyConfig safety;
 };
@@ -61,9 +61,7 @@ class Cycle {
   const CycleState& state() const noexcept { return state_; }
   const estimation::BodyEstimator& body() const noexcept { return body_; }
   const safety::Supervisor& supervisor() const noexcept { return supervisor_; }
-  const estimation::GaitPhaseEstimator& gait(Side side) const noexcept {
-    return gait_[index(side)];
-  }
+  const gait::GaitPhaseEstimator& gait(Side side) const noexcept { return gait_[index(side)]; }
   const AssistController& assist() const noexcept { return assist_; }
   /// S25 failures of the latest tick, for the shells' diagnostics.
   safety::PreAssistFailures pre_assist_failures() const noexcept { return last_failures_; }
@@ -95,7 +93,7 @@ class Cycle {
 
   CycleConfig config_;
   estimation::BodyEstimator body_;
-  std::array<estimation::GaitPhaseEstimator, kSideCount> gait_;
+  std::array<gait::GaitPhaseEstimator, kSideCount> gait_;
   AssistController assist_;
   SignCheck sign_check_;
   safety::Supervisor supervisor_;

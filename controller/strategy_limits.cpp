@@ -7,29 +7,29 @@
 namespace hesa::controller {
 
 StrategyPeak strategy_peak(const AssistConfig& c, double mass_kg) {
-  const bool per_kg = static_cast<TorqueUnit>(c.torque_unit) == TorqueUnit::kNmPerKg;
-  const double scale = per_kg ? mass_kg : 1.0;
+  const bool per_kg = c.torque_unit == TorqueUnit::kNmPerKg;
+  const double scale = TorqueScale(c.torque_unit, mass_kg).nm_per_unit();
   const std::string unit = per_kg ? "Nm/kg" : "Nm";
-  switch (static_cast<StrategyKind>(c.strategy)) {
+  switch (c.strategy) {
     case StrategyKind::kZero:
       return {};
     case StrategyKind::kHesaPhase: {
       const auto& h = c.hesa_phase;
-      return {h.peak_torque * (1.0 + std::abs(h.second_harmonic_ratio)) * scale,
-              "assist.hesa_phase.peak_torque", h.peak_torque, unit};
+      return {h.peak_torque.in_unit * (1.0 + std::abs(h.second_harmonic_ratio)) * scale,
+              "assist.hesa_phase.peak_torque", h.peak_torque.in_unit, unit};
     }
     case StrategyKind::kSplineProfile: {
       const auto& s = c.spline_profile;
-      const bool flexion = s.flexion_peak_torque >= s.extension_peak_torque;
-      const double v = flexion ? s.flexion_peak_torque : s.extension_peak_torque;
+      const bool flexion = s.flexion_peak_torque.in_unit >= s.extension_peak_torque.in_unit;
+      const double v = flexion ? s.flexion_peak_torque.in_unit : s.extension_peak_torque.in_unit;
       return {v * scale,
               flexion ? "assist.spline_profile.flexion_peak_torque"
                       : "assist.spline_profile.extension_peak_torque",
               v, unit};
     }
     case StrategyKind::kDelayedFeedback:
-      return {c.delayed_feedback.gain * scale, "assist.delayed_feedback.gain",
-              c.delayed_feedback.gain, unit};
+      return {c.delayed_feedback.gain.in_unit * scale, "assist.delayed_feedback.gain",
+              c.delayed_feedback.gain.in_unit, unit};
     case StrategyKind::kBench: {
       const auto& b = c.bench;
       const double reach = std::abs(b.offset_nm) + b.amplitude_nm;
@@ -56,8 +56,7 @@ std::string check_strategy_limits(const AssistConfig& c, double mass_kg, double 
       << " Nm (S37: strategy peak <= torque_max_nm): lower " << peak.key;
     return m.str();
   }
-  if (static_cast<StrategyKind>(c.strategy) != StrategyKind::kBench && c.bench_mode &&
-      c.bench.torque_max_nm > torque_max_nm) {
+  if (c.strategy != StrategyKind::kBench && c.bench_mode && c.bench.torque_max_nm > torque_max_nm) {
     std::ostringstream m;
     m << "assist.bench.torque_max_nm: " << c.bench.torque_max_nm
       << " Nm is above safety.torque_max_nm = " << torque_max_nm

@@ -145,9 +145,8 @@ void describe(schema::Section& root, HesaConfig& c) {
                    "alignment, hip angles",
                    &c.estimation_present),
       c.cycle);
-  estimation::describe(
-      root.section("gait", "gait phase estimation and walking logic", &c.gait_present),
-      c.cycle.gait);
+  gait::describe(root.section("gait", "gait phase estimation and walking logic", &c.gait_present),
+                 c.cycle.gait);
   controller::describe(root.section("assist", "the hip-assist strategy", &c.assist_present),
                        c.cycle.assist);
 }

@@ -16,7 +16,7 @@
 
 #include "common/units.hpp"
 #include "controller/assist_strategy.hpp"
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 
 namespace {
 
@@ -49,7 +49,7 @@ controller::AssistConfig hesa_phase_config() {
   return ac;
 }
 
-void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOutput& out) {
+void fill_leg(LegState& l, const Sample& s, const gait::GaitPhaseOutput& out) {
   l.present = true;
   l.angles_valid = true;
   l.hip_flexion_rad = s.q;
@@ -57,18 +57,18 @@ void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOutput& o
   l.gait_phase = out.phase;
   l.phase_confidence = out.confidence;
   l.walking = out.walking;
-  l.heel_strike = (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
+  l.heel_strike = (out.events & static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike)) != 0;
 }
 
 /// Runs 20 s of walking first, so that the measured ticks are converged walking (phase valid,
 /// torque non-zero) rather than the start-up.
 constexpr std::size_t kWarmupTicks = 10000;
 
-void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
+void one_leg(benchmark::State& state, gait::PhaseMethod method) {
   const auto traj = trajectory(0.0);
-  estimation::GaitPhaseConfig gc;
+  gait::GaitPhaseConfig gc;
   gc.method = method;
-  estimation::GaitPhaseEstimator est(gc);
+  gait::GaitPhaseEstimator est(gc);
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
   std::array<LegState, kSideCount> legs{};
   // The other leg is present with valid angles (begin_tick's shared work is then complete:
@@ -102,12 +102,12 @@ void one_leg(benchmark::State& state, estimation::PhaseMethod method) {
       static_cast<double>(valid) / static_cast<double>(state.iterations());
 }
 
-void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
+void two_leg_tick(benchmark::State& state, gait::PhaseMethod method) {
   const std::array<std::vector<Sample>, kSideCount> traj{trajectory(0.0), trajectory(0.5)};
-  estimation::GaitPhaseConfig gc;
+  gait::GaitPhaseConfig gc;
   gc.method = method;
-  std::array<estimation::GaitPhaseEstimator, kSideCount> est{estimation::GaitPhaseEstimator(gc),
-                                                             estimation::GaitPhaseEstimator(gc)};
+  std::array<gait::GaitPhaseEstimator, kSideCount> est{gait::GaitPhaseEstimator(gc),
+                                                       gait::GaitPhaseEstimator(gc)};
   controller::AssistController assist(hesa_phase_config(), 75.0, kDt);
   std::array<LegState, kSideCount> legs{};
   std::array<double, kSideCount> torque{};
@@ -128,22 +128,20 @@ void two_leg_tick(benchmark::State& state, estimation::PhaseMethod method) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_PhasePortrait_OneLeg(benchmark::State& s) {
-  one_leg(s, estimation::PhaseMethod::kPhasePortrait);
-}
+void BM_PhasePortrait_OneLeg(benchmark::State& s) { one_leg(s, gait::PhaseMethod::kPhasePortrait); }
 void BM_AdaptiveOscillator_OneLeg(benchmark::State& s) {
-  one_leg(s, estimation::PhaseMethod::kAdaptiveOscillator);
+  one_leg(s, gait::PhaseMethod::kAdaptiveOscillator);
 }
 void BM_PhasePortrait_TwoLegTick(benchmark::State& s) {
-  two_leg_tick(s, estimation::PhaseMethod::kPhasePortrait);
+  two_leg_tick(s, gait::PhaseMethod::kPhasePortrait);
 }
 void BM_AdaptiveOscillator_TwoLegTick(benchmark::State& s) {
-  two_leg_tick(s, estimation::PhaseMethod::kAdaptiveOscillator);
+  two_leg_tick(s, gait::PhaseMethod::kAdaptiveOscillator);
 }
 
 void BM_Component_GaitEvents(benchmark::State& state) {
   const auto traj = trajectory(0.0);
-  estimation::GaitEvents ev(estimation::GaitEventsConfig{});
+  gait::GaitEvents ev(gait::GaitEventsConfig{});
   std::size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(ev.update(traj[k].q, traj[k].v, kDt));
@@ -153,7 +151,7 @@ void BM_Component_GaitEvents(benchmark::State& state) {
 
 void BM_Component_AdaptiveOscillator(benchmark::State& state) {
   const auto traj = trajectory(0.0);
-  estimation::AdaptiveOscillator ao(estimation::AdaptiveOscillatorConfig{});
+  gait::AdaptiveOscillator ao(gait::AdaptiveOscillatorConfig{});
   std::size_t k = 0;
   for (auto _ : state) {
     ao.update(traj[k].q, kDt);

@@ -14,7 +14,7 @@
 
 #include "common/units.hpp"
 #include "controller/assist_strategy.hpp"
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 using namespace hesa;
 constexpr double kDt = 0.002;
 struct Sample {
@@ -33,7 +33,7 @@ static std::vector<Sample> trajectory(double phase0) {
   }
   return s;
 }
-static void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOutput& out) {
+static void fill_leg(LegState& l, const Sample& s, const gait::GaitPhaseOutput& out) {
   l.present = true;
   l.angles_valid = true;
   l.hip_flexion_rad = s.q;
@@ -41,10 +41,10 @@ static void fill_leg(LegState& l, const Sample& s, const estimation::GaitPhaseOu
   l.gait_phase = out.phase;
   l.phase_confidence = out.confidence;
   l.walking = out.walking;
-  l.heel_strike = (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0;
+  l.heel_strike = (out.events & static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike)) != 0;
 }
 struct Rig {
-  estimation::GaitPhaseEstimator est;
+  gait::GaitPhaseEstimator est;
   controller::AssistController assist;
   std::array<LegState, kSideCount> legs{};
 };
@@ -58,11 +58,11 @@ int main(int argc, char** argv) {
   const int method = argc > 1 ? std::atoi(argv[1]) : 0;
   const std::size_t n = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
   const auto traj = trajectory(0.0);
-  estimation::GaitPhaseConfig gc;
-  gc.method = static_cast<estimation::PhaseMethod>(method);
+  gait::GaitPhaseConfig gc;
+  gc.method = static_cast<gait::PhaseMethod>(method);
   controller::AssistConfig ac;
   ac.strategy = controller::StrategyKind::kHesaPhase;
-  Rig r{estimation::GaitPhaseEstimator(gc), controller::AssistController(ac, 75.0, kDt), {}};
+  Rig r{gait::GaitPhaseEstimator(gc), controller::AssistController(ac, 75.0, kDt), {}};
   r.legs[1] = {.present = true,
                .angles_valid = true,
                .hip_flexion_rad = 0.1,

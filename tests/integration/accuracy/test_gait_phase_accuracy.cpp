@@ -20,7 +20,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 #include "tests/integration/accuracy/sim_pipeline.hpp"
 
 namespace hesa::test {
@@ -80,20 +80,19 @@ MethodResult evaluate(LegTrack& L) {
 
 TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
   constexpr std::size_t kMethods = 2;
-  std::array<std::array<estimation::GaitPhaseEstimator, kSideCount>, kMethods> est = [] {
-    estimation::GaitPhaseConfig portrait, oscillator;
-    portrait.method = estimation::PhaseMethod::kPhasePortrait;
-    oscillator.method = estimation::PhaseMethod::kAdaptiveOscillator;
-    return std::array<std::array<estimation::GaitPhaseEstimator, kSideCount>, kMethods>{
-        std::array<estimation::GaitPhaseEstimator, kSideCount>{
-            estimation::GaitPhaseEstimator(portrait), estimation::GaitPhaseEstimator(portrait)},
-        std::array<estimation::GaitPhaseEstimator, kSideCount>{
-            estimation::GaitPhaseEstimator(oscillator),
-            estimation::GaitPhaseEstimator(oscillator)}};
+  std::array<std::array<gait::GaitPhaseEstimator, kSideCount>, kMethods> est = [] {
+    gait::GaitPhaseConfig portrait, oscillator;
+    portrait.method = gait::PhaseMethod::kPhasePortrait;
+    oscillator.method = gait::PhaseMethod::kAdaptiveOscillator;
+    return std::array<std::array<gait::GaitPhaseEstimator, kSideCount>, kMethods>{
+        std::array<gait::GaitPhaseEstimator, kSideCount>{gait::GaitPhaseEstimator(portrait),
+                                                         gait::GaitPhaseEstimator(portrait)},
+        std::array<gait::GaitPhaseEstimator, kSideCount>{gait::GaitPhaseEstimator(oscillator),
+                                                         gait::GaitPhaseEstimator(oscillator)}};
   }();
   std::array<std::array<LegTrack, kSideCount>, kMethods> track{};
   estimation::BodyEstimatorConfig config;
-  const auto heel = static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike);
+  const auto heel = static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike);
   run_sim_pipeline(
       {}, config,
       [&](const sim::BodyTruth& truth, const estimation::BodyEstimator& body, double dt_s) {
@@ -102,7 +101,7 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
           const auto& tl = truth.legs[s];
           for (std::size_t m = 0; m < kMethods; ++m) {
             LegTrack& L = track[m][s];
-            const estimation::GaitPhaseOutput* out = nullptr;
+            const gait::GaitPhaseOutput* out = nullptr;
             if (h.valid) {
               out = &est[m][s].update(h.angles.flexion_rad, h.flexion_velocity_rad_s, dt_s);
               if ((out->events & heel) != 0) L.est_strikes_s.push_back(truth.time_s);
@@ -144,7 +143,7 @@ TEST(GaitPhaseAccuracy, Walk10MinBothEstimators) {
         }
       });
   const char* method_names[kMethods] = {"phase_portrait", "adaptive_oscillator"};
-  const estimation::GaitPhaseConfig defaults;
+  const gait::GaitPhaseConfig defaults;
   for (std::size_t m = 0; m < kMethods; ++m) {
     for (std::size_t s = 0; s < kSideCount; ++s) {
       LegTrack& L = track[m][s];

@@ -179,7 +179,7 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
       EXPECT_EQ(s.backward_steps, 0u) << estimator;
     } else {
       // The oscillator re-anchors its offset at each maximum-flexion event (a circular
-      // low-pass, estimation/gait_phase.cpp), which can move the phase back by a fraction of
+      // low-pass, gait/gait_phase.cpp), which can move the phase back by a fraction of
       // the anchoring error; the estimator itself halves its confidence then. Seen here:
       // 3 steps after the restart at 0.6 m/s, the largest 0.49 %. Bounded, not hidden: each
       // must stay below 1 % of the cycle.

@@ -195,19 +195,19 @@ TEST(ConfigLimits, S37_live_strategy_change_checked_against_the_same_limits) {
   const HesaConfig running = load_hesa_config(kDefaultFile);
   controller::AssistConfig next = running.cycle.assist;
   EXPECT_EQ(check_strategy_change(running, next), "");
-  next.hesa_phase.peak_torque = 0.16;  // 12 Nm at 75 kg
+  next.hesa_phase.peak_torque = {0.16};  // 12 Nm at 75 kg
   EXPECT_EQ(check_strategy_change(running, next), "");
-  next.hesa_phase.peak_torque = 0.2;  // 15 Nm
+  next.hesa_phase.peak_torque = {0.2};  // 15 Nm
   EXPECT_NE(check_strategy_change(running, next).find("above safety.torque_max_nm = 12 Nm"),
             std::string::npos);
-  next.hesa_phase.peak_torque = 0.1;
+  next.hesa_phase.peak_torque = {0.1};
   next.hesa_phase.second_harmonic_ratio = 1.0;  // the shape reaches 2 x peak = 15 Nm
   EXPECT_NE(check_strategy_change(running, next), "");
   next = running.cycle.assist;
   next.torque_unit = controller::TorqueUnit::kNm;
-  next.hesa_phase.peak_torque = 0.08;  // 0.08 Nm: fine
+  next.hesa_phase.peak_torque = {0.08};  // 0.08 Nm: fine
   EXPECT_EQ(check_strategy_change(running, next), "");
-  next.hesa_phase.peak_torque = 40.0;  // outside the schema's range, never loaded
+  next.hesa_phase.peak_torque = {40.0};  // outside the schema's range, never loaded
   EXPECT_NE(check_strategy_change(running, next)
                 .find("assist.hesa_phase.peak_torque = 40 is outside its allowed range [0, 30]"),
             std::string::npos)
@@ -217,7 +217,7 @@ TEST(ConfigLimits, S37_live_strategy_change_checked_against_the_same_limits) {
   EXPECT_NE(check_strategy_change(running, next), "");
   next = running.cycle.assist;
   next.strategy = controller::StrategyKind::kDelayedFeedback;
-  next.delayed_feedback.gain = 1.0;  // 75 Nm
+  next.delayed_feedback.gain = {1.0};  // 75 Nm
   EXPECT_NE(check_strategy_change(running, next).find("assist.delayed_feedback.gain"),
             std::string::npos);
 }

@@ -1,5 +1,4 @@
-hesa_test(test_gait_phase SOURCES test_gait_phase.cpp DEPS hesa::estimation LABELS unit)
-hesa_test(test_assist SOURCES test_assist.cpp DEPS hesa::controller LABELS unit)
+hesa_test(test_gait_phase SOURCES test_gait_phase.cpp DEPS hesa::gait LABELS unit)
 hesa_test(test_gait_no_allocation SOURCES test_gait_no_allocation.cpp
   DEPS hesa::controller hesa::test_allocation_counter LABELS unit)
 hesa_test(test_series_trig SOURCES test_series_trig.cpp DEPS hesa::common LABELS unit)

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "controller/assist_strategy.hpp"
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 #include "synthetic_gait.hpp"
 #include "tests/support/allocation_counter.hpp"
 
@@ -22,17 +22,16 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
   // Walk 30 s, stand 5 s, walk 25 s (built before counting: the vector allocates).
   const auto gait = test::make_gait(
       60.0, kDt, [](double t) { return t < 30.0 || t >= 35.0 ? 0.95 : 0.0; }, 0.3);
-  std::array<estimation::GaitPhaseEstimator, 2> est{
-      estimation::GaitPhaseEstimator([] {
-        estimation::GaitPhaseConfig c;
-        c.method = estimation::PhaseMethod::kPhasePortrait;
-        return c;
-      }()),
-      estimation::GaitPhaseEstimator([] {
-        estimation::GaitPhaseConfig c;
-        c.method = estimation::PhaseMethod::kAdaptiveOscillator;
-        return c;
-      }())};
+  std::array<gait::GaitPhaseEstimator, 2> est{gait::GaitPhaseEstimator([] {
+                                                gait::GaitPhaseConfig c;
+                                                c.method = gait::PhaseMethod::kPhasePortrait;
+                                                return c;
+                                              }()),
+                                              gait::GaitPhaseEstimator([] {
+                                                gait::GaitPhaseConfig c;
+                                                c.method = gait::PhaseMethod::kAdaptiveOscillator;
+                                                return c;
+                                              }())};
   controller::AssistConfig configs[4];
   configs[0].strategy = controller::StrategyKind::kHesaPhase;
   configs[1].strategy = controller::StrategyKind::kSplineProfile;
@@ -57,16 +56,15 @@ TEST(GaitNoAllocation, EstimatorsAndStrategiesOverWalkingStopsAndInvalidInput) {
     for (std::size_t i = 0; i < kSideCount; ++i) {
       const auto& out = est[i].update(q, g.velocity_rad_s, kDt);
       valid_ticks += out.valid ? 1 : 0;
-      legs[i] = {
-          .present = true,
-          .angles_valid = std::isfinite(q),
-          .hip_flexion_rad = g.flexion_rad * (i == 0 ? 1.0 : -1.0),
-          .phase_valid = out.valid,
-          .gait_phase = out.phase,
-          .phase_confidence = out.confidence,
-          .walking = out.walking,
-          .heel_strike =
-              (out.events & static_cast<std::uint8_t>(estimation::GaitEvent::kHeelStrike)) != 0};
+      legs[i] = {.present = true,
+                 .angles_valid = std::isfinite(q),
+                 .hip_flexion_rad = g.flexion_rad * (i == 0 ? 1.0 : -1.0),
+                 .phase_valid = out.valid,
+                 .gait_phase = out.phase,
+                 .phase_confidence = out.confidence,
+                 .walking = out.walking,
+                 .heel_strike =
+                     (out.events & static_cast<std::uint8_t>(gait::GaitEvent::kHeelStrike)) != 0};
     }
     if (k % 5000 == 0) assist.request_parameters(configs[(k / 5000) % 4]);
     if (k % 2 == 0) {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "estimation/gait_phase.hpp"
+#include "gait/gait_phase.hpp"
 #include "synthetic_gait.hpp"
 
-namespace hesa::estimation {
+namespace hesa::gait {
 namespace {
 
 constexpr double kDt = 0.002;
@@ -279,4 +279,4 @@ TEST(GaitEvents, ExtremaAlternateSoAVelocityWiggleAtMaxFlexionIsNotASecondStride
 }
 
 }  // namespace
-}  // namespace hesa::estimation
+}  // namespace hesa::gait

@@ -1,0 +1,1 @@
+hesa_bench(bench_analyze SOURCES bench_analyze.cpp DEPS hesa::analysis)

@@ -1,1 +1,0 @@
-hesa_bench(bench_analyze SOURCES bench_analyze.cpp DEPS hesa::estimation)

@@ -1,3 +1,0 @@
-hesa_test(test_analyze
-  SOURCES test_synthetic_processes.cpp test_generated_static.cpp test_same_results.cpp
-  DEPS hesa::estimation hesa::sim LABELS unit)

@@ -1,0 +1,1 @@
+hesa_test(test_assist SOURCES test_assist.cpp DEPS hesa::controller LABELS unit)
