@@ -7,12 +7,11 @@
 #
 # Fails (exit 1) on any finding of the checks below, each printed as clang-tidy prints it
 # (file:line:column, the check's name in brackets); exit 2 on a tool or usage error.
-# Also reports, without failing, every function longer than 80 lines in safety/ and controller/
-# (readability-function-size). To make that a failure, add 'readability-function-size' to
-# fail_checks below.
+# Also fails on every function longer than 80 lines in safety/ and controller/
+# (readability-function-size; CONVENTIONS.md: short named stages).
 set -euo pipefail
 
-folders=(common safety controller estimation)
+folders=(common safety controller estimation gait analysis)
 
 # bugprone-* and performance-*, minus:
 #   bugprone-easily-swappable-parameters: fires on every function with two adjacent parameters
@@ -62,11 +61,13 @@ report() {  # $1 = awk regex a diagnostic's first line must match
 failing=$(report '\[((bugprone|performance)-[a-z0-9-]+(,-warnings-as-errors)?|clang-diagnostic-error)\]$')
 sizes=$(report "^$root/($size_folders)/.*\\[readability-function-size\\]$")
 
-if [ -n "$sizes" ]; then
-  echo "check-tidy: functions over 80 lines in safety/ and controller/ (reported, not failing):"
-  echo "$sizes" | grep -E '\[readability-function-size\]$' | sed "s|^$root/|  |"
-fi
 n=${#files[@]}
+if [ -n "$sizes" ]; then
+  echo "check-tidy: functions over 80 lines in safety/ and controller/ ($n files, ${elapsed} s):"
+  echo "$sizes" | grep -E '\[readability-function-size\]$' | sed "s|^$root/|  |"
+  echo "check-tidy: FAILED: split each function above into named stages of at most 80 lines"
+  exit 1
+fi
 if [ -n "$failing" ]; then
   echo "check-tidy: findings in ${folders[*]} ($n files, ${elapsed} s):"
   echo "$failing" | sed "s|^$root/||"
