@@ -3,9 +3,6 @@
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
-#include <type_traits>
-
-#include "common/double_pair.hpp"
 
 namespace hesa::estimation {
 
@@ -61,26 +58,18 @@ void DeviceEstimator::update_bias_channels() noexcept {
 [[gnu::always_inline]] inline bool DeviceEstimator::chip_dead(std::size_t chip,
                                                               const ChipReading& raw,
                                                               SampleUnits units) noexcept {
-  // The six motion channels as three pairs (accel x y, accel z gyro x, gyro y z), compared two
-  // at a time (== on doubles: a NaN is never identical, and −0 equals +0).
-  static_assert(std::is_standard_layout_v<ChipReading> &&
-                offsetof(ChipReading, gyro) == 3 * sizeof(double) &&
-                offsetof(ChipReading, temperature) == 6 * sizeof(double));
-  const auto* r = reinterpret_cast<const unsigned char*>(&raw);
-  const DoublePair r0 = load_pair_unaligned(r), r1 = load_pair_unaligned(r + 16),
-                   r2 = load_pair_unaligned(r + 32);
-  bool all_zero = both_lanes((r0 == 0.0) & (r1 == 0.0) & (r2 == 0.0));
-  if (units == SampleUnits::kRaw) all_zero = all_zero && raw.temperature == 0.0;
+  // A dead chip reads all zeros; a stuck one repeats its six motion channels exactly (== on
+  // doubles: a NaN is never identical, and -0 equals +0).
   ChipReading& prev = state_.previous_raw[chip];
-  auto* p = reinterpret_cast<unsigned char*>(&prev);
-  const bool identical =
-      both_lanes((r0 == load_pair_unaligned(p)) & (r1 == load_pair_unaligned(p + 16)) &
-                 (r2 == load_pair_unaligned(p + 32)));
+  bool all_zero = true;
+  bool identical = true;
+  for (std::size_t k = 0; k < 3; ++k) {
+    all_zero = all_zero && raw.accel[k] == 0.0 && raw.gyro[k] == 0.0;
+    identical = identical && raw.accel[k] == prev.accel[k] && raw.gyro[k] == prev.gyro[k];
+  }
+  if (units == SampleUnits::kRaw) all_zero = all_zero && raw.temperature == 0.0;
   state_.identical_count[chip] = identical ? state_.identical_count[chip] + 1 : 0;
-  store_pair_unaligned(p, r0);  // prev = raw
-  store_pair_unaligned(p + 16, r1);
-  store_pair_unaligned(p + 32, r2);
-  prev.temperature = raw.temperature;
+  prev = raw;
   return all_zero || state_.identical_count[chip] + 1 >= config_.dead_chip_samples;
 }
 
