@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -62,6 +63,64 @@ estimation::OrientationFilterConfig load_config(const std::string& path) {
   return c;
 }
 
+/// The mean gyro of a file's first `seconds`, and why it cannot be used if it cannot.
+struct RestBias {
+  Vec3 bias = Vec3::Zero();
+  std::size_t samples = 0;
+  std::string error;  ///< empty: the window is usable
+};
+
+// A device at rest shows only sensor noise: an MPU-6050's gyro noise (0.005 deg/s/sqrt(Hz), about
+// 0.001 rad/s rms in its band) and accelerometer noise (400 ug/sqrt(Hz), about 0.04 m/s^2 rms) are
+// far below these spreads, which a hand holding the device still already exceeds. A window that
+// moves would put the motion into the bias, so it is refused.
+constexpr double kRestGyroSpreadRadS = 0.02;
+constexpr double kRestAccelSpreadMS2 = 0.2;
+constexpr std::size_t kRestMinSamples = 10;
+
+RestBias bias_from_rest(const std::string& path, double seconds) {
+  log::ImuCsvReader reader;
+  reader.open(path);  // a malformed file throws FormatError (file, line, column)
+  log::ImuCsvSample sample;
+  Vec3 gyro_sum = Vec3::Zero(), gyro_sq = Vec3::Zero();
+  Vec3 acc_sum = Vec3::Zero(), acc_sq = Vec3::Zero();
+  RestBias r;
+  double t0 = 0.0;
+  while (reader.next(sample)) {
+    if (r.samples == 0) t0 = sample.t_s;
+    if (sample.t_s - t0 > seconds) break;
+    const Vec3 g(sample.gyr_rad_s[0], sample.gyr_rad_s[1], sample.gyr_rad_s[2]);
+    const Vec3 a(sample.acc_m_s2[0], sample.acc_m_s2[1], sample.acc_m_s2[2]);
+    gyro_sum += g;
+    gyro_sq += g.cwiseAbs2();
+    acc_sum += a;
+    acc_sq += a.cwiseAbs2();
+    ++r.samples;
+  }
+  if (r.samples < kRestMinSamples) {
+    r.error = "only " + std::to_string(r.samples) + " samples in that window (at least " +
+              std::to_string(kRestMinSamples) + " needed): give a longer rest";
+    return r;
+  }
+  const double n = static_cast<double>(r.samples);
+  r.bias = gyro_sum / n;
+  const Vec3 gyro_spread = (gyro_sq / n - r.bias.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  const Vec3 acc_mean = acc_sum / n;
+  const Vec3 acc_spread = (acc_sq / n - acc_mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  if (!r.bias.allFinite() || gyro_spread.maxCoeff() > kRestGyroSpreadRadS ||
+      acc_spread.maxCoeff() > kRestAccelSpreadMS2) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "the device is not at rest in that window (gyro spread %.4f rad/s, limit %.2f; "
+                  "accelerometer spread %.3f m/s^2, limit %.1f): give the length of a window in "
+                  "which it rests, or --bias X,Y,Z",
+                  gyro_spread.maxCoeff(), kRestGyroSpreadRadS, acc_spread.maxCoeff(),
+                  kRestAccelSpreadMS2);
+    r.error = text;
+  }
+  return r;
+}
+
 int run(const OrientationOptions& o) {
   if (o.print_config) {
     const std::string text = default_yaml_block();
@@ -86,27 +145,31 @@ int run(const OrientationOptions& o) {
     }
   }
   estimation::OrientationFilter filter(config);  // validates again (throws with the key)
+  std::optional<Vec3> start_bias;
   if (o.bias_from_rest_s > 0.0) {
-    log::ImuCsvReader rest;
-    rest.open(o.input);
-    log::ImuCsvSample sample;
-    Vec3 sum = Vec3::Zero();
-    std::size_t n = 0;
-    double t0 = 0.0;
-    while (rest.next(sample)) {
-      if (n == 0) t0 = sample.t_s;
-      if (sample.t_s - t0 > o.bias_from_rest_s) break;
-      sum += Vec3(sample.gyr_rad_s[0], sample.gyr_rad_s[1], sample.gyr_rad_s[2]);
-      ++n;
-    }
-    if (n == 0) {
-      std::fprintf(stderr, "hesa orientation: --bias-from-rest: %s has no samples\n",
-                   o.input.c_str());
+    const RestBias rest = bias_from_rest(o.input, o.bias_from_rest_s);
+    if (!rest.error.empty()) {
+      std::fprintf(stderr, "hesa orientation: --bias-from-rest %g: %s: %s\n", o.bias_from_rest_s,
+                   o.input.c_str(), rest.error.c_str());
       return kExitFailure;
     }
-    filter.set_gyro_bias(sum / static_cast<double>(n));
+    std::printf("gyro bias from the first %g s at rest (%zu samples): %.6f, %.6f, %.6f rad/s\n",
+                o.bias_from_rest_s, rest.samples, rest.bias.x(), rest.bias.y(), rest.bias.z());
+    start_bias = rest.bias;
   } else if (o.bias_rad_s.size() == 3) {
-    filter.set_gyro_bias(Vec3(o.bias_rad_s[0], o.bias_rad_s[1], o.bias_rad_s[2]));
+    start_bias = Vec3(o.bias_rad_s[0], o.bias_rad_s[1], o.bias_rad_s[2]);
+  }
+  if (start_bias) {
+    const double limit = config.rest_gyro_bias_max_rad_s;
+    if (!start_bias->allFinite() || start_bias->cwiseAbs().maxCoeff() > limit) {
+      std::fprintf(stderr,
+                   "hesa orientation: the starting gyro bias %g, %g, %g rad/s is outside the "
+                   "filter's range (orientation.rest_gyro_bias_max_rad_s = %g per axis): check "
+                   "the bias or its units (rad/s)\n",
+                   start_bias->x(), start_bias->y(), start_bias->z(), limit);
+      return kExitFailure;
+    }
+    filter.set_gyro_bias(*start_bias);
   }
 
   check_outputs({o.input, o.config_file}, {o.output}, o.force);
