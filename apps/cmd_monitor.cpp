@@ -171,9 +171,15 @@ int run_monitor(const MonitorOptions& o) {
       return received > 0 ? kExitOk : kExitFailure;
     }
     while (sub.take_event(e)) {
-      std::fprintf(stdout, "event tick %llu: %s %s value %g threshold %g\n",
-                   static_cast<unsigned long long>(e.tick()), e.kind().c_str(), e.name().c_str(),
-                   e.value(), e.threshold());
+      std::string who;
+      if (e.device() >= 0 && static_cast<std::size_t>(e.device()) < kDeviceCount) {
+        who = " " + std::string(kDeviceNames[static_cast<std::size_t>(e.device())]);
+      } else if (e.side() >= 0 && static_cast<std::size_t>(e.side()) < kSideCount) {
+        who = " " + std::string(kSideNames[static_cast<std::size_t>(e.side())]) + " hip";
+      }
+      std::fprintf(stdout, "event tick %llu (t_ns %lld): %s %s%s value %g threshold %g\n",
+                   static_cast<unsigned long long>(e.tick()), static_cast<long long>(e.stamp_ns()),
+                   e.kind().c_str(), e.name().c_str(), who.c_str(), e.value(), e.threshold());
       drawn_lines = 0;  // the live view is redrawn below the event
     }
     while (sub.take_health(h)) {

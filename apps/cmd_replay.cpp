@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/command.hpp"
 #include "apps/support/hesa_config.hpp"
@@ -21,10 +22,13 @@ struct ReplayArgs {
   std::string ticks;
   bool quiet = false;
   bool force = false;
+  std::string events;
 };
 
 int run(const ReplayArgs& a) {
-  check_outputs({a.input, a.ticks, a.config}, {a.output}, a.force);
+  std::vector<std::string> outputs{a.output};
+  if (!a.events.empty()) outputs.push_back(a.events);
+  check_outputs({a.input, a.ticks, a.config}, outputs, a.force);
   const HesaConfig config = load_hesa_config(a.config);
   std::string start_notes;
   check_log_fits_config(config, a.config, a.input, &start_notes);
@@ -36,6 +40,7 @@ int run(const ReplayArgs& a) {
   ReplayOptions options;
   options.assist = a.assist;
   options.tick_log = a.ticks;
+  options.event_log = a.events;
   if (!a.quiet) {
     options.progress = [](double f) {
       std::fprintf(stderr, "\rhesa replay: %3.0f %%", 100.0 * f);
@@ -54,11 +59,13 @@ int run(const ReplayArgs& a) {
               static_cast<double>(s.ticks) / static_cast<double>(config.control.rate_hz),
               std::string(mode_name(s.final_mode)).c_str(),
               faults.empty() ? "none" : faults.c_str());
+  std::printf("%s", s.fault_lines.c_str());
   if (s.dropped_samples > 0) {
     std::printf("warning: %llu samples did not fit a tick (more than %zu of one device per tick)\n",
                 static_cast<unsigned long long>(s.dropped_samples), kMaxSamplesPerTick);
   }
   if (!a.output.empty()) std::printf("wrote %s\n", a.output.c_str());
+  if (!a.events.empty()) std::printf("wrote %s\n", a.events.c_str());
   return kExitOk;  // formats.md §3: 0 also when the controller went to fault
 }
 
@@ -75,6 +82,9 @@ void register_replay(CLI::App& root, Commands& commands) {
   sub->add_option("--ticks", a->ticks,
                   "tick-log v1 recorded with the raw log (hesa sim, hesa run): reproduces the "
                   "recorded run's torques exactly");
+  sub->add_option("--events", a->events,
+                  "event-log v1 output: every fault, limit, mode change and refusal, with the "
+                  "input row (FILE:LINE) that caused it");
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->add_flag("--force", a->force,
                 "replace an existing output file (an output that is an input is always refused)");

@@ -76,6 +76,7 @@ int run_run(const RunArgs& a) {
       static_cast<unsigned long long>(r.publish_failed), static_cast<unsigned long long>(r.events),
       static_cast<unsigned long long>(r.telemetry_dropped),
       std::string(mode_name(r.final_mode)).c_str());
+  std::fprintf(stdout, "%s", r.fault_lines.c_str());
   std::fprintf(stdout, "hesa run: device health published %llu samples\n",
                static_cast<unsigned long long>(r.health_published));
   std::fprintf(stdout,

@@ -137,6 +137,7 @@ int run_one(const SimArgs& a) {
       r.peak_abs_torque_nm, std::string(mode_name(r.final_mode)).c_str(),
       r.faults_seen.any() ? log::format_faults(r.faults_seen).c_str() : "none",
       static_cast<unsigned long long>(r.events));
+  std::printf("%s", r.fault_lines.c_str());
   if (!r.storage_error.empty()) {
     std::fprintf(stderr,
                  "hesa sim: the recording stopped early (%s): assistance was ramped out and the "

@@ -94,6 +94,23 @@ struct LegState {
 /// A fault, limit or mode-change event (S31). Values are what caused it.
 /// kStorage: the recording stopped on a storage fault (S38); raised by the shell, value = errno.
 enum class EventKind : std::uint8_t { kFault = 0, kLimit, kModeChange, kRefused, kStorage };
+/// Which of a fault's causes an event's value measures (where a fault has several).
+enum class EventCause : std::uint8_t {
+  kNone = 0,
+  kStreamAge,    ///< imu_stale / actuator_feedback_stale: age of the newest sample, s
+  kStuck,        ///< imu_stale: identical samples in a row (S21)
+  kNonFinite,    ///< imu_stale: a NaN/Inf sample value
+  kAccel,        ///< chip_disagreement: accelerometer, m/s²
+  kGyro,         ///< chip_disagreement: gyroscope, rad/s
+  kTrunkRate,    ///< trunk_abnormal: rate, rad/s
+  kTrunkTilt,    ///< trunk_abnormal: tilt, rad
+  kConsecutive,  ///< deadline_overrun: overruns in a row
+  kShare,        ///< deadline_overrun: overruns within 1 s
+};
+
+/// No sample of the tick's batch caused the event (a stream timeout, a tick-level check).
+inline constexpr std::uint8_t kNoSample = 0xff;
+
 struct Event {
   std::uint64_t tick = 0;
   std::int64_t stamp_ns = 0;
@@ -101,8 +118,12 @@ struct Event {
   std::uint64_t code = 0;   ///< Fault bit, Limit bit, or (from << 8 | to) for a mode change
   std::int8_t side = -1;    ///< -1 for none, else Side index
   std::int8_t device = -1;  ///< -1 for none, else DeviceId index
-  double value = 0.0;       ///< the value that caused it
-  double threshold = 0.0;   ///< the limit it was compared with
+  /// Index in the tick's batch of `device` of the sample that caused it, or kNoSample (the
+  /// shells turn it into the input's file:line on a replay).
+  std::uint8_t sample = kNoSample;
+  EventCause cause = EventCause::kNone;
+  double value = 0.0;      ///< the value that caused it
+  double threshold = 0.0;  ///< the limit it was compared with
 };
 inline constexpr std::size_t kMaxEventsPerTick = 64;  // ≥ safety::kMaxSupervisorEvents
 

@@ -20,8 +20,9 @@ std::array<double, 12> values_of(const DeviceSample& s) noexcept {
 }
 
 // S19, S20, S21 and validity of one sample, against the previous one.
-void check_sample(const DeviceSample& s, std::int64_t tick_stamp_ns, std::int64_t jump_limit_ns,
-                  std::uint32_t burst_limit, DeviceMonitorState& st, DeviceVerdict& v) noexcept {
+void check_sample(const DeviceSample& s, std::uint8_t index, std::int64_t tick_stamp_ns,
+                  std::int64_t jump_limit_ns, std::uint32_t burst_limit, std::int64_t stuck_limit,
+                  DeviceMonitorState& st, DeviceVerdict& v) noexcept {
   const auto values = values_of(s);
   bool finite = true;
   for (double x : values) finite = finite && std::isfinite(x);
@@ -32,6 +33,7 @@ void check_sample(const DeviceSample& s, std::int64_t tick_stamp_ns, std::int64_
   if ((st.have_previous && step_ns < 0) || step_ns > jump_limit_ns ||
       (!st.have_previous && -step_ns > jump_limit_ns)) {
     stamp_ok = false;
+    if (!v.bad_timestamp) v.bad_timestamp_sample = index;
     v.bad_timestamp = true;
     v.bad_timestamp_step_s = ns_to_s(step_ns);
     ++st.invalid_stamps_total;
@@ -40,7 +42,10 @@ void check_sample(const DeviceSample& s, std::int64_t tick_stamp_ns, std::int64_
     // S20: seq wraps 65535 -> 0; a repeated or backward seq shows as a huge gap.
     const auto gap = static_cast<std::uint16_t>(s.seq - st.previous_seq - 1u);
     st.lost_samples_total += gap;
-    if (gap > v.largest_gap) v.largest_gap = gap;
+    if (gap > v.largest_gap) {
+      v.largest_gap = gap;
+      if (gap > burst_limit) v.sample_loss_sample = index;
+    }
     if (gap > burst_limit) v.sample_loss = true;
     // S21: every axis of every chip equal to the previous sample.
     if (values == st.previous_values) {
@@ -51,6 +56,8 @@ void check_sample(const DeviceSample& s, std::int64_t tick_stamp_ns, std::int64_
   } else {
     st.stuck_run = 1;
   }
+  if (st.stuck_run == stuck_limit) v.stuck_sample = index;
+  if (!finite && !v.non_finite) v.non_finite_sample = index;
   if (!finite) v.non_finite = true;
   st.have_previous = true;
   st.previous_stamp_ns = s.stamp_ns;
@@ -85,9 +92,13 @@ void DeviceMonitor::update(const DeviceBatch& batch, const DeviceHealth& health,
   const std::size_t count = batch.count <= kMaxSamplesPerTick ? batch.count : kMaxSamplesPerTick;
   st.lost_samples_total += batch.dropped;
   for (std::size_t k = 0; k < count; ++k) {
-    check_sample(batch.samples[k], tick_stamp_ns, jump_limit_ns_, burst_limit_, st, v);
+    const auto index = static_cast<std::uint8_t>(k);
+    check_sample(batch.samples[k], index, tick_stamp_ns, jump_limit_ns_, burst_limit_, stuck_limit_,
+                 st, v);
+    v.last_sample = index;
   }
   v.stuck = st.stuck_run >= stuck_limit_;
+  if (v.stuck && v.stuck_sample == kNoSample) v.stuck_sample = v.last_sample;
 
   // S12: age of the newest valid sample.
   if (st.seen) {

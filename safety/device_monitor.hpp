@@ -45,6 +45,12 @@ struct DeviceVerdict {
   double disagreement_gyro_rad_s = 0.0;
   bool orientation_invalid = false;  ///< S24
   double quaternion_norm_error = 0.0;
+  // Index in the batch of the sample that showed it first (kNoSample: none this tick).
+  std::uint8_t bad_timestamp_sample = kNoSample;
+  std::uint8_t non_finite_sample = kNoSample;
+  std::uint8_t sample_loss_sample = kNoSample;
+  std::uint8_t stuck_sample = kNoSample;
+  std::uint8_t last_sample = kNoSample;  ///< the newest sample of the batch
 };
 
 class DeviceMonitor {

@@ -29,22 +29,29 @@ void Supervisor::check_imus(const TickInput& raw, const SupervisorInput& in, Tic
     monitor_.update(raw.devices[d], h, raw.stamp_ns, st.mode != Mode::kBoot, st.devices[d], v);
     const int dev = static_cast<int>(d);
     t.imus_fresh = t.imus_fresh && v.fresh;
-    if (v.stale) t.raise(Fault::kImuStale, -1, dev, v.age_s, config_.stream_timeout_s);
+    if (v.stale) {
+      t.raise(Fault::kImuStale, -1, dev, v.age_s, config_.stream_timeout_s, EventCause::kStreamAge,
+              kNoSample);
+    }
     if (v.stuck) {
       t.raise(Fault::kImuStale, -1, dev, static_cast<double>(st.devices[d].stuck_run),
-              static_cast<double>(config_.stuck_samples_limit));
+              static_cast<double>(config_.stuck_samples_limit), EventCause::kStuck, v.stuck_sample);
     }
-    if (v.non_finite) t.raise(Fault::kImuStale, -1, dev, NAN, 0.0);
+    if (v.non_finite) {
+      t.raise(Fault::kImuStale, -1, dev, NAN, 0.0, EventCause::kNonFinite, v.non_finite_sample);
+    }
     if (v.bad_timestamp) {
-      t.raise(Fault::kBadTimestamp, -1, dev, v.bad_timestamp_step_s,
-              config_.timestamp_jump_limit_s);
+      t.raise(Fault::kBadTimestamp, -1, dev, v.bad_timestamp_step_s, config_.timestamp_jump_limit_s,
+              EventCause::kNone, v.bad_timestamp_sample);
     }
     if (v.sample_loss) {
       t.raise(Fault::kSampleLoss, -1, dev, static_cast<double>(v.largest_gap),
-              static_cast<double>(config_.lost_samples_burst_limit));
+              static_cast<double>(config_.lost_samples_burst_limit), EventCause::kNone,
+              v.sample_loss_sample);
     }
     if (v.saturated) {
-      t.raise(Fault::kImuSaturated, -1, dev, v.saturation_share, config_.saturation_share_limit);
+      t.raise(Fault::kImuSaturated, -1, dev, v.saturation_share, config_.saturation_share_limit,
+              EventCause::kNone, v.last_sample);
     }
     const bool accel_disagrees =
         !(v.disagreement_accel_m_s2 <= config_.chip_disagreement_accel_m_s2);
@@ -53,20 +60,27 @@ void Supervisor::check_imus(const TickInput& raw, const SupervisorInput& in, Tic
     const double disagreement_limit = accel_disagrees
                                           ? config_.chip_disagreement_accel_m_s2
                                           : deg_to_rad(config_.chip_disagreement_gyro_deg_s);
+    const EventCause disagreement_cause = accel_disagrees ? EventCause::kAccel : EventCause::kGyro;
     if (v.disagreement) {
-      t.raise(Fault::kChipDisagreement, -1, dev, disagreement, disagreement_limit);
+      t.raise(Fault::kChipDisagreement, -1, dev, disagreement, disagreement_limit,
+              disagreement_cause, v.last_sample);
     }
     if (v.disagreement_warning) {
       t.global.set(Limit::kChipDisagreementWarning);
       if (!st.previous_disagreement_warning[d]) {
+        const std::uint8_t before = t.out->event_count;
         t.emit(EventKind::kLimit, static_cast<std::uint64_t>(Limit::kChipDisagreementWarning), -1,
                dev, disagreement, disagreement_limit);
+        if (t.out->event_count > before) {
+          t.out->events[before].cause = disagreement_cause;
+          t.out->events[before].sample = v.last_sample;
+        }
       }
     }
     st.previous_disagreement_warning[d] = v.disagreement_warning;
     if (v.orientation_invalid) {
       t.raise(Fault::kOrientationInvalid, -1, dev, v.quaternion_norm_error,
-              config_.quaternion_norm_error_limit);
+              config_.quaternion_norm_error_limit, EventCause::kNone, v.last_sample);
     }
     t.imus_consistent = t.imus_consistent && h.orientation_initialised && !v.orientation_invalid &&
                         !v.disagreement_warning && !v.saturated && !v.stuck && !v.non_finite;
@@ -90,7 +104,8 @@ void Supervisor::check_drives(const TickInput& raw, Tick& t) noexcept {
     const bool fresh = st.actuator_seen[s] && age_ns <= stream_timeout_ns_;
     t.drives_fresh = t.drives_fresh && fresh;
     if (st.actuator_seen[s] && !fresh) {
-      t.raise(Fault::kActuatorFeedbackStale, side, -1, ns_to_s(age_ns), config_.stream_timeout_s);
+      t.raise(Fault::kActuatorFeedbackStale, side, -1, ns_to_s(age_ns), config_.stream_timeout_s,
+              EventCause::kStreamAge, kNoSample);
     }
     if (fb.drive_fault) {
       t.raise(Fault::kDriveFault, side, -1, static_cast<double>(fb.error_code), 0.0);
@@ -141,9 +156,11 @@ void Supervisor::check_overruns(const TickInput& raw, Tick& t) noexcept {
   const double allowed = config_.overrun_share_limit * ticks_per_s_;
   if (st.consecutive_overruns >= config_.overrun_consecutive_limit) {
     t.raise(Fault::kDeadlineOverrun, -1, -1, static_cast<double>(st.consecutive_overruns),
-            static_cast<double>(config_.overrun_consecutive_limit));
+            static_cast<double>(config_.overrun_consecutive_limit), EventCause::kConsecutive,
+            kNoSample);
   } else if (in_window >= 2 && static_cast<double>(in_window) > allowed) {
-    t.raise(Fault::kDeadlineOverrun, -1, -1, static_cast<double>(in_window), allowed);
+    t.raise(Fault::kDeadlineOverrun, -1, -1, static_cast<double>(in_window), allowed,
+            EventCause::kShare, kNoSample);
   }
 }
 
@@ -157,6 +174,7 @@ void Supervisor::check_trunk(const SupervisorInput& in, Tick& t) noexcept {
     t.raise(Fault::kTrunkAbnormal, -1, static_cast<int>(index(DeviceId::kTorso)),
             rate_bad ? in.trunk_rate_rad_s : in.trunk_tilt_rad,
             rate_bad ? trunk_rate_limit_rad_s_ : trunk_tilt_limit_rad_,
+            rate_bad ? EventCause::kTrunkRate : EventCause::kTrunkTilt, kNoSample,
             state_.mode == Mode::kAssist);
   }
 }

@@ -44,6 +44,7 @@ struct Supervisor::Tick {
             double threshold) noexcept {
     if (out->event_count >= kMaxSupervisorEvents) return;  // bounded by construction
     Event& e = out->events[out->event_count++];
+    e = Event{};
     e.tick = tick;
     e.stamp_ns = stamp_ns;
     e.kind = kind;
@@ -57,10 +58,20 @@ struct Supervisor::Tick {
   /// Raises a fault condition; latches it (and logs it, S31) unless it is already latched.
   void raise(Fault f, int side, int device, double value, double threshold,
              bool latch = true) noexcept {
+    raise(f, side, device, value, threshold, EventCause::kNone, kNoSample, latch);
+  }
+  /// The same, naming the cause and the sample of the device's batch that caused it.
+  void raise(Fault f, int side, int device, double value, double threshold, EventCause cause,
+             std::uint8_t sample, bool latch = true) noexcept {
     conditions.set(f);
     if (latch && !latched->test(f)) {
       latched->set(f);
+      const std::uint8_t before = out->event_count;
       emit(EventKind::kFault, static_cast<std::uint64_t>(f), side, device, value, threshold);
+      if (out->event_count == before) return;
+      Event& e = out->events[before];
+      e.cause = cause;
+      e.sample = sample;
     }
   }
 };

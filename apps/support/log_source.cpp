@@ -9,6 +9,7 @@ RawLogSource::RawLogSource(const std::string& path) : path_(path) {
   reader_.open(path);
   reader_.tolerate_torn_tail(true);
   have_ = reader_.next(sample_);
+  sample_line_ = reader_.line_number();
   if (!have_) throw std::runtime_error(path + ": the log has no samples");
   first_stamp_ns_ = sample_.stamp_ns;
   std::ifstream size_probe(path, std::ios::binary | std::ios::ate);
@@ -17,23 +18,38 @@ RawLogSource::RawLogSource(const std::string& path) : path_(path) {
 
 void RawLogSource::read(TickInput& in) {
   while (have_ && sample_.stamp_ns <= in.stamp_ns) {
-    DeviceBatch& batch = in.devices[index(sample_.device)];
+    const std::size_t d = index(sample_.device);
+    DeviceBatch& batch = in.devices[d];
     if (batch.count < kMaxSamplesPerTick) {
+      rows_.line[d][batch.count] = sample_line_;
       batch.samples[batch.count++] = sample_;
     } else {
       ++batch.dropped;
       ++dropped_;
     }
+    rows_.last[d] = sample_line_;
     ++samples_;
     have_ = reader_.next(sample_);
+    sample_line_ = reader_.line_number();
   }
 }
 
-bool RawLogSource::next(DeviceSample& sample) {
+bool RawLogSource::next(DeviceSample& sample, std::size_t* line) {
   if (!have_) return false;
   sample = sample_;
+  if (line != nullptr) *line = sample_line_;
   have_ = reader_.next(sample_);
+  sample_line_ = reader_.line_number();
   return true;
+}
+
+std::string LogEventInputs::row(const Event& e) const {
+  if (e.device < 0 || static_cast<std::size_t>(e.device) >= kDeviceCount) return {};
+  const auto d = static_cast<std::size_t>(e.device);
+  std::size_t line = rows_.last[d];
+  if (e.sample < kMaxSamplesPerTick && rows_.line[d][e.sample] != 0) line = rows_.line[d][e.sample];
+  if (line == 0) return {};
+  return path_ + ":" + std::to_string(line);
 }
 
 std::string RawLogSource::torn_tail_note() const {
@@ -61,8 +77,9 @@ bool RecordedTicks::next(runtime::TickTime& t) {
   // per-device counts), so read ahead into per-device queues.
   for (std::size_t d = 0; d < kDeviceCount; ++d) {
     while (pending_[d].size() < record_.batch_count[d]) {
-      DeviceSample sample;
-      if (!raw_.next(sample)) {
+      Pending p;
+      DeviceSample& sample = p.sample;
+      if (!raw_.next(sample, &p.line)) {
         // The raw log ends first: a run that did not end cleanly (killed, power cut, full
         // disk) flushed its tick log further than its raw log. Replayed exactly up to here.
         notes_ += path_ + ": tick at t_ns " + std::to_string(record_.stamp_ns) + " (line " +
@@ -73,7 +90,7 @@ bool RecordedTicks::next(runtime::TickTime& t) {
         return false;
       }
       auto& queue = pending_[index(sample.device)];
-      queue.push_back(sample);
+      queue.push_back(p);
       if (queue.size() > 4096) {
         throw std::runtime_error(raw_.path() + " line " + std::to_string(raw_.line_number()) +
                                  ": more than 4096 samples of " +
@@ -92,7 +109,9 @@ void RecordedTicks::read(TickInput& in) {
   for (std::size_t d = 0; d < kDeviceCount; ++d) {
     DeviceBatch& batch = in.devices[d];
     for (std::uint8_t k = 0; k < record_.batch_count[d]; ++k) {
-      batch.samples[batch.count++] = pending_[d].front();
+      rows_.line[d][batch.count] = pending_[d].front().line;
+      rows_.last[d] = pending_[d].front().line;
+      batch.samples[batch.count++] = pending_[d].front().sample;
       pending_[d].pop_front();
       ++delivered_;
     }

@@ -8,10 +8,30 @@
 #include <string>
 
 #include "controller/runtime/loop_driver.hpp"
+#include "drivers/log/event_log.hpp"
 #include "drivers/log/raw_log.hpp"
 #include "drivers/log/tick_log.hpp"
 
 namespace hesa {
+
+/// The log lines of the samples handed to the current tick, per device (index as in the
+/// tick's DeviceBatch), and each device's last line handed out so far (0: none).
+struct BatchRows {
+  std::array<std::array<std::size_t, kMaxSamplesPerTick>, kDeviceCount> line{};
+  std::array<std::size_t, kDeviceCount> last{};
+};
+
+/// An event's row in a raw log: the line of the sample that caused it, or for an event no
+/// sample caused (a stream timeout) the device's last line before it; "" for no device.
+class LogEventInputs final : public log::EventInputs {
+ public:
+  LogEventInputs(std::string path, const BatchRows& rows) : path_(std::move(path)), rows_(rows) {}
+  std::string row(const Event& event) const override;
+
+ private:
+  std::string path_;
+  const BatchRows& rows_;
+};
 
 /// Hands each tick the rows stamped at or before the tick's time, in log order.
 class RawLogSource final : public runtime::SampleSource {
@@ -29,7 +49,9 @@ class RawLogSource final : public runtime::SampleSource {
 
   /// Hands out the next row of the log (for the tick-log replay, which takes recorded counts;
   /// not counted in samples()); false at the end.
-  bool next(DeviceSample& sample);
+  bool next(DeviceSample& sample, std::size_t* line = nullptr);
+  /// The lines of the current tick's samples.
+  const BatchRows& rows() const noexcept { return rows_; }
 
   std::uint64_t samples() const noexcept { return samples_; }
   std::uint64_t dropped() const noexcept { return dropped_; }
@@ -44,6 +66,8 @@ class RawLogSource final : public runtime::SampleSource {
   std::string path_;
   log::RawLogReader reader_;
   DeviceSample sample_;
+  std::size_t sample_line_ = 0;
+  BatchRows rows_;
   bool have_ = false;
   std::int64_t first_stamp_ns_ = 0;
   double total_bytes_ = 0.0;
@@ -76,13 +100,20 @@ class RecordedTicks final : public runtime::TickClock,
   std::uint64_t samples() const noexcept { return delivered_; }
   /// Where the replay ended early, and a torn tail of the tick log.
   std::string notes() const;
+  /// The raw log's lines of the current tick's samples.
+  const BatchRows& rows() const noexcept { return rows_; }
 
  private:
   std::string path_;
   RawLogSource& raw_;
   log::TickLogReader reader_;
   log::TickRecord record_;
-  std::array<std::deque<DeviceSample>, kDeviceCount> pending_;
+  struct Pending {
+    DeviceSample sample;
+    std::size_t line = 0;
+  };
+  std::array<std::deque<Pending>, kDeviceCount> pending_;
+  BatchRows rows_;
   std::uint64_t delivered_ = 0;
   std::string notes_;
 };

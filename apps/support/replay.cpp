@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/support/fault_report.hpp"
 #include "apps/support/log_source.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/output_files.hpp"
@@ -22,14 +23,31 @@ namespace {
 class ReplayObserver final : public runtime::TickObserver {
  public:
   ReplayObserver(ReplaySummary& summary, const ReplayOptions& options, log::ReplayOutWriter* writer,
-                 std::string output, const RawLogSource& raw)
+                 std::string output, const RawLogSource& raw, const log::EventInputs& inputs,
+                 log::EventLogWriter* events)
       : summary_(summary),
         options_(options),
         writer_(writer),
         output_(std::move(output)),
-        raw_(raw) {}
+        raw_(raw),
+        inputs_(inputs),
+        events_(events) {}
+
+  const FaultReport& faults() const noexcept { return faults_; }
 
   void on_tick(const TickInput&, const TickOutput& out) override {
+    faults_.add(out, &inputs_);
+    if (events_) {
+      errno = 0;
+      try {
+        events_->write(out, &inputs_);
+      } catch (const std::runtime_error& e) {
+        const int error = errno;
+        throw std::runtime_error("writing " + options_.event_log + " failed: " + e.what() +
+                                 (error != 0 ? std::string(": ") + std::strerror(error) : "") +
+                                 "; nothing was written under that name");
+      }
+    }
     if (writer_) {
       errno = 0;
       try {
@@ -61,6 +79,9 @@ class ReplayObserver final : public runtime::TickObserver {
   log::ReplayOutWriter* writer_;
   std::string output_;
   const RawLogSource& raw_;
+  const log::EventInputs& inputs_;
+  log::EventLogWriter* events_;
+  FaultReport faults_;
   double next_progress_ = 0.01;
 };
 
@@ -90,6 +111,12 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     out_file = std::make_unique<AtomicOutput>(output);
     writer = std::make_unique<log::ReplayOutWriter>(out_file->stream());
   }
+  std::unique_ptr<AtomicOutput> event_file;
+  std::unique_ptr<log::EventLogWriter> events;
+  if (!options.event_log.empty()) {
+    event_file = std::make_unique<AtomicOutput>(options.event_log);
+    events = std::make_unique<log::EventLogWriter>(event_file->stream());
+  }
 
   // The parts: the log's clock at the control rate, or the recorded ticks.
   runtime::SimulatedClock clock(raw.first_stamp_ns(), s_to_ns(cycle_config.period_s));
@@ -115,7 +142,8 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
     parts.actuators = options.assist ? static_cast<runtime::ActuatorSink*>(&ideal) : &none;
     parts.op = &scripted;
   }
-  ReplayObserver observer(summary, options, writer.get(), output, raw);
+  const LogEventInputs inputs(input, recorded_ticks ? recorded_ticks->rows() : raw.rows());
+  ReplayObserver observer(summary, options, writer.get(), output, raw, inputs, events.get());
   runtime::TickObserver* observers[] = {&observer};
   parts.observers = observers;
 
@@ -126,6 +154,17 @@ ReplaySummary run_replay(const HesaConfig& config, const std::string& input,
   summary.notes += raw.torn_tail_note();
   if (recorded_ticks) summary.notes += recorded_ticks->notes();
   summary.dropped_samples = raw.dropped();
+  summary.fault_lines = observer.faults().lines();
+  if (events) {
+    try {
+      events->flush();
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("writing " + options.event_log + " failed: " + e.what() + ": " +
+                               std::strerror(errno) + "; nothing was written under that name");
+    }
+    events.reset();
+    event_file->commit();
+  }
   if (writer) {
     try {
       writer->flush();

@@ -26,6 +26,8 @@ struct ReplayOptions {
   std::function<void(double)> progress;
   /// Called for every tick's output (tests, tools).
   std::function<void(const TickOutput&)> on_tick;
+  /// event-log v1 output with each event's input row ("" = none).
+  std::string event_log;
 };
 
 struct ReplaySummary {
@@ -36,6 +38,8 @@ struct ReplaySummary {
   FaultSet faults_seen;
   Mode final_mode = Mode::kBoot;
   std::string notes;  ///< overrides worth telling (recorded ranges, …)
+  /// Each fault that latched: device, time, value, limit and the input's FILE:LINE.
+  std::string fault_lines;
 };
 
 /// Replays `input` (raw-log v1) and writes replay-out v1 to `output` ("" = no output file).

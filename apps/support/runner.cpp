@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/support/fault_report.hpp"
 #include "apps/support/input_checks.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/output_files.hpp"
@@ -166,6 +167,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     }
   };
 
+  FaultReport faults;  // telemetry thread until joined
   std::thread telemetry([&] {
     block_signals();
     pthread_setname_np(pthread_self(), "hesa-telemetry");
@@ -198,6 +200,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
             rec->write(s.in, s.out);
             if (rec->failed()) recording_stopped(s.out.tick, s.in.stamp_ns);
           }
+          faults.add(s.out);
           if (report.deadline_overrun_tick == 0 && s.out.faults.test(Fault::kDeadlineOverrun)) {
             report.deadline_overrun_tick = s.out.tick;
           }
@@ -307,6 +310,7 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
   telemetry.join();
   report.telemetry_dropped = loop.dropped();
   report.simulated_lagging_ticks = loop.simulated_lagging_ticks();
+  report.fault_lines = faults.lines();
   if (rec) {
     report.recorded_ticks = rec->rows();
     report.notes = rec->notes();

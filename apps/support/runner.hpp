@@ -133,6 +133,8 @@ struct RunReport {
   std::uint64_t deadline_overrun_tick = 0;  ///< tick at which S11 latched; 0: it did not
   std::uint64_t health_published = 0;
   std::uint64_t simulated_lagging_ticks = 0;  ///< ControlLoop::simulated_lagging_ticks()
+  /// Each fault that latched: device or side, time, value and limit (FaultReport).
+  std::string fault_lines;
   /// The control thread in its loop (getrusage(RUSAGE_THREAD) before and after): a voluntary
   /// context switch is the thread blocking; each sleep accounts for at most one, so more
   /// switches than sleeps would mean it waited on something else (a lock, a queue, I/O).

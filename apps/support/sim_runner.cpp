@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/support/fault_report.hpp"
 #include "apps/support/input_checks.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/setup.hpp"
@@ -32,7 +33,10 @@ class SimObserver final : public runtime::TickObserver {
         start_ns_(start_ns),
         total_ticks_(total_ticks) {}
 
+  const FaultReport& faults() const noexcept { return faults_; }
+
   void on_tick(const TickInput& in, const TickOutput& out) override {
+    faults_.add(out);
     result_.faults_seen.merge(out.faults);
     result_.final_mode = out.mode;
     if (out.mode == Mode::kAssist) ++result_.assist_ticks;
@@ -74,6 +78,7 @@ class SimObserver final : public runtime::TickObserver {
   std::int64_t start_ns_;
   std::uint64_t total_ticks_;
   double next_progress_ = 0.02;
+  FaultReport faults_;
 };
 
 }  // namespace
@@ -151,6 +156,7 @@ SimResult run_sim(const HesaConfig& config, const SimOptions& options) {
   recording.finish(result.ticks);
   result.notes += recording.notes();
   result.storage_error = recording.failure();
+  result.fault_lines = observer.faults().lines();
   result.duration_s = static_cast<double>(result.ticks) * dt_s;
   return result;
 }

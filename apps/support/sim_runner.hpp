@@ -56,6 +56,8 @@ struct SimResult {
   /// The recording stopped on a storage fault (S38) and the run ended after ramping out: which
   /// file, at which tick, why ("" when it did not).
   std::string storage_error;
+  /// Each fault that latched: device or side, time, value and limit (FaultReport).
+  std::string fault_lines;
 };
 
 /// Throws std::runtime_error on a config the controller refuses or an unwritable output.

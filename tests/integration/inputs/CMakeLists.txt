@@ -16,7 +16,9 @@ foreach(case
     ticks_without_config_id_replay_with_a_note
     S23_chip_reading_all_zeros_is_faulty
     S23_dual_chip_device_losing_chip2_is_faulty
-    normal_sim_run_replay_and_run_raise_no_warnings)
+    normal_sim_run_replay_and_run_raise_no_warnings
+    duplicated_row_fault_names_device_time_value_and_line
+    sim_fault_messages_name_device_time_value)
   add_test(NAME ${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_cases.sh ${case})
   set_tests_properties(${case} PROPERTIES LABELS integration ENVIRONMENT "${inputs_env}"
                        TIMEOUT 300)

@@ -169,11 +169,58 @@ normal_sim_run_replay_and_run_raise_no_warnings)
     echo "hesa sim seed $seed: $n warnings"
     [ "$n" -eq 0 ] || { grep ',limit,' "$tmp/s$seed/events.csv" | head; fail "seed $seed warns"; }
   done
+  "$HESA" generate --scenario default_30s --output "$tmp/dual.csv" --quiet || fail "generate"
+  expect 0 "faults: none" -- "$HESA" replay --config "$config" --input "$tmp/dual.csv" \
+    --output "$tmp/out.csv" --events "$tmp/events.csv" --assist --quiet
+  n=$(warnings "$tmp/events.csv")
+  echo "hesa replay: $n warnings"
+  [ "$n" -eq 0 ] || fail "the replay warns"
   expect 0 "final mode" -- "$HESA" run --config "$config" --duration 6 --no-realtime \
     --domain 201 --record "$tmp/run" --quiet
   n=$(warnings "$tmp/run/events.csv")
   echo "hesa run: $n warnings"
   [ "$n" -eq 0 ] || fail "hesa run warns"
+  ;;
+duplicated_row_fault_names_device_time_value_and_line)
+  # A duplicated row (seq repeats) ends in sample_loss: the summary and the event log name the
+  # device, the time of the run, the value and the row (file:line) that caused it.
+  "$HESA" generate --scenario default_30s --output "$tmp/dual.csv" --quiet || fail "generate"
+  line=$(awk -F, '!/^#/ && !/^t_ns/ && $2 == "thigh_right" && ++n == 5000 { print NR; exit }' \
+    "$tmp/dual.csv")
+  awk -v l="$line" 'NR == l { print } { print }' "$tmp/dual.csv" > "$tmp/dup.csv"
+  dup=$((line + 1))
+  expect 0 "sample_loss: thigh_right at 10.00" -- "$HESA" replay --config "$config" \
+    --input "$tmp/dup.csv" --output "$tmp/out.csv" --events "$tmp/events.csv" --quiet
+  expect 0 "seq gap of 65535 lost samples (limit 3): seq repeated or went back (a duplicated or reordered sample); input $tmp/dup.csv:$dup" -- \
+    "$HESA" replay --config "$config" --input "$tmp/dup.csv" --output "$tmp/out.csv" \
+    --events "$tmp/events.csv" --quiet --force
+  grep ',fault,sample_loss,' "$tmp/events.csv"
+  grep -q "^[0-9]*,[0-9]*,fault,sample_loss,256,,thigh_right,65535,3,10\(\.00[0-9]*\)\{0,1\},$tmp/dup.csv:$dup\$" \
+    "$tmp/events.csv" || fail "the event-log row lacks device, value, run time or input row"
+  # Rows missing (a device went silent for 0.5 s): the stream timeout names the last row.
+  awk -F, -v OFS=, '/^#/ || /^t_ns/ { print; next } first == "" { first = $1 }
+    $2 == "thigh_left" && $1 - first > 12e9 && $1 - first < 12.5e9 { next } { print }' \
+    "$tmp/dual.csv" > "$tmp/gap.csv"
+  last=$(awk -F, '!/^#/ && !/^t_ns/ && first == "" { first = $1 }
+    !/^#/ && !/^t_ns/ && $2 == "thigh_left" && $1 - first <= 12e9 { l = NR } END { print l }' \
+    "$tmp/gap.csv")
+  expect 0 "imu_stale: thigh_left at 12.0" -- "$HESA" replay --config "$config" \
+    --input "$tmp/gap.csv" --output "$tmp/out2.csv" --quiet
+  expect 0 "(timeout 20 ms); the last thigh_left row before it: $tmp/gap.csv:$last" -- \
+    "$HESA" replay --config "$config" --input "$tmp/gap.csv" --output "$tmp/out2.csv" \
+    --quiet --force
+  ;;
+sim_fault_messages_name_device_time_value)
+  # hesa sim: the summary and events.csv name the device, the time of the run and the value.
+  expect 0 "imu_stale: thigh_right at 12.00" -- "$HESA" sim --config "$config" \
+    --fault imu_nan@12:thigh_right --output-dir "$tmp/s1" --no-plot --quiet
+  expect 0 "chip_disagreement: thigh_left at 12.0" -- "$HESA" sim --config "$config" \
+    --fault chip_disagreement@12:thigh_left --output-dir "$tmp/s2" --no-plot --quiet
+  expect 0 "m/s2 (limit 2 m/s2)" -- "$HESA" sim --config "$config" \
+    --fault chip_disagreement@12:thigh_left --output-dir "$tmp/s3" --no-plot --quiet
+  head -2 "$tmp/s2/events.csv" | tail -1 | grep -q ',threshold,run_s,input$' || fail "header"
+  grep -q ',fault,chip_disagreement,1024,,thigh_left,[0-9.]*,2,12\.0[0-9]*,$' "$tmp/s2/events.csv" ||
+    fail "events.csv lacks the run time of the fault"
   ;;
 *)
   fail "unknown case $case_name"
