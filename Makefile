@@ -4,7 +4,7 @@ BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
 HESA   := $(BUILD)/apps/hesa
 
-.PHONY: run test deps configure build bench asan-test fuzz clean help
+.PHONY: run test deps configure build bench asan-test fuzz arm64 arm64-test package clean help
 
 help:
 	@echo "make run    - run the main job on the built-in simulated HESA (no hardware)"
@@ -12,6 +12,9 @@ help:
 	@echo "make bench  - build and run the benchmarks (see BENCHMARKS.md)"
 	@echo "make asan-test - unit tests under Address + UndefinedBehavior sanitizers"
 	@echo "make fuzz   - every libFuzzer target for 30 s (clang, fuzz preset)"
+	@echo "make arm64  - cross-build hesa for arm64 (build/arm64/apps/hesa; arm64 preset)"
+	@echo "make arm64-test - the arm64 unit tests under qemu-user"
+	@echo "make package - hesa_<version>_amd64.deb and _arm64.deb in build/packages"
 
 deps:
 	@bash scripts/install-deps.sh
@@ -40,6 +43,22 @@ asan-test: deps
 
 fuzz: deps
 	bash scripts/run-fuzzers.sh 30
+
+# arm64: Debian's cross compiler against an arm64 library root (scripts/arm64-sysroot.sh, made
+# once into build/arm64-sysroot); tests run under qemu-user (cmake/aarch64-linux-gnu.cmake).
+arm64: deps
+	bash scripts/arm64-sysroot.sh
+	cmake --preset arm64
+	cmake --build build/arm64 -j $(JOBS) --target hesa
+	@file -L build/arm64/apps/hesa
+
+arm64-test: arm64
+	cmake --build build/arm64 -j $(JOBS) --target unit_tests
+	ctest --preset arm64 -j $(JOBS)
+
+package: configure arm64
+	cmake --build $(BUILD) -j $(JOBS) --target hesa
+	bash scripts/make-packages.sh build/packages $(BUILD) build/arm64
 
 clean:
 	rm -rf build

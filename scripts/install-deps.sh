@@ -23,6 +23,11 @@ packages=(
   user-mode-linux kmod
   # hesa run's tests: system calls of the control thread (strace), network namespace (iproute2)
   strace iproute2
+  # the arm64 build (make arm64): Debian's cross compiler, user-mode emulation for its tests,
+  # debootstrap for the arm64 library root (scripts/arm64-sysroot.sh) and the clean-root
+  # package test (scripts/package-install-test.sh), file(1) to name a binary's architecture;
+  # systemd for systemd-analyze (the unit's check; nothing is enabled or started)
+  g++-aarch64-linux-gnu qemu-user-static debootstrap file systemd
 )
 
 missing=()
