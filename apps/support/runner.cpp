@@ -15,6 +15,7 @@
 #include "apps/support/input_checks.hpp"
 #include "apps/support/loop_parts.hpp"
 #include "apps/support/output_files.hpp"
+#include "apps/support/platform_report.hpp"
 #include "controller/runtime/realtime.hpp"
 #include "drivers/imu/device_health.hpp"
 
@@ -92,6 +93,7 @@ class HealthReporter {
 RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
   RunReport report;
   ControlLoop loop(config, options);
+  check_platform(config, options);  // what the machine grants; throws for real devices lacking it
 
   // Telemetry publisher (used by the telemetry thread only).
   std::unique_ptr<dds::TelemetryPublisher> publisher;

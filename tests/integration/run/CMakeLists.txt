@@ -7,7 +7,7 @@ hesa_test(test_run_no_alloc SOURCES test_run_no_alloc.cpp
 set(run_env HESA=$<TARGET_FILE:hesa> HESA_SOURCE_DIR=${PROJECT_SOURCE_DIR})
 foreach(t monitor_netns stalled_subscriber replay_bit_exact missing_hardware strace_control_thread
     sigint_shutdown health_monitor serial_pty simulated_wearer_lag_is_reported
-    monitor_two_writers)
+    monitor_two_writers platform_check)
   add_test(NAME hesa_run_${t}
     COMMAND env ${run_env} bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(hesa_run_${t} PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
