@@ -48,7 +48,8 @@ std::vector<std::string> estimator_names(gait::GaitPhaseConfig& scratch) {
 /// by one of GaitEventsState::kSlots slots per row at most, so a longer step stretches the
 /// range window beyond gait.events.range_window_s.
 double max_time_step_s(const gait::GaitPhaseConfig& gait) {
-  return gait.events.range_window_s / static_cast<double>(gait::GaitEventsState::kSlots);
+  return gait.events.effective_range_window_s() /
+         static_cast<double>(gait::GaitEventsState::kSlots);
 }
 
 struct Counts {
@@ -87,7 +88,7 @@ Counts convert(const PhaseArgs& a, const gait::GaitPhaseConfig& gait,
       char msg[320];
       std::snprintf(msg, sizeof msg,
                     "time step %.6g s since the previous row is longer than the estimator's "
-                    "longest step %.6g s (gait.events.range_window_s / %d); resample the "
+                    "longest step %.6g s (the gait range window / %d); resample the "
                     "angles to at least %.4g Hz (the controller runs at %.4g Hz)",
                     dt_s, max_step_s, gait::GaitEventsState::kSlots, 1.0 / max_step_s,
                     1.0 / first_step_s);

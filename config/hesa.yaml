@@ -103,22 +103,19 @@ gait:                                     # gait phase and walking detection per
   max_flexion_phase: 0.92                 # gait phase (0 = heel strike) at which the hip reaches maximum flexion (calibrated)
   table_learning_rate: 0.5                # weight of the newest stride in the phase linearising map
   events:                                 # stride segmentation and walking logic
-    min_stride_amplitude_deg: 15          # peak-to-peak hip flexion a stride must reach to count as walking
-    velocity_hysteresis_deg_s: 15         # hip speed that must be exceeded between two extremum events
-    stride_period_min_s: 0.6              # shortest plausible stride period
-    stride_period_max_s: 2.5              # longest plausible stride period
+    min_stride_amplitude_deg: 10          # peak-to-peak hip flexion a stride must reach to count as walking
+    velocity_hysteresis_deg_s: 5          # hip speed that must be exceeded between two extremum events
+    stride_period_min_s: 0.6              # shortest plausible stride period (the oscillator's highest frequency is derived)
+    stride_period_max_s: 4                # longest plausible stride period (the oscillator's lowest frequency and the range window are derived)
     strides_to_confirm: 2                 # consecutive plausible strides before walking is declared
     stop_timeout_factor: 1.5              # walking stops when no stride ends within this many running periods
     period_smoothing: 0.5                 # weight of the newest stride in the running stride period
-    range_window_s: 2.5                   # window of the running hip angle range
   adaptive_oscillator:                    # adaptive oscillator parameters
     harmonics: 3                          # number of harmonic oscillators learning the hip trajectory
     phase_gain: 12                        # coupling gain of the phases (nu_phi)
     frequency_gain: 12                    # adaptation gain of the frequency (nu_omega)
     amplitude_gain: 4                     # adaptation gain of the amplitudes (nu_a)
     initial_frequency_hz: 0.9             # stride frequency the oscillators start from
-    min_frequency_hz: 0.3                 # lowest stride frequency
-    max_frequency_hz: 2                   # highest stride frequency
 assist:                                   # the assist strategy (controller)
   strategy: hesa_phase                    # assist strategy (zero = transparent); the simulated default assists
   torque_unit: nm_per_kg                  # unit of every strategy torque magnitude: Nm, or Nm per kg of wearer mass

@@ -6,6 +6,7 @@
 #include "common/double_pair.hpp"
 #include "common/series_trig.hpp"
 #include "common/units.hpp"
+#include "gait/gait_events.hpp"
 
 namespace hesa::gait {
 
@@ -80,17 +81,26 @@ void describe(schema::Section& s, AdaptiveOscillatorConfig& c) {
          4.0);
   s.real("initial_frequency_hz", c.initial_frequency_hz, 0.3, 2.0,
          "stride frequency the oscillators start from", 0.9);
-  s.real("min_frequency_hz", c.min_frequency_hz, 0.1, 1.0, "lowest stride frequency", 0.3);
-  s.real("max_frequency_hz", c.max_frequency_hz, 1.0, 4.0, "highest stride frequency", 2.0);
-  s.require_less("min_frequency_hz", "max_frequency_hz");
+  s.real("min_frequency_hz", c.min_frequency_hz, 0.0, 1.0,
+         "lowest stride frequency; 0: 1 / gait.events.stride_period_max_s (at most that when "
+         "given)",
+         0.0);
+  s.real("max_frequency_hz", c.max_frequency_hz, 0.0, 4.0,
+         "highest stride frequency; 0: 1 / gait.events.stride_period_min_s (at least that when "
+         "given)",
+         0.0);
 }
 
 AdaptiveOscillator::AdaptiveOscillator(const AdaptiveOscillatorConfig& config)
     : config_(config),
       n_(static_cast<std::size_t>(
           std::clamp<std::int64_t>(config.harmonics, 1, kMaxOscillatorHarmonics))),
-      min_omega_rad_s_(2.0 * kPi * config.min_frequency_hz),
-      max_omega_rad_s_(2.0 * kPi * config.max_frequency_hz) {
+      min_omega_rad_s_(2.0 * kPi *
+                       (config.min_frequency_hz > 0.0 ? config.min_frequency_hz
+                                                      : 1.0 / kDefaultStridePeriodMaxS)),
+      max_omega_rad_s_(2.0 * kPi *
+                       (config.max_frequency_hz > 0.0 ? config.max_frequency_hz
+                                                      : 1.0 / kDefaultStridePeriodMinS)) {
   for (std::size_t i = 0; i < n_; ++i) {
     harmonic_[i] = static_cast<double>(i + 1);
   }

@@ -21,8 +21,11 @@ struct AdaptiveOscillatorConfig {
   double frequency_gain = 12.0;       ///< ν_ω
   double amplitude_gain = 4.0;        ///< ν_a
   double initial_frequency_hz = 0.9;  ///< ω at start, /2π
-  double min_frequency_hz = 0.3;
-  double max_frequency_hz = 2.0;
+  /// The band of ω/2π; 0: derived from the gait events' stride window
+  /// (1 / gait.events.stride_period_max_s, 1 / stride_period_min_s: GaitPhaseEstimator), for
+  /// a bare oscillator from the default window (kDefaultStridePeriodMaxS / MinS).
+  double min_frequency_hz = 0.0;
+  double max_frequency_hz = 0.0;
 };
 void describe(schema::Section& section, AdaptiveOscillatorConfig& config);
 

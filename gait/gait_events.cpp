@@ -11,13 +11,16 @@ namespace hesa::gait {
 
 void describe(schema::Section& s, GaitEventsConfig& c) {
   s.real("min_stride_amplitude_deg", c.min_stride_amplitude_deg, 3.0, 60.0,
-         "peak-to-peak hip flexion a stride must reach to count as walking", 15.0);
+         "peak-to-peak hip flexion a stride must reach to count as walking", 10.0);
   s.real("velocity_hysteresis_deg_s", c.velocity_hysteresis_deg_s, 1.0, 100.0,
-         "hip speed that must be exceeded between two extremum events", 15.0);
-  s.real("stride_period_min_s", c.stride_period_min_s, 0.3, 2.0, "shortest plausible stride period",
-         0.6);
-  s.real("stride_period_max_s", c.stride_period_max_s, 0.8, 5.0, "longest plausible stride period",
-         2.5);
+         "hip speed that must be exceeded between two extremum events", 5.0);
+  s.real("stride_period_min_s", c.stride_period_min_s, 0.3, 2.0,
+         "shortest plausible stride period (the oscillator's highest frequency is derived)",
+         kDefaultStridePeriodMinS);
+  s.real("stride_period_max_s", c.stride_period_max_s, 0.8, 5.0,
+         "longest plausible stride period (the oscillator's lowest frequency and the range window "
+         "are derived)",
+         kDefaultStridePeriodMaxS);
   s.require_less("stride_period_min_s", "stride_period_max_s");
   s.integer("strides_to_confirm", c.strides_to_confirm, 1, 10,
             "consecutive plausible strides before walking is declared", 2);
@@ -25,15 +28,16 @@ void describe(schema::Section& s, GaitEventsConfig& c) {
          "walking stops when no stride ends within this many running periods", 1.5);
   s.real("period_smoothing", c.period_smoothing, 0.05, 1.0,
          "weight of the newest stride in the running stride period", 0.5);
-  s.real("range_window_s", c.range_window_s, 1.0, 10.0, "window of the running hip angle range",
-         2.5);
+  s.real("range_window_s", c.range_window_s, 0.0, 10.0,
+         "window of the running hip angle range; 0: stride_period_max_s (at least that when given)",
+         0.0);
 }
 
 GaitEvents::GaitEvents(const GaitEventsConfig& config)
     : config_(config),
       min_amplitude_rad_(deg_to_rad(config.min_stride_amplitude_deg)),
       hysteresis_rad_s_(deg_to_rad(config.velocity_hysteresis_deg_s)),
-      slot_s_(config.range_window_s / GaitEventsState::kSlots) {
+      slot_s_(config.effective_range_window_s() / GaitEventsState::kSlots) {
   reset();
 }
 

@@ -13,17 +13,33 @@
 
 namespace hesa::gait {
 
+/// The stride periods every part of the gait logic accepts by default: 0.6 s (running,
+/// 1.8 m/s) to 4 s (0.2 m/s, an older or impaired wearer). The config's
+/// gait.events.stride_period_min_s / _max_s are the one place these are set; the oscillator's
+/// frequency band and the range window are derived from them (GaitPhaseConfig).
+inline constexpr double kDefaultStridePeriodMinS = 0.6;
+inline constexpr double kDefaultStridePeriodMaxS = 4.0;
+
 struct GaitEventsConfig {
-  double min_stride_amplitude_deg = 15.0;   ///< peak-to-peak hip flexion of a real stride
-  double velocity_hysteresis_deg_s = 15.0;  ///< |velocity| that must be exceeded between events
-  double stride_period_min_s = 0.6;         ///< absolute plausibility of one stride
-  double stride_period_max_s = 2.5;
-  double period_ratio_min = 0.7;  ///< S26 window around the running estimate
+  /// Peak-to-peak hip flexion of a real stride: the smallest of people at 0.2 m/s (a 25 deg
+  /// range at 1.2 m/s, x 0.58 at 0.2 m/s, the smaller leg x 0.85: 12 deg) still counts.
+  double min_stride_amplitude_deg = 10.0;
+  /// |velocity| that must be exceeded between events: below the slowest extension through
+  /// stance (that 12 deg range over a 4 s stride peaks at ≈ 6.6 deg/s).
+  double velocity_hysteresis_deg_s = 5.0;
+  double stride_period_min_s = kDefaultStridePeriodMinS;  ///< absolute plausibility of a stride
+  double stride_period_max_s = kDefaultStridePeriodMaxS;
+  double period_ratio_min = 0.7;            ///< S26 window around the running estimate
   double period_ratio_max = 1.3;
-  std::int64_t strides_to_confirm = 2;  ///< plausible strides before walking is declared
-  double stop_timeout_factor = 1.5;     ///< no event for this × period: walking stops
-  double period_smoothing = 0.5;        ///< weight of the newest stride in the running period
-  double range_window_s = 2.5;          ///< window of the running angle range
+  std::int64_t strides_to_confirm = 2;      ///< plausible strides before walking is declared
+  double stop_timeout_factor = 1.5;         ///< no event for this × period: walking stops
+  double period_smoothing = 0.5;            ///< weight of the newest stride in the running period
+  /// Window of the running angle range; 0: stride_period_max_s (one slowest stride).
+  double range_window_s = 0.0;
+  /// The range window in effect (range_window_s, or stride_period_max_s for 0).
+  double effective_range_window_s() const noexcept {
+    return range_window_s > 0.0 ? range_window_s : stride_period_max_s;
+  }
 };
 void describe(schema::Section& section, GaitEventsConfig& config);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/series_trig.hpp"
 #include "common/units.hpp"
@@ -18,6 +19,62 @@ void describe(schema::Section& s, GaitPhaseConfig& c) {
          "weight of the newest stride in the phase linearising map", 0.5);
   describe(s.section("events", "stride segmentation and walking logic"), c.events);
   describe(s.section("adaptive_oscillator", "adaptive oscillator parameters"), c.oscillator);
+}
+
+GaitPhaseConfig with_derived_limits(GaitPhaseConfig c) noexcept {
+  if (!(c.oscillator.min_frequency_hz > 0.0)) {
+    c.oscillator.min_frequency_hz = 1.0 / c.events.stride_period_max_s;
+  }
+  if (!(c.oscillator.max_frequency_hz > 0.0)) {
+    c.oscillator.max_frequency_hz = 1.0 / c.events.stride_period_min_s;
+  }
+  if (!(c.events.range_window_s > 0.0)) c.events.range_window_s = c.events.stride_period_max_s;
+  return c;
+}
+
+namespace {
+std::string text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
+std::string check_gait_limits(const GaitPhaseConfig& config) {
+  const GaitEventsConfig& e = config.events;
+  const AdaptiveOscillatorConfig& o = config.oscillator;
+  const std::string window = " (gait.events.stride_period_min_s = " + text(e.stride_period_min_s) +
+                             " s, stride_period_max_s = " + text(e.stride_period_max_s) + " s)";
+  constexpr double kTolerance = 1e-9;
+  const double slowest_hz = 1.0 / e.stride_period_max_s;
+  const double fastest_hz = 1.0 / e.stride_period_min_s;
+  if (o.min_frequency_hz > 0.0 && o.min_frequency_hz > slowest_hz * (1.0 + kTolerance)) {
+    return "gait.adaptive_oscillator.min_frequency_hz: " + text(o.min_frequency_hz) +
+           " Hz is above 1 / stride_period_max_s = " + text(slowest_hz) + " Hz" + window +
+           ": the oscillator could not follow the slowest stride the gait events accept; remove "
+           "the key (0 or absent: derived from stride_period_max_s) or lower it";
+  }
+  if (o.max_frequency_hz > 0.0 && o.max_frequency_hz < fastest_hz * (1.0 - kTolerance)) {
+    return "gait.adaptive_oscillator.max_frequency_hz: " + text(o.max_frequency_hz) +
+           " Hz is below 1 / stride_period_min_s = " + text(fastest_hz) + " Hz" + window +
+           ": the oscillator could not follow the fastest stride the gait events accept; remove "
+           "the key (0 or absent: derived from stride_period_min_s) or raise it";
+  }
+  if (e.range_window_s > 0.0 && e.range_window_s < e.stride_period_max_s * (1.0 - kTolerance)) {
+    return "gait.events.range_window_s: " + text(e.range_window_s) +
+           " s is shorter than stride_period_max_s = " + text(e.stride_period_max_s) + " s" +
+           window +
+           ": the running hip range would not span the slowest accepted stride; remove the key "
+           "(0 or absent: derived from stride_period_max_s) or lengthen it";
+  }
+  const GaitPhaseConfig d = with_derived_limits(config);
+  if (o.initial_frequency_hz < d.oscillator.min_frequency_hz ||
+      o.initial_frequency_hz > d.oscillator.max_frequency_hz) {
+    return "gait.adaptive_oscillator.initial_frequency_hz: " + text(o.initial_frequency_hz) +
+           " Hz is outside the oscillator's band " + text(d.oscillator.min_frequency_hz) + " .. " +
+           text(d.oscillator.max_frequency_hz) + " Hz" + window + ": give a value inside it";
+  }
+  return {};
 }
 
 namespace {
@@ -52,10 +109,10 @@ constexpr double kOscillatorFrequencyPull = 0.5;
 }  // namespace
 
 GaitPhaseEstimator::GaitPhaseEstimator(const GaitPhaseConfig& config)
-    : config_(config),
+    : config_(with_derived_limits(config)),
       method_(config.method),
-      events_(config.events),
-      oscillator_(config.oscillator) {
+      events_(config_.events),
+      oscillator_(config_.oscillator) {
   reset();
 }
 

@@ -21,6 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "common/schema.hpp"
 #include "gait/adaptive_oscillator.hpp"
@@ -39,6 +40,14 @@ struct GaitPhaseConfig {
   AdaptiveOscillatorConfig oscillator;
 };
 void describe(schema::Section& section, GaitPhaseConfig& config);
+
+/// The config with every value derived from the stride window filled in: the oscillator's band
+/// (1 / gait.events.stride_period_max_s … 1 / stride_period_min_s) where it is 0, the range
+/// window (stride_period_max_s) where it is 0. The estimator runs on this.
+GaitPhaseConfig with_derived_limits(GaitPhaseConfig config) noexcept;
+/// "" when the given limits agree with the stride window, else "<gait key>: <problem and what
+/// to do>" (a key given explicitly that would reject strides the window accepts).
+std::string check_gait_limits(const GaitPhaseConfig& config);
 
 struct GaitPhaseOutput {
   bool valid = false;  ///< phase is meaningful (walking, converged)

@@ -1,9 +1,11 @@
 #include "sim/gait_model.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "common/units.hpp"
+#include "sim/random.hpp"
 
 namespace hesa::sim {
 
@@ -11,7 +13,19 @@ Jet stride_frequency_hz(const GaitConfig& config, Jet speed_m_s) noexcept {
   Jet v = speed_m_s;
   if (v.value < config.min_speed_m_s) v = Jet::constant(config.min_speed_m_s);
   const Jet ratio = (1.0 / config.reference_speed_m_s) * v;
-  return config.reference_stride_frequency_hz * pow(ratio, config.stride_frequency_exponent);
+  return (config.reference_stride_frequency_hz * config.shape.cadence_scale) *
+         pow(ratio, config.stride_frequency_exponent);
+}
+
+WearerShape random_wearer_shape(std::uint64_t seed) noexcept {
+  Random rng(derive_seed(seed, 211));
+  WearerShape w;
+  w.max_flexion_phase = rng.uniform(0.82, 0.92);
+  w.hip_range_deg = rng.uniform(25.0, 50.0);
+  w.cadence_scale = rng.uniform(0.85, 1.15);
+  w.left_range_ratio = rng.uniform(0.85, 1.15);
+  w.left_step_offset = rng.uniform(-0.03, 0.03);
+  return w;
 }
 
 const std::array<std::array<double, 2>, 20>& HipFlexionProfile::normative_table() noexcept {
@@ -43,6 +57,25 @@ HipFlexionProfile::HipFlexionProfile() {
   }
   const Eigen::Matrix<double, kCols, 1> x = a.colPivHouseholderQr().solve(b);
   for (int i = 0; i < kCols; ++i) coefficients_[static_cast<std::size_t>(i)] = x(i);
+  // The curve's maximum and range: a grid of 1000, the maximum refined by Newton steps on the
+  // derivative (to rounding).
+  double hi = -1e9;
+  double lo = 1e9;
+  for (int i = 0; i < 1000; ++i) {
+    const double phase = i / 1000.0;
+    const double v = evaluate(phase)[0];
+    if (v > hi) {
+      hi = v;
+      max_flexion_phase_ = phase;
+    }
+    lo = std::min(lo, v);
+  }
+  for (int i = 0; i < 4; ++i) {
+    const auto h = evaluate(max_flexion_phase_);
+    if (h[2] < 0.0) max_flexion_phase_ -= h[1] / h[2];
+  }
+  hi = evaluate(max_flexion_phase_)[0];
+  range_deg_ = hi - lo;
 }
 
 std::array<double, 3> HipFlexionProfile::evaluate(double phase) const noexcept {

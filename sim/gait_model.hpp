@@ -3,10 +3,31 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "sim/jet.hpp"
 
 namespace hesa::sim {
+
+/// How one wearer's gait differs from the normative curve (the defaults are the normative
+/// curve itself): people reach maximum hip flexion at different shares of the cycle, move their
+/// hips through different ranges, walk at different cadences and not quite symmetrically.
+struct WearerShape {
+  /// Gait phase (0 = heel strike) of maximum hip flexion; 0: the normative curve's own
+  /// (HipFlexionProfile::max_flexion_phase(), ≈ 0.913). The curve is moved along the cycle.
+  double max_flexion_phase = 0.0;
+  /// Peak-to-peak sagittal hip range at the reference speed, degrees; 0: the normative curve's.
+  double hip_range_deg = 0.0;
+  double cadence_scale = 1.0;     ///< stride frequency × this (slow walkers: below 1)
+  double left_range_ratio = 1.0;  ///< the left hip's range over the right's
+  /// The left leg's heel strike at right-leg phase 0.5 + this (step-time asymmetry, cycles).
+  double left_step_offset = 0.0;
+};
+
+/// A wearer drawn from the spread of real people (uniform): maximum flexion at 82-92 % of the
+/// cycle, hip range 25-50 deg at the reference speed, cadence × 0.85-1.15, the left range
+/// × 0.85-1.15 of the right, the left heel strike up to ±3 % of the cycle off the half stride.
+WearerShape random_wearer_shape(std::uint64_t seed) noexcept;
 
 struct GaitConfig {
   /// Stride frequency (one full cycle of one leg) = reference · (speed / reference speed)^exponent,
@@ -15,7 +36,7 @@ struct GaitConfig {
   double reference_speed_m_s = 1.2;
   double reference_stride_frequency_hz = 0.9;
   double stride_frequency_exponent = 0.43;
-  double min_speed_m_s = 0.3;  ///< below this the cadence law is held at this speed
+  double min_speed_m_s = 0.2;  ///< below this the cadence law is held at this speed
   /// The sagittal excursion scales with (speed / reference)^this (larger strides, larger range).
   double hip_amplitude_exponent = 0.3;
   double hip_adduction_amplitude_deg = 4.5;
@@ -29,6 +50,7 @@ struct GaitConfig {
   double vertical_bounce_m = 0.022;        ///< half peak-to-peak, twice the stride frequency
   double lateral_sway_m = 0.02;            ///< half peak-to-peak, stride frequency
   double forward_speed_fluctuation = 0.04; ///< relative, twice the stride frequency
+  WearerShape shape;
 };
 
 /// Stride frequency in Hz at a speed (with its time derivatives when speed is a Jet).
@@ -45,11 +67,16 @@ class HipFlexionProfile {
   /// value, d/dphase, d²/dphase² in degrees per cycle^n.
   std::array<double, 3> evaluate(double phase) const noexcept;
   double mean_deg() const noexcept { return coefficients_[0]; }
+  /// Phase of the curve's maximum (≈ 0.913) and its peak-to-peak range (degrees).
+  double max_flexion_phase() const noexcept { return max_flexion_phase_; }
+  double range_deg() const noexcept { return range_deg_; }
   /// The normative table the fit is made to: (phase, degrees).
   static const std::array<std::array<double, 2>, 20>& normative_table() noexcept;
 
  private:
   std::array<double, 2 * kHarmonics + 1> coefficients_{};  // c0, a1, b1, ..., a5, b5
+  double max_flexion_phase_ = 0.0;
+  double range_deg_ = 0.0;
 };
 
 }  // namespace hesa::sim

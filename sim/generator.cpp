@@ -15,6 +15,13 @@ GeneratorConfig with_scenario_options(GeneratorConfig c, const ScenarioOptions& 
   if (o.warm_up_time_constant_s) s.warm_up_time_constant_s = *o.warm_up_time_constant_s;
   if (o.sample_loss_probability) s.sample_loss_probability = *o.sample_loss_probability;
   if (o.timestamp_jitter_us) s.timestamp_jitter_std_us = *o.timestamp_jitter_us;
+  WearerShape& w = c.wearer.gait.shape;
+  if (o.wearer_seed) w = random_wearer_shape(static_cast<std::uint64_t>(*o.wearer_seed));
+  if (o.wearer_max_flexion_phase) w.max_flexion_phase = *o.wearer_max_flexion_phase;
+  if (o.wearer_hip_range_deg) w.hip_range_deg = *o.wearer_hip_range_deg;
+  if (o.wearer_cadence_scale) w.cadence_scale = *o.wearer_cadence_scale;
+  if (o.wearer_left_range_ratio) w.left_range_ratio = *o.wearer_left_range_ratio;
+  if (o.wearer_left_step_offset) w.left_step_offset = *o.wearer_left_step_offset;
   return c;
 }
 

@@ -141,7 +141,9 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
     if (keyword == "option") {
       allow_only({"mounting_error_max_deg", "chip2_misalignment_max_deg", "ambient_c",
                   "warm_up_c", "warm_up_time_constant_s", "sample_loss_probability",
-                  "timestamp_jitter_us"});
+                  "timestamp_jitter_us", "wearer_seed", "wearer_max_flexion_phase",
+                  "wearer_hip_range_deg", "wearer_cadence_scale", "wearer_left_range_ratio",
+                  "wearer_left_step_offset"});
       auto& o = scenario.options;
       if (auto v = number("mounting_error_max_deg", 0, 45)) o.mounting_error_max_deg = v;
       if (auto v = number("chip2_misalignment_max_deg", 0, 10)) o.chip2_misalignment_max_deg = v;
@@ -150,6 +152,15 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
       if (auto v = number("warm_up_time_constant_s", 1, 36000)) o.warm_up_time_constant_s = v;
       if (auto v = number("sample_loss_probability", 0, 0.5)) o.sample_loss_probability = v;
       if (auto v = number("timestamp_jitter_us", 0, 400)) o.timestamp_jitter_us = v;
+      if (auto v = number("wearer_seed", 0, 1e9)) {
+        if (*v != std::floor(*v)) fail(source_name, line_no, "'wearer_seed' must be an integer");
+        o.wearer_seed = v;
+      }
+      if (auto v = number("wearer_max_flexion_phase", 0.7, 0.99)) o.wearer_max_flexion_phase = v;
+      if (auto v = number("wearer_hip_range_deg", 10, 70)) o.wearer_hip_range_deg = v;
+      if (auto v = number("wearer_cadence_scale", 0.5, 1.5)) o.wearer_cadence_scale = v;
+      if (auto v = number("wearer_left_range_ratio", 0.5, 1.5)) o.wearer_left_range_ratio = v;
+      if (auto v = number("wearer_left_step_offset", -0.1, 0.1)) o.wearer_left_step_offset = v;
       continue;
     }
     ScenarioSegment seg;
@@ -165,15 +176,15 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
       allow_only({"duration_s", "speed_m_s", "turn_deg_s"});
       seg.activity = Activity::kWalk;
       seg.duration_s = require("duration_s", 0.0, 1e6);
-      seg.speed_start_m_s = seg.speed_end_m_s = require("speed_m_s", 0.3, 2.5);
+      seg.speed_start_m_s = seg.speed_end_m_s = require("speed_m_s", 0.2, 2.5);
       seg.turn_rate_deg_s = keyword == "turn" ? require("turn_deg_s", -180.0, 180.0)
                                               : number("turn_deg_s", -180.0, 180.0).value_or(0.0);
     } else if (keyword == "ramp") {
       allow_only({"duration_s", "from_m_s", "to_m_s", "turn_deg_s"});
       seg.activity = Activity::kWalk;
       seg.duration_s = require("duration_s", 0.0, 1e6);
-      seg.speed_start_m_s = require("from_m_s", 0.3, 2.5);
-      seg.speed_end_m_s = require("to_m_s", 0.3, 2.5);
+      seg.speed_start_m_s = require("from_m_s", 0.2, 2.5);
+      seg.speed_end_m_s = require("to_m_s", 0.2, 2.5);
       seg.turn_rate_deg_s = number("turn_deg_s", -180.0, 180.0).value_or(0.0);
     } else {
       fail(source_name, line_no,
@@ -254,6 +265,35 @@ walk duration_s=18 speed_m_s=1.2
 stop duration_s=6
 )";
 
+constexpr std::string_view kSlowWalk = R"(# Slow walking, as many older or impaired wearers walk: 0.2 m/s at a low cadence (strides of
+# about 3.5 s), then 0.3-0.5 m/s, a stop and a restart; about 2.5 minutes.
+name slow_walk
+option mounting_error_max_deg=10 wearer_cadence_scale=0.69 wearer_hip_range_deg=32
+stand duration_s=6
+walk duration_s=45 speed_m_s=0.2
+ramp duration_s=20 from_m_s=0.2 to_m_s=0.5
+walk duration_s=30 speed_m_s=0.5
+stop duration_s=8
+walk duration_s=30 speed_m_s=0.3
+stand duration_s=6
+)";
+
+constexpr std::string_view kSpeedSweep = R"(# Walking at 0.2 to 1.8 m/s in steps, stops between, about 3 minutes.
+name speed_sweep
+option mounting_error_max_deg=10
+stand duration_s=6
+walk duration_s=30 speed_m_s=0.2
+stop duration_s=6
+walk duration_s=25 speed_m_s=0.5
+ramp duration_s=10 from_m_s=0.5 to_m_s=0.9
+walk duration_s=20 speed_m_s=0.9
+ramp duration_s=10 from_m_s=0.9 to_m_s=1.3
+walk duration_s=20 speed_m_s=1.3
+ramp duration_s=10 from_m_s=1.3 to_m_s=1.8
+walk duration_s=20 speed_m_s=1.8
+stop duration_s=6
+)";
+
 constexpr std::string_view kStaticThermalRamp = R"(# 20 minutes on a table while the devices warm by 25 C (time constant 400 s): the input of
 # `hesa calibrate --thermal`. The same seed gives the same devices (biases, slopes) as any
 # other scenario, so a fit from this log applies to e.g. walk_10min with that seed.
@@ -270,7 +310,9 @@ constexpr Preset kPresets[] = {{"static_1h", kStatic1h},
                                {"walk_10min", kWalk10min},
                                {"standing_60s_weight_shift", kStandingWeightShift},
                                {"default_30s", kDefault30s},
-                               {"static_thermal_ramp", kStaticThermalRamp}};
+                               {"static_thermal_ramp", kStaticThermalRamp},
+                               {"slow_walk", kSlowWalk},
+                               {"speed_sweep", kSpeedSweep}};
 
 }  // namespace
 

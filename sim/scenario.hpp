@@ -33,6 +33,14 @@ struct ScenarioOptions {
   std::optional<double> warm_up_time_constant_s;
   std::optional<double> sample_loss_probability;
   std::optional<double> timestamp_jitter_us;
+  // The wearer's gait shape (sim/gait_model.hpp WearerShape): a wearer drawn from the spread
+  // of people by a seed, then any of its values given explicitly.
+  std::optional<double> wearer_seed;
+  std::optional<double> wearer_max_flexion_phase;
+  std::optional<double> wearer_hip_range_deg;
+  std::optional<double> wearer_cadence_scale;
+  std::optional<double> wearer_left_range_ratio;
+  std::optional<double> wearer_left_step_offset;
 };
 
 struct Scenario {

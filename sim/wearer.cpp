@@ -85,7 +85,7 @@ void Wearer::set_state(const WearerState& state) noexcept {
   const Jet f = stride_frequency_hz(config_.gait, speed_);
   phase_ = {state_.phase_cycles, f.value, f.rate};
   for (std::size_t s = 0; s < kSideCount; ++s) {
-    previous_leg_phase_[s] = frac(state_.phase_cycles + (s == index(Side::kLeft) ? 0.5 : 0.0));
+    previous_leg_phase_[s] = frac(state_.phase_cycles + leg_phase_offset(s));
   }
   auto flexion = intended_flexion_rad();
   if (config_.hip_plant.enabled) {
@@ -101,17 +101,29 @@ void Wearer::set_state(const WearerState& state) noexcept {
   for (auto& leg : truth_.legs) leg.heel_strike = false;
 }
 
+double Wearer::leg_phase_offset(std::size_t side) const noexcept {
+  return side == index(Side::kLeft) ? 0.5 + config_.gait.shape.left_step_offset : 0.0;
+}
+
 std::array<Jet, kSideCount> Wearer::intended_flexion_rad() const noexcept {
   const GaitConfig& g = config_.gait;
   const Jet v = speed_.value < g.min_speed_m_s ? Jet::constant(g.min_speed_m_s) : speed_;
   const Jet scale = pow((1.0 / g.reference_speed_m_s) * v, g.hip_amplitude_exponent);
   const double mean = profile_.mean_deg();
+  const WearerShape& w = g.shape;
+  // The wearer's curve: the normative one moved along the cycle so that its maximum falls at
+  // the wearer's phase of maximum flexion, its excursion scaled to the wearer's range.
+  const double shift =
+      w.max_flexion_phase > 0.0 ? w.max_flexion_phase - profile_.max_flexion_phase() : 0.0;
+  const double range_scale = w.hip_range_deg > 0.0 ? w.hip_range_deg / profile_.range_deg() : 1.0;
   std::array<Jet, kSideCount> out{};
   for (std::size_t s = 0; s < kSideCount; ++s) {
-    const Jet leg_phase = phase_ + (s == index(Side::kLeft) ? 0.5 : 0.0);
-    const auto h = profile_.evaluate(frac(leg_phase.value));
+    const bool left = s == index(Side::kLeft);
+    const Jet leg_phase = phase_ + leg_phase_offset(s);
+    const auto h = profile_.evaluate(frac(leg_phase.value - shift));
     const Jet hj = chain(leg_phase, h[0], h[1], h[2]);
-    out[s] = deg(intensity_ * (mean + scale * (hj + (-mean))));
+    const double leg_scale = range_scale * (left ? w.left_range_ratio : 1.0);
+    out[s] = deg(intensity_ * (mean + (leg_scale * scale) * (hj + (-mean))));
   }
   return out;
 }
@@ -228,7 +240,7 @@ void Wearer::compute_truth(const std::array<Jet, kSideCount>& flexion_rad, doubl
   for (std::size_t s = 0; s < kSideCount; ++s) {
     const bool left = s == index(Side::kLeft);
     const double mirror = left ? -1.0 : 1.0;
-    const Jet leg_phase = phase_ + (left ? 0.5 : 0.0);
+    const Jet leg_phase = phase_ + leg_phase_offset(s);
     const Jet leg_arg = (2.0 * kPi) * leg_phase;
     // Adduction peaks in loading response and turns to abduction in swing; a weight shift
     // toward a side adducts that hip and abducts the other.

@@ -132,6 +132,8 @@ class Wearer {
  private:
   void compute_truth(const std::array<Jet, kSideCount>& flexion_rad, double dt_s) noexcept;
   std::array<Jet, kSideCount> intended_flexion_rad() const noexcept;
+  /// A leg's phase minus the right leg's: 0 right, ½ + the step offset left.
+  double leg_phase_offset(std::size_t side) const noexcept;
 
   WearerConfig config_;
   HipFlexionProfile profile_;

@@ -10,6 +10,7 @@
 #include "config/key_position.hpp"
 #include "controller/strategy_limits.hpp"
 #include "drivers/can/actuator_config.hpp"
+#include "gait/gait_phase.hpp"
 
 namespace hesa {
 
@@ -228,6 +229,11 @@ void check_limits(const HesaConfig& c, const std::string& path) {
   if (!strategy.empty()) {
     const std::size_t colon = strategy.find(": ");
     refuse(path, strategy.substr(0, colon), strategy.substr(colon + 2));
+  }
+  const std::string gait_problem = gait::check_gait_limits(c.cycle.gait);
+  if (!gait_problem.empty()) {
+    const std::size_t colon = gait_problem.find(": ");
+    refuse(path, gait_problem.substr(0, colon), gait_problem.substr(colon + 2));
   }
   // The shipped defaults.
   const auto looser = looser_than_shipped(s);

@@ -4,3 +4,6 @@ hesa_test(test_hesa_phase
           DEPS hesa::app_support hesa::drivers hesa::sim LABELS integration)
 target_include_directories(test_hesa_phase PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_hesa_phase hesa)
+# The estimator alone on generated wearers from the spread of people, 0.2-1.8 m/s.
+hesa_test(test_gait_spread SOURCES test_gait_spread.cpp DEPS hesa::estimation hesa::sim
+          LABELS integration)

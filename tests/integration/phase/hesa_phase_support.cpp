@@ -68,7 +68,7 @@ std::string angle_row(double t_s, double deg, double deg_s) {
 }
 
 Score score(const log::PhaseCsv& out, const std::vector<double>& t_s,
-            const std::vector<Truth>& truth) {
+            const std::vector<Truth>& truth, int from_strike) {
   Score s;
   s.rows = out.rows.size();
   EXPECT_EQ(out.rows.size(), truth.size());
@@ -100,7 +100,7 @@ Score score(const log::PhaseCsv& out, const std::vector<double>& t_s,
     } else {
       have_last = false;
     }
-    if (tr.walking && strikes_in_bout >= 3) {
+    if (tr.walking && strikes_in_bout >= from_strike) {
       ++s.converged_rows;
       if (r.gait_phase) {
         ++s.converged_with_phase;

@@ -60,9 +60,10 @@ struct Score {
   }
 };
 
-/// Scores an output against the truth. Converged: from the 3rd truth heel strike after the
-/// onset of each truth walking bout on (required: converged within 3 strides), while walking.
+/// Scores an output against the truth. Converged: from the `from_strike`-th truth heel strike
+/// after the onset of each truth walking bout on (3: converged within 3 strides; 4: after the
+/// third stride), while walking.
 Score score(const log::PhaseCsv& out, const std::vector<double>& t_s,
-            const std::vector<Truth>& truth);
+            const std::vector<Truth>& truth, int from_strike = 3);
 
 }  // namespace hesa::test

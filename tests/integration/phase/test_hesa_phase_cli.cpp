@@ -37,8 +37,8 @@ TEST(HesaPhase, MalformedInputIsRefusedNamingTheLine) {
       {"too_many_columns", header + "0,1,2\n0.002,1,2,3\n", 3, "extra column"},
       {"time_repeats", header + "0,1,2\n0.002,1,2\n0.002,1,2\n", 4, "strictly increasing time"},
       {"time_backwards", header + "0,1,2\n0.002,1,2\n0.001,1,2\n", 4, "strictly increasing time"},
-      {"time_step_too_large", header + "0,1,2\n0.002,1,2\n0.1,1,2\n", 4,
-       "longer than the estimator's longest step 0.078125 s"},
+      {"time_step_too_large", header + "0,1,2\n0.002,1,2\n0.2,1,2\n", 4,
+       "longer than the estimator's longest step 0.125 s"},
       {"blank_line", header + "0,1,2\n\n0.004,1,2\n", 3, "empty line"},
   };
   for (const Case& c : cases) {

@@ -194,6 +194,63 @@ TEST(HesaPhase, WearerWalkingWithSpeedChangesStopAndRestartBothEstimators) {
   std::remove(config.c_str());
 }
 
+TEST(HesaPhase, SlowWalkingWith3p5sStridesIsWalkingWithTheDefaultConfig) {
+  // An older or impaired wearer at 0.2 m/s and a low cadence: strides of 3.5 s (the cadence
+  // law's 2.4 s at 0.2 m/s, x 1 / 0.686), a hip range of 30 deg at 1.2 m/s (about 17.5 deg at
+  // 0.2 m/s); the device file as shipped, no change.
+  sim::WearerConfig wc;
+  wc.gait.shape.cadence_scale = 0.686;
+  wc.gait.shape.hip_range_deg = 30.0;
+  const sim::Scenario scenario = sim::parse_scenario(
+      "stand duration_s=5\nwalk duration_s=60 speed_m_s=0.2\nstop duration_s=10\n", "slow");
+  sim::Wearer wearer(wc, 3);
+  wearer.start_at(sim::command_at(scenario, 0.0));
+  constexpr double kDt = 0.002;
+  const std::size_t leg = index(Side::kRight);
+  std::string text = "t_s,hip_flexion_deg,hip_flexion_velocity_deg_s\n";
+  std::vector<double> t_s;
+  std::vector<Truth> truth;
+  double stride_s = 0.0;
+  const auto ticks = static_cast<int>(scenario.duration_s() / kDt);
+  for (int i = 0; i < ticks; ++i) {
+    const double t = i * kDt;
+    wearer.step(kDt, sim::command_at(scenario, t));
+    const sim::LegTruth& lt = wearer.truth().legs[leg];
+    if (wearer.truth().walking) stride_s = 1.0 / wearer.truth().stride_frequency_hz;
+    text += angle_row(t, rad_to_deg(lt.hip_flexion_rad), rad_to_deg(lt.hip_flexion_velocity_rad_s));
+    t_s.push_back(t);
+    truth.push_back({lt.phase, lt.walking, lt.heel_strike});
+  }
+  ASSERT_NEAR(stride_s, 3.5, 0.02);
+  const std::string input = scratch("slow_walk.csv");
+  write_file(input, text);
+  const std::string output = scratch("slow_walk.out.csv");
+  const CommandResult r =
+      hesa({"phase", "--quiet", "--config", kDeviceFile, "--input", input, "--output", output});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const log::PhaseCsv out = log::read_phase_csv(output);
+  // Scored after the third stride (walking is declared at the third maximum flexion).
+  const Score s = score(out, t_s, truth, 4);
+  std::printf(
+      "slow walk (%.2f s strides): walking from %.3f s, coverage %.4f, phase RMSE %.3f %% (mean "
+      "%+.3f %%), %zu estimated strides, %zu backward steps\n",
+      stride_s, s.first_walking_s, s.coverage(), 100.0 * s.rmse(), 100.0 * s.mean(), s.wraps,
+      s.backward_steps);
+  EXPECT_GT(s.first_walking_s, 5.0);
+  EXPECT_GT(s.converged_rows, 20000u);
+  EXPECT_GE(s.coverage(), 0.95);
+  EXPECT_EQ(s.backward_steps, 0u);
+  // The wearer's curve has its maximum flexion at 0.913, the default 0.92.
+  EXPECT_LE(s.rmse(), 0.04);
+  std::size_t walking_after_stop = 0;
+  for (std::size_t i = 0; i < out.rows.size(); ++i) {
+    if (t_s[i] > 65.0 + 8.0) walking_after_stop += out.rows[i].walking ? 1 : 0;
+  }
+  EXPECT_EQ(walking_after_stop, 0u);
+  std::remove(output.c_str());
+  std::remove(input.c_str());
+}
+
 // ---- standing -------------------------------------------------------------------------------
 
 TEST(HesaPhase, StandingGivesWalkingZeroAndNoPhase) {

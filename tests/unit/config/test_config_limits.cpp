@@ -17,6 +17,7 @@
 #include "config/config_error.hpp"
 #include "config/loader.hpp"
 #include "drivers/can/actuator_config.hpp"
+#include "gait/gait_phase.hpp"
 
 namespace hesa {
 namespace {
@@ -268,6 +269,62 @@ TEST(ConfigLimits, S37_actuator_model_names_match_the_drive_table) {
     EXPECT_EQ(std::string(kActuatorModelNames[i]), std::string(can::kAkModelKeys[i]));
   }
   EXPECT_DOUBLE_EQ(drive_peak_torque_nm(load_hesa_config(kDefaultFile)), 18.0);
+}
+
+}  // namespace
+}  // namespace hesa
+
+namespace hesa {
+namespace {
+
+// The gait stride window: gait.events.stride_period_min_s / _max_s are the one place it is set;
+// the oscillator's band and the range window are derived. A file written before (the
+// oscillator's band and the range window given, within the window) still loads with its values;
+// a given value that would reject strides the window accepts is refused, naming the key.
+TEST(GaitLimits, DerivedFromTheStrideWindowAndOldKeysKeepWorking) {
+  const HesaConfig shipped = load_hesa_config(kDefaultFile);
+  EXPECT_DOUBLE_EQ(shipped.cycle.gait.events.stride_period_max_s, 4.0);
+  const gait::GaitPhaseConfig derived = gait::with_derived_limits(shipped.cycle.gait);
+  EXPECT_DOUBLE_EQ(derived.oscillator.min_frequency_hz, 0.25);
+  EXPECT_DOUBLE_EQ(derived.oscillator.max_frequency_hz, 1.0 / 0.6);
+  EXPECT_DOUBLE_EQ(derived.events.range_window_s, 4.0);
+
+  const std::string window = "    stride_period_max_s: 4 ";
+  // The keys of the earlier file format, with its 2.5 s window: loaded as given.
+  const std::string old = variant(
+      "gait_old_keys",
+      {{window, "    stride_period_max_s: 2.5\n    range_window_s: 2.5 "},
+       {"    initial_frequency_hz: 0.9",
+        "    initial_frequency_hz: 0.9\n    min_frequency_hz: 0.3\n    max_frequency_hz: 2"}});
+  EXPECT_EQ(refusal(old), "");
+  const HesaConfig o = load_hesa_config(old);
+  EXPECT_DOUBLE_EQ(o.cycle.gait.oscillator.min_frequency_hz, 0.3);
+  EXPECT_DOUBLE_EQ(o.cycle.gait.events.range_window_s, 2.5);
+
+  // Given, but narrower than the window: refused with the key and what to do.
+  struct Case {
+    std::string name;
+    std::pair<std::string, std::string> edit;
+    std::string key;
+    std::string advice;
+  };
+  const std::vector<Case> cases = {
+      {"gait_min_frequency",
+       {"    initial_frequency_hz: 0.9", "    initial_frequency_hz: 0.9\n    min_frequency_hz: 0.3"},
+       "gait.adaptive_oscillator.min_frequency_hz",
+       "could not follow the slowest stride the gait events accept; remove the key"},
+      {"gait_max_frequency",
+       {"    initial_frequency_hz: 0.9", "    initial_frequency_hz: 0.9\n    max_frequency_hz: 1.5"},
+       "gait.adaptive_oscillator.max_frequency_hz", "could not follow the fastest stride"},
+      {"gait_range_window", {window, "    stride_period_max_s: 4\n    range_window_s: 2.5 "},
+       "gait.events.range_window_s", "would not span the slowest accepted stride"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = refusal(variant(c.name, {c.edit}));
+    EXPECT_NE(message.find(c.key), std::string::npos) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.advice), std::string::npos) << c.name << ": " << message;
+    EXPECT_NE(message.find("stride_period_max_s = 4 s"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

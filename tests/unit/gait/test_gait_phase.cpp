@@ -129,6 +129,8 @@ TEST(AdaptiveOscillator, PackedUpdateFollowsThePlainEquationsForEveryHarmonicCou
   for (std::int64_t harmonics = 1; harmonics <= 6; ++harmonics) {
     AdaptiveOscillatorConfig c;
     c.harmonics = harmonics;
+    c.min_frequency_hz = 0.3;  // the band given (not derived): 1.9 Hz inside it
+    c.max_frequency_hz = 2.0;
     AdaptiveOscillator packed(c);
     ReferenceOscillator reference(c);
     double worst_estimate = 0.0;

@@ -64,7 +64,7 @@ TEST(SimScenario, PresetsExistWithTheirDurations) {
   EXPECT_DOUBLE_EQ(preset_scenario("default_30s")->duration_s(), 30.0);
   EXPECT_FALSE(preset_scenario("nope").has_value());
   EXPECT_DOUBLE_EQ(preset_scenario("static_thermal_ramp")->duration_s(), 1200.0);
-  EXPECT_EQ(preset_names().size(), 5u);
+  EXPECT_EQ(preset_names().size(), 7u);
   const Scenario w = *preset_scenario("walk_10min");
   EXPECT_EQ(w.options.mounting_error_max_deg.value(), 15.0);
   EXPECT_GT(w.options.warm_up_c.value(), 0.0);
