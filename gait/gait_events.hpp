@@ -29,11 +29,11 @@ struct GaitEventsConfig {
   double velocity_hysteresis_deg_s = 5.0;
   double stride_period_min_s = kDefaultStridePeriodMinS;  ///< absolute plausibility of a stride
   double stride_period_max_s = kDefaultStridePeriodMaxS;
-  double period_ratio_min = 0.7;            ///< S26 window around the running estimate
+  double period_ratio_min = 0.7;  ///< S26 window around the running estimate
   double period_ratio_max = 1.3;
-  std::int64_t strides_to_confirm = 2;      ///< plausible strides before walking is declared
-  double stop_timeout_factor = 1.5;         ///< no event for this × period: walking stops
-  double period_smoothing = 0.5;            ///< weight of the newest stride in the running period
+  std::int64_t strides_to_confirm = 2;  ///< plausible strides before walking is declared
+  double stop_timeout_factor = 1.5;     ///< no event for this × period: walking stops
+  double period_smoothing = 0.5;        ///< weight of the newest stride in the running period
   /// Window of the running angle range; 0: stride_period_max_s (one slowest stride).
   double range_window_s = 0.0;
   /// The range window in effect (range_window_s, or stride_period_max_s for 0).

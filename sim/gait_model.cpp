@@ -33,10 +33,10 @@ const std::array<std::array<double, 2>, 20>& HipFlexionProfile::normative_table(
   // normative curves): flexed at heel strike, extending through stance to its minimum near
   // toe-off (≈ 55-60 %), flexing through swing to its peak late in swing (≈ 85-90 %).
   static const std::array<std::array<double, 2>, 20> table = {{
-      {0.00, 29.0}, {0.05, 28.0}, {0.10, 25.5}, {0.15, 22.0}, {0.20, 18.0},
-      {0.25, 13.5}, {0.30, 9.0},  {0.35, 4.5},  {0.40, 0.0},  {0.45, -4.5},
+      {0.00, 29.0}, {0.05, 28.0},  {0.10, 25.5}, {0.15, 22.0}, {0.20, 18.0},
+      {0.25, 13.5}, {0.30, 9.0},   {0.35, 4.5},  {0.40, 0.0},  {0.45, -4.5},
       {0.50, -8.5}, {0.55, -11.0}, {0.60, -9.5}, {0.65, -3.0}, {0.70, 5.5},
-      {0.75, 14.5}, {0.80, 22.5}, {0.85, 28.5}, {0.90, 31.0}, {0.95, 30.5},
+      {0.75, 14.5}, {0.80, 22.5},  {0.85, 28.5}, {0.90, 31.0}, {0.95, 30.5},
   }};
   return table;
 }

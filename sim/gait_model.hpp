@@ -42,14 +42,14 @@ struct GaitConfig {
   double hip_adduction_amplitude_deg = 4.5;
   double hip_adduction_mean_deg = 1.0;
   double hip_rotation_amplitude_deg = 4.0;
-  double torso_lean_standing_deg = 2.0;    ///< forward lean of the torso when standing
-  double torso_lean_walking_deg = 3.0;     ///< extra forward lean at the reference speed
-  double torso_pitch_amplitude_deg = 1.5;  ///< at twice the stride frequency
-  double torso_roll_amplitude_deg = 2.5;   ///< at the stride frequency
-  double torso_yaw_amplitude_deg = 4.0;    ///< pelvis/torso axial rotation, stride frequency
-  double vertical_bounce_m = 0.022;        ///< half peak-to-peak, twice the stride frequency
-  double lateral_sway_m = 0.02;            ///< half peak-to-peak, stride frequency
-  double forward_speed_fluctuation = 0.04; ///< relative, twice the stride frequency
+  double torso_lean_standing_deg = 2.0;     ///< forward lean of the torso when standing
+  double torso_lean_walking_deg = 3.0;      ///< extra forward lean at the reference speed
+  double torso_pitch_amplitude_deg = 1.5;   ///< at twice the stride frequency
+  double torso_roll_amplitude_deg = 2.5;    ///< at the stride frequency
+  double torso_yaw_amplitude_deg = 4.0;     ///< pelvis/torso axial rotation, stride frequency
+  double vertical_bounce_m = 0.022;         ///< half peak-to-peak, twice the stride frequency
+  double lateral_sway_m = 0.02;             ///< half peak-to-peak, stride frequency
+  double forward_speed_fluctuation = 0.04;  ///< relative, twice the stride frequency
   WearerShape shape;
 };
 

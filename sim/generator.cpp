@@ -71,7 +71,8 @@ std::int64_t Generator::stamp_ns() const noexcept {
   return config_.start_time_ns + static_cast<std::int64_t>(tick_) * period_ns_;
 }
 
-const TickSamples& Generator::step(const std::array<double, kSideCount>& exo_hip_torque_nm) noexcept {
+const TickSamples& Generator::step(
+    const std::array<double, kSideCount>& exo_hip_torque_nm) noexcept {
   const double t_s = static_cast<double>(tick_) * dt_s_;
   wearer_.step(dt_s_, command_at(scenario_, t_s), exo_hip_torque_nm);
   ++tick_;
@@ -84,8 +85,8 @@ const TickSamples& Generator::step(const std::array<double, kSideCount>& exo_hip
   }
   // Insertion sort by stamp (jitter can reorder devices within a tick).
   for (std::size_t i = 1; i < samples_.count; ++i) {
-    for (std::size_t j = i; j > 0 && samples_.samples[j].stamp_ns < samples_.samples[j - 1].stamp_ns;
-         --j) {
+    for (std::size_t j = i;
+         j > 0 && samples_.samples[j].stamp_ns < samples_.samples[j - 1].stamp_ns; --j) {
       std::swap(samples_.samples[j], samples_.samples[j - 1]);
     }
   }

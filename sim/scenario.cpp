@@ -34,8 +34,8 @@ WearerCommand command_at(const Scenario& scenario, double t_s) noexcept {
   }
   const double u = seg->duration_s > 0.0 ? std::clamp(local / seg->duration_s, 0.0, 1.0) : 1.0;
   cmd.walk = seg->activity == Activity::kWalk;
-  cmd.speed_m_s = cmd.walk ? seg->speed_start_m_s + u * (seg->speed_end_m_s - seg->speed_start_m_s)
-                           : 0.0;
+  cmd.speed_m_s =
+      cmd.walk ? seg->speed_start_m_s + u * (seg->speed_end_m_s - seg->speed_start_m_s) : 0.0;
   cmd.turn_rate_rad_s = past_end ? 0.0 : deg_to_rad(seg->turn_rate_deg_s);
   cmd.sway_scale = seg->sway_scale;
   if (!cmd.walk && seg->weight_shift_m > 0.0 && seg->weight_shift_period_s > 0.0) {
@@ -68,8 +68,8 @@ double parse_number(const std::string& source, int line, const std::string& key,
   return v;
 }
 
-void check_range(const std::string& source, int line, const std::string& key, double v,
-                 double lo, double hi) {
+void check_range(const std::string& source, int line, const std::string& key, double v, double lo,
+                 double hi) {
   if (v < lo || v > hi) {
     std::ostringstream os;
     os << "'" << key << "' = " << v << " is out of range, expected " << lo << " .. " << hi;
@@ -139,11 +139,10 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
       }
     };
     if (keyword == "option") {
-      allow_only({"mounting_error_max_deg", "chip2_misalignment_max_deg", "ambient_c",
-                  "warm_up_c", "warm_up_time_constant_s", "sample_loss_probability",
-                  "timestamp_jitter_us", "wearer_seed", "wearer_max_flexion_phase",
-                  "wearer_hip_range_deg", "wearer_cadence_scale", "wearer_left_range_ratio",
-                  "wearer_left_step_offset"});
+      allow_only({"mounting_error_max_deg", "chip2_misalignment_max_deg", "ambient_c", "warm_up_c",
+                  "warm_up_time_constant_s", "sample_loss_probability", "timestamp_jitter_us",
+                  "wearer_seed", "wearer_max_flexion_phase", "wearer_hip_range_deg",
+                  "wearer_cadence_scale", "wearer_left_range_ratio", "wearer_left_step_offset"});
       auto& o = scenario.options;
       if (auto v = number("mounting_error_max_deg", 0, 45)) o.mounting_error_max_deg = v;
       if (auto v = number("chip2_misalignment_max_deg", 0, 10)) o.chip2_misalignment_max_deg = v;
@@ -203,13 +202,11 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
 Scenario load_scenario_file(const std::string& path) {
   std::ifstream f(path);
   if (!f) {
-    throw std::runtime_error(path + ": cannot open scenario file; give a preset name (" +
-                             [] {
-                               std::string s;
-                               for (const auto& n : preset_names()) s += (s.empty() ? "" : ", ") + n;
-                               return s;
-                             }() +
-                             ") or a readable file");
+    throw std::runtime_error(path + ": cannot open scenario file; give a preset name (" + [] {
+      std::string s;
+      for (const auto& n : preset_names()) s += (s.empty() ? "" : ", ") + n;
+      return s;
+    }() + ") or a readable file");
   }
   std::stringstream ss;
   ss << f.rdbuf();
@@ -218,13 +215,15 @@ Scenario load_scenario_file(const std::string& path) {
 
 namespace {
 
-constexpr std::string_view kStatic1h = R"(# One hour on a table: no motion, constant temperature (drift and Allan tests).
+constexpr std::string_view kStatic1h =
+    R"(# One hour on a table: no motion, constant temperature (drift and Allan tests).
 name static_1h
 option warm_up_c=0 mounting_error_max_deg=0
 stand duration_s=3600 sway=0
 )";
 
-constexpr std::string_view kWalk10min = R"(# Ten minutes: speed changes 0.6-1.6 m/s, stops, turns; mounting errors up to 15 deg;
+constexpr std::string_view kWalk10min =
+    R"(# Ten minutes: speed changes 0.6-1.6 m/s, stops, turns; mounting errors up to 15 deg;
 # devices warming by 12 C (time constant 4 min).
 name walk_10min
 option mounting_error_max_deg=15 ambient_c=22 warm_up_c=12 warm_up_time_constant_s=240
@@ -251,7 +250,8 @@ walk duration_s=40 speed_m_s=1.1
 stand duration_s=10
 )";
 
-constexpr std::string_view kStandingWeightShift = R"(# One minute standing, shifting weight left and right.
+constexpr std::string_view kStandingWeightShift =
+    R"(# One minute standing, shifting weight left and right.
 name standing_60s_weight_shift
 option mounting_error_max_deg=10
 stand duration_s=60 weight_shift_m=0.05 weight_shift_period_s=8
@@ -265,7 +265,8 @@ walk duration_s=18 speed_m_s=1.2
 stop duration_s=6
 )";
 
-constexpr std::string_view kSlowWalk = R"(# Slow walking, as many older or impaired wearers walk: 0.2 m/s at a low cadence (strides of
+constexpr std::string_view kSlowWalk =
+    R"(# Slow walking, as many older or impaired wearers walk: 0.2 m/s at a low cadence (strides of
 # about 3.5 s), then 0.3-0.5 m/s, a stop and a restart; about 2.5 minutes.
 name slow_walk
 option mounting_error_max_deg=10 wearer_cadence_scale=0.69 wearer_hip_range_deg=32
@@ -278,7 +279,8 @@ walk duration_s=30 speed_m_s=0.3
 stand duration_s=6
 )";
 
-constexpr std::string_view kSpeedSweep = R"(# Walking at 0.2 to 1.8 m/s in steps, stops between, about 3 minutes.
+constexpr std::string_view kSpeedSweep =
+    R"(# Walking at 0.2 to 1.8 m/s in steps, stops between, about 3 minutes.
 name speed_sweep
 option mounting_error_max_deg=10
 stand duration_s=6
@@ -294,7 +296,8 @@ walk duration_s=20 speed_m_s=1.8
 stop duration_s=6
 )";
 
-constexpr std::string_view kStaticThermalRamp = R"(# 20 minutes on a table while the devices warm by 25 C (time constant 400 s): the input of
+constexpr std::string_view kStaticThermalRamp =
+    R"(# 20 minutes on a table while the devices warm by 25 C (time constant 400 s): the input of
 # `hesa calibrate --thermal`. The same seed gives the same devices (biases, slopes) as any
 # other scenario, so a fit from this log applies to e.g. walk_10min with that seed.
 name static_thermal_ramp

@@ -20,8 +20,8 @@ struct ScenarioSegment {
   double turn_rate_deg_s = 0.0;  ///< heading rate, + = to the left (counter-clockwise from above)
   double weight_shift_m = 0.0;   ///< standing: lateral weight-shift amplitude of the pelvis
   double weight_shift_period_s = 8.0;  ///< standing: left-right-left period
-  double sway_scale = 1.0;       ///< standing: scale of the quiet postural sway (0 = rigid)
-  int source_line = 0;           ///< line in the scenario file (0 for presets)
+  double sway_scale = 1.0;             ///< standing: scale of the quiet postural sway (0 = rigid)
+  int source_line = 0;                 ///< line in the scenario file (0 for presets)
 };
 
 /// Sensor-environment options a scenario may set; absent ones keep the generator's config.

@@ -91,10 +91,12 @@ void Wearer::set_state(const WearerState& state) noexcept {
   if (config_.hip_plant.enabled) {
     const HipPlantConfig& p = config_.hip_plant;
     for (std::size_t s = 0; s < kSideCount; ++s) {
-      const double e = state_.plant_deflection_rad[s], e_rate = state_.plant_deflection_rate_rad_s[s];
-      flexion[s] = flexion[s] + Jet{e, e_rate,
-                                    (-p.stiffness_nm_per_rad * e - p.damping_nm_s_per_rad * e_rate) /
-                                        p.thigh_inertia_kg_m2};
+      const double e = state_.plant_deflection_rad[s],
+                   e_rate = state_.plant_deflection_rate_rad_s[s];
+      flexion[s] =
+          flexion[s] + Jet{e, e_rate,
+                           (-p.stiffness_nm_per_rad * e - p.damping_nm_s_per_rad * e_rate) /
+                               p.thigh_inertia_kg_m2};
     }
   }
   compute_truth(flexion, 0.0);
@@ -245,10 +247,11 @@ void Wearer::compute_truth(const std::array<Jet, kSideCount>& flexion_rad, doubl
     // Adduction peaks in loading response and turns to abduction in swing; a weight shift
     // toward a side adducts that hip and abducts the other.
     const Jet adduction =
-        deg(a * (g.hip_adduction_mean_deg + g.hip_adduction_amplitude_deg *
-                                                 cos(leg_arg + (-2.0 * kPi * 0.12)))) +
+        deg(a * (g.hip_adduction_mean_deg +
+                 g.hip_adduction_amplitude_deg * cos(leg_arg + (-2.0 * kPi * 0.12)))) +
         ((left ? 1.0 : -1.0) * shift_angle_per_m) * shift_;
-    const Jet rotation = deg(g.hip_rotation_amplitude_deg * (a * sin(leg_arg + (-2.0 * kPi * 0.3))));
+    const Jet rotation =
+        deg(g.hip_rotation_amplitude_deg * (a * sin(leg_arg + (-2.0 * kPi * 0.3))));
 
     Vec3 hip_offset = c.body.right_hip_in_torso_m;
     Vec3 sensor_offset = c.body.right_thigh_sensor_in_thigh_m;

@@ -57,7 +57,7 @@ struct WalkScore {
 /// One wearer: stand 5 s, walk `walk_s` at `speed`, stop 6 s; the estimator on each leg with
 /// `config` (max_flexion_phase per leg as given).
 WalkScore walk(const sim::WearerShape& shape, double speed, double walk_s,
-        const std::array<gait::GaitPhaseConfig, kSideCount>& config) {
+               const std::array<gait::GaitPhaseConfig, kSideCount>& config) {
   char text[256];
   std::snprintf(text, sizeof text,
                 "stand duration_s=5\nwalk duration_s=%.3f speed_m_s=%.3f\nstop duration_s=6\n",
@@ -67,8 +67,8 @@ WalkScore walk(const sim::WearerShape& shape, double speed, double walk_s,
   wc.gait.shape = shape;
   sim::Wearer wearer(wc, 7);
   wearer.start_at(sim::command_at(scenario, 0.0));
-  std::array<gait::GaitPhaseEstimator, kSideCount> est = {
-      gait::GaitPhaseEstimator(config[0]), gait::GaitPhaseEstimator(config[1])};
+  std::array<gait::GaitPhaseEstimator, kSideCount> est = {gait::GaitPhaseEstimator(config[0]),
+                                                          gait::GaitPhaseEstimator(config[1])};
   constexpr double kDt = 0.002;
   WalkScore r;
   std::array<int, kSideCount> strikes{};

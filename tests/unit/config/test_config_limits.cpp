@@ -310,14 +310,19 @@ TEST(GaitLimits, DerivedFromTheStrideWindowAndOldKeysKeepWorking) {
   };
   const std::vector<Case> cases = {
       {"gait_min_frequency",
-       {"    initial_frequency_hz: 0.9", "    initial_frequency_hz: 0.9\n    min_frequency_hz: 0.3"},
+       {"    initial_frequency_hz: 0.9",
+        "    initial_frequency_hz: 0.9\n    min_frequency_hz: 0.3"},
        "gait.adaptive_oscillator.min_frequency_hz",
        "could not follow the slowest stride the gait events accept; remove the key"},
       {"gait_max_frequency",
-       {"    initial_frequency_hz: 0.9", "    initial_frequency_hz: 0.9\n    max_frequency_hz: 1.5"},
-       "gait.adaptive_oscillator.max_frequency_hz", "could not follow the fastest stride"},
-      {"gait_range_window", {window, "    stride_period_max_s: 4\n    range_window_s: 2.5 "},
-       "gait.events.range_window_s", "would not span the slowest accepted stride"},
+       {"    initial_frequency_hz: 0.9",
+        "    initial_frequency_hz: 0.9\n    max_frequency_hz: 1.5"},
+       "gait.adaptive_oscillator.max_frequency_hz",
+       "could not follow the fastest stride"},
+      {"gait_range_window",
+       {window, "    stride_period_max_s: 4\n    range_window_s: 2.5 "},
+       "gait.events.range_window_s",
+       "would not span the slowest accepted stride"},
   };
   for (const Case& c : cases) {
     const std::string message = refusal(variant(c.name, {c.edit}));
