@@ -43,16 +43,20 @@ void write_csv_header(std::FILE* f) {
   std::fprintf(f,
                "tick,stamp_ns,mode,faults,left_hip_flexion_deg,left_gait_phase,left_walking,"
                "left_torque_command_nm,right_hip_flexion_deg,right_gait_phase,right_walking,"
-               "right_torque_command_nm,overruns\n");
+               "right_torque_command_nm,overruns,left_heel_strike,left_assist_revision,"
+               "right_heel_strike,right_assist_revision\n");
 }
 
 void write_csv_row(std::FILE* f, const msg::ExoState& s) {
-  std::fprintf(f, "%llu,%lld,%s,%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%d,%.17g,%llu\n",
-               static_cast<unsigned long long>(s.tick()), static_cast<long long>(s.stamp_ns()),
-               s.mode().c_str(), s.fault_names().c_str(), s.left().hip_flexion_deg(),
-               s.left().gait_phase(), s.left().walking() ? 1 : 0, s.left().torque_command_nm(),
-               s.right().hip_flexion_deg(), s.right().gait_phase(), s.right().walking() ? 1 : 0,
-               s.right().torque_command_nm(), static_cast<unsigned long long>(s.loop().overruns()));
+  std::fprintf(
+      f, "%llu,%lld,%s,%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%d,%.17g,%llu,%d,%llu,%d,%llu\n",
+      static_cast<unsigned long long>(s.tick()), static_cast<long long>(s.stamp_ns()),
+      s.mode().c_str(), s.fault_names().c_str(), s.left().hip_flexion_deg(), s.left().gait_phase(),
+      s.left().walking() ? 1 : 0, s.left().torque_command_nm(), s.right().hip_flexion_deg(),
+      s.right().gait_phase(), s.right().walking() ? 1 : 0, s.right().torque_command_nm(),
+      static_cast<unsigned long long>(s.loop().overruns()), s.left().heel_strike() ? 1 : 0,
+      static_cast<unsigned long long>(s.left().assist_revision()), s.right().heel_strike() ? 1 : 0,
+      static_cast<unsigned long long>(s.right().assist_revision()));
 }
 
 void write_health_csv_header(std::FILE* f) {
@@ -171,6 +175,14 @@ int run_monitor(const MonitorOptions& o) {
       return received > 0 ? kExitOk : kExitFailure;
     }
     while (sub.take_event(e)) {
+      if (e.kind() == "command") {
+        std::fprintf(stdout, "event tick %llu: command %s (sequence %llu, operator %s): %s\n",
+                     static_cast<unsigned long long>(e.tick()), e.name().c_str(),
+                     static_cast<unsigned long long>(e.sequence_number()), e.operator_id().c_str(),
+                     e.reason().c_str());
+        drawn_lines = 0;
+        continue;
+      }
       std::string who;
       if (e.device() >= 0 && static_cast<std::size_t>(e.device()) < kDeviceCount) {
         who = " " + std::string(kDeviceNames[static_cast<std::size_t>(e.device())]);

@@ -35,6 +35,7 @@ struct RunArgs {
   bool no_realtime = false;
   bool quiet = false;
   bool force = false;
+  std::string op = "script";
 };
 
 int run_run(const RunArgs& a) {
@@ -51,6 +52,7 @@ int run_run(const RunArgs& a) {
   o.realtime = !a.no_realtime;
   o.quiet = a.quiet;
   o.force = a.force;
+  o.operator_kind = a.op == "station" ? OperatorKind::kStation : OperatorKind::kScripted;
   o.stop = &g_stop;
   o.emergency_stop = &g_estop;
   o.reset = &g_reset;
@@ -79,6 +81,11 @@ int run_run(const RunArgs& a) {
   std::fprintf(stdout, "%s", r.fault_lines.c_str());
   std::fprintf(stdout, "hesa run: device health published %llu samples\n",
                static_cast<unsigned long long>(r.health_published));
+  if (o.operator_kind == OperatorKind::kStation) {
+    std::fprintf(stdout, "hesa run: operator commands acknowledged %llu, dropped %llu\n",
+                 static_cast<unsigned long long>(r.acks),
+                 static_cast<unsigned long long>(r.commands_dropped));
+  }
   std::fprintf(stdout,
                "hesa run: control thread in its loop: %llu voluntary context switches for %llu "
                "sleeps, %llu preemptions\n",
@@ -144,6 +151,12 @@ void register_run(CLI::App& root, Commands& commands) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--cpu", a->cpu, "pin the control thread to this CPU")
       ->check(CLI::Range(0, 1023));
+  sub->add_option("--operator", a->op,
+                  "who requests assistance: script (simulated devices: assist once in standby; "
+                  "real devices: never) or station (the commands of `hesa op` on "
+                  "rt/hesa/command; simulated devices only, S36)")
+      ->check(CLI::IsMember({"script", "station"}))
+      ->capture_default_str();
   sub->add_flag("--no-realtime", a->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   sub->add_flag("--quiet", a->quiet, "no start-up messages");
   sub->add_flag("--force", a->force,

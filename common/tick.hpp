@@ -89,6 +89,9 @@ struct LegState {
   double torque_command_nm = 0.0;  ///< after safety: what is sent
   double torque_measured_nm = 0.0;
   double drive_temperature_c = 0.0;
+  /// The assist parameter set this leg runs (AssistConfig::revision): it changes at the leg's
+  /// stride boundary after a parameter change (S5).
+  std::uint64_t assist_revision = 0;
 };
 
 /// A fault, limit or mode-change event (S31). Values are what caused it.

@@ -98,6 +98,9 @@ struct AssistConfig {
   SplineProfileConfig spline_profile;
   DelayedFeedbackConfig delayed_feedback;
   BenchConfig bench;
+  /// Which parameter set this is: 0 the device file's, else the sequence number of the operator
+  /// command that set it (not a config key; shown per leg in the state).
+  std::uint64_t revision = 0;
 };
 void describe(schema::Section& section, AssistConfig& config);
 

@@ -154,6 +154,7 @@ void Cycle::control(const TickInput& in, double dt_s,
     legs[i].torque_desired_nm = desired[i];
     legs[i].sign_check_torque_nm = sign_request[i];
     legs[i].sign_check_passed = sign_check_.passed(static_cast<Side>(i));
+    legs[i].assist_revision = assist_.active(static_cast<Side>(i)).revision;
   }
 }
 

@@ -87,16 +87,23 @@ void Supervisor::check_imus(const TickInput& raw, const SupervisorInput& in, Tic
   }
 }
 
-// rt-safe. S12 (drives), S30, S29.
+// rt-safe. S12 (drives), S30, S29. The feedback watchdog runs while the drives are kept
+// enabled (the previous tick's decision: standby or assist, nothing latched): a disabled drive
+// may fall silent (an AK drive out of motor mode only answers commands), so while disabled the
+// watchdog forgets it and re-arms at its first reply after the next enable. Otherwise a fault
+// would leave a stale-feedback condition that no reset could ever clear (S14).
 void Supervisor::check_drives(const TickInput& raw, Tick& t) noexcept {
   SupervisorState& st = state_;
+  const bool drives_kept_enabled =
+      st.latched.none() && (st.mode == Mode::kStandby || st.mode == Mode::kAssist);
   std::uint64_t rejected = 0;
   for (std::size_t s = 0; s < kSideCount; ++s) {
     const ActuatorFeedback& fb = raw.actuators[s];
     if (!fb.present) continue;
     t.any_drive = true;
     const int side = static_cast<int>(s);
-    if (fb.fresh) {
+    if (!drives_kept_enabled) st.actuator_seen[s] = false;
+    if (fb.fresh && drives_kept_enabled) {
       st.actuator_seen[s] = true;
       st.actuator_last_fresh_ns[s] = fb.stamp_ns;
     }

@@ -12,6 +12,7 @@
 #include "apps/support/setup.hpp"
 #include "apps/support/sim_plant.hpp"
 #include "apps/support/sim_source.hpp"
+#include "apps/support/station_operator.hpp"
 #include "common/units.hpp"
 #include "controller/cycle.hpp"
 #include "drivers/can/actuator_bus.hpp"
@@ -80,7 +81,10 @@ struct ControlLoop::Parts {
   // The loop's parts.
   std::unique_ptr<runtime::SampleSource> source;
   std::unique_ptr<runtime::ActuatorSink> sink;
-  std::unique_ptr<ScriptedOperator> op;
+  std::unique_ptr<runtime::OperatorSource> op;
+  std::unique_ptr<CommandQueue> commands;  // the operator station's (OperatorKind::kStation)
+  std::unique_ptr<AckQueue> acks;
+  StationOperator* station = nullptr;
   std::unique_ptr<runtime::RealTimeClock> clock;
   std::unique_ptr<SnapshotObserver> snapshots;
   std::array<runtime::TickObserver*, 1> observers{};
@@ -135,18 +139,41 @@ ControlLoop::ControlLoop(const HesaConfig& config, const RunOptions& options)
   if (!p.sink) p.sink = std::make_unique<NoActuators>();
   // S35: on real devices nothing starts assistance by itself. The scripted operator presses
   // "assist" only for the simulated wearer (and says so); with real devices it never does.
-  ScriptedOperator::Options oo;
-  oo.ticks_per_s = config.control.rate_hz;
-  oo.assist = simulated_devices_;
-  oo.emergency_stop = options.emergency_stop;
-  oo.reset_toggle = options.reset;
-  p.op = std::make_unique<ScriptedOperator>(oo);
-  operator_note_ =
-      simulated_devices_
-          ? "simulated devices: a scripted operator requests assistance once in standby"
-          : "real devices: assistance starts only on an operator command (S35); this build has "
-            "no operator station, so the controller runs, estimates and protects, and never "
-            "assists";
+  if (options.operator_kind == OperatorKind::kStation) {
+    if (!simulated_devices_) {
+      throw std::runtime_error(
+          options.config_path +
+          ": --operator station with real devices: only an authenticated operator station may "
+          "command a real device (S36, DDS Security), which this build does not have; use "
+          "simulated devices, or run without --operator station (the controller then never "
+          "assists)");
+    }
+    p.commands = std::make_unique<CommandQueue>();
+    p.acks = std::make_unique<AckQueue>();
+    StationOperator::Options so;
+    so.emergency_stop = options.emergency_stop;
+    so.reset_toggle = options.reset;
+    auto station = std::make_unique<StationOperator>(*p.cycle, *p.commands, *p.acks, so);
+    p.station = station.get();
+    p.op = std::move(station);
+    operator_note_ =
+        "simulated devices: the operator station commands (rt/hesa/command, no DDS Security: "
+        "simulated runs only); assistance starts only on its start command and needs a new one "
+        "after any stop, fault or link loss";
+  } else {
+    ScriptedOperator::Options oo;
+    oo.ticks_per_s = config.control.rate_hz;
+    oo.assist = simulated_devices_;
+    oo.emergency_stop = options.emergency_stop;
+    oo.reset_toggle = options.reset;
+    p.op = std::make_unique<ScriptedOperator>(oo);
+    operator_note_ =
+        simulated_devices_
+            ? "simulated devices: a scripted operator requests assistance once in standby"
+            : "real devices: assistance starts only on an operator command (S35); the operator "
+              "station needs DDS Security (S36), which this build does not have, so the "
+              "controller runs, estimates and protects, and never assists";
+  }
   build_driver();
 }
 
@@ -296,6 +323,11 @@ SnapshotQueue& ControlLoop::queue() noexcept { return parts_->snapshots->queue()
 std::uint64_t ControlLoop::simulated_lagging_ticks() const noexcept {
   if (!parts_->plant) return 0;
   return static_cast<const SimWearerSource&>(*parts_->source).lagging_ticks();
+}
+CommandQueue* ControlLoop::command_queue() noexcept { return parts_->commands.get(); }
+AckQueue* ControlLoop::ack_queue() noexcept { return parts_->acks.get(); }
+std::uint64_t ControlLoop::acks_dropped() const noexcept {
+  return parts_->station != nullptr ? parts_->station->acks_dropped() : 0;
 }
 
 bool ControlLoop::device_present(DeviceId device) const noexcept {

@@ -17,6 +17,7 @@
 #include "apps/support/output_files.hpp"
 #include "apps/support/platform_report.hpp"
 #include "controller/runtime/realtime.hpp"
+#include "drivers/dds/command.hpp"
 #include "drivers/imu/device_health.hpp"
 
 namespace hesa {
@@ -120,6 +121,32 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     }
   }
 
+  // The operator station's commands: their own participant and thread (drivers/dds/command.hpp)
+  // feed the control thread's queue; the acknowledgements leave from the telemetry thread.
+  std::unique_ptr<CommandIntake> intake;
+  std::unique_ptr<dds::CommandReceiver> receiver;
+  if (loop.command_queue() != nullptr) {
+    if (!publisher) {
+      throw std::runtime_error(options.config_path +
+                               ": --operator station answers every command on rt/hesa/events: "
+                               "set telemetry.enabled: true");
+    }
+    dds::ParticipantConfig pc;
+    pc.domain_id = static_cast<std::uint32_t>(options.domain_id >= 0 ? options.domain_id
+                                                                     : config.telemetry.domain_id);
+    pc.transport = config.telemetry.transport == TelemetryTransport::kNetwork
+                       ? dds::Transport::kNetwork
+                       : dds::Transport::kShmAndLoopback;
+    pc.name = "hesa_run_commands";
+    intake = std::make_unique<CommandIntake>(config, *loop.command_queue());
+    receiver = std::make_unique<dds::CommandReceiver>(
+        pc, [&intake](const dds::CommandValues& c) { intake->take(c, runtime::monotonic_ns()); });
+    if (!options.quiet) {
+      std::fprintf(stderr, "hesa run: operator commands on %s, domain %u\n", dds::kCommandTopic,
+                   pc.domain_id);
+    }
+  }
+
   // Recording.
   std::unique_ptr<Recording> rec;
   std::string dir = options.record_dir;
@@ -181,10 +208,18 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
         static_cast<std::int64_t>(1e9 / std::max(0.1, config.telemetry.health_rate_hz));
     std::int64_t last_health = 0;
     bool have_snapshot = false;
+    StationAck ack;
     try {
       for (;;) {
+        while (loop.ack_queue() != nullptr && loop.ack_queue()->try_pop(ack)) {
+          publisher->publish(describe(ack, config.cycle.assist));
+          ++report.acks;
+        }
         if (!loop.queue().try_pop(s)) {
-          if (control_done.load(std::memory_order_acquire) && loop.queue().size() == 0) break;
+          if (control_done.load(std::memory_order_acquire) && loop.queue().size() == 0 &&
+              (loop.ack_queue() == nullptr || loop.ack_queue()->size() == 0)) {
+            break;
+          }
           std::this_thread::sleep_for(std::chrono::microseconds(500));
         } else {
           if (publisher) {
@@ -310,6 +345,8 @@ RunReport run_realtime(const HesaConfig& config, const RunOptions& options) {
     std::fprintf(stderr, "hesa run: control thread: %s\n", report.realtime_notes.c_str());
   control.join();
   telemetry.join();
+  receiver.reset();  // its thread stops before the intake goes
+  if (intake) report.commands_dropped = intake->dropped() + loop.acks_dropped();
   report.telemetry_dropped = loop.dropped();
   report.simulated_lagging_ticks = loop.simulated_lagging_ticks();
   report.fault_lines = faults.lines();

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "apps/support/hesa_config.hpp"
+#include "apps/support/operator_link.hpp"
 #include "apps/support/operator_script.hpp"
 #include "common/spsc_queue.hpp"
 #include "common/tick.hpp"
@@ -21,6 +22,12 @@
 #include "drivers/imu/device_health.hpp"
 
 namespace hesa {
+
+/// Who requests assistance in `hesa run` (S35).
+enum class OperatorKind : std::uint8_t {
+  kScripted = 0,  ///< simulated devices: assist pressed once in standby; real devices: never
+  kStation = 1,   ///< the operator station's commands on rt/hesa/command (simulated devices)
+};
 
 struct RunOptions {
   std::string config_path;      ///< for messages only
@@ -34,6 +41,7 @@ struct RunOptions {
   int cpu = -1;                    ///< pin the control thread; -1: no affinity
   bool quiet = false;
   bool force = false;  ///< record into an existing, non-empty directory
+  OperatorKind operator_kind = OperatorKind::kScripted;
   /// Set asynchronously (signal handler): release assistance, wind down, stop.
   const std::atomic<bool>* stop = nullptr;
   const std::atomic<bool>* emergency_stop = nullptr;  ///< level (SIGUSR1 toggles it)
@@ -96,6 +104,10 @@ class ControlLoop {
   /// than it catches up in one tick); 0 with real devices.
   std::uint64_t simulated_lagging_ticks() const noexcept;
   SnapshotQueue& queue() noexcept;
+  /// The operator station's queues (OperatorKind::kStation), else null.
+  CommandQueue* command_queue() noexcept;
+  AckQueue* ack_queue() noexcept;
+  std::uint64_t acks_dropped() const noexcept;
   bool simulated_devices() const noexcept { return simulated_devices_; }
   /// "simulated wearer (scenario default_30s)", "serial /dev/ttyUSB0 …".
   const std::string& description() const noexcept { return description_; }
@@ -147,6 +159,8 @@ struct RunReport {
   double frame_median_us = 0, frame_p99_us = 0, frame_p999_us = 0, frame_max_us = 0;
   std::uint64_t telemetry_dropped = 0;  ///< snapshots the full queue refused
   std::uint64_t published = 0, publish_failed = 0, events = 0;
+  std::uint64_t acks = 0;              ///< operator commands acknowledged on rt/hesa/events
+  std::uint64_t commands_dropped = 0;  ///< full command or ack queue (never expected)
   std::uint64_t recorded_ticks = 0;
   Mode final_mode = Mode::kBoot;
   bool drives_enabled_at_exit = false;

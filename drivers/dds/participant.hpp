@@ -39,5 +39,7 @@ inline constexpr const char* kEventTopic = "rt/hesa/events";
 /// Events the writer keeps for late-joining readers (transient-local, keep-last).
 inline constexpr std::size_t kEventHistory = 1024;
 inline constexpr const char* kHealthTopic = "rt/hesa/health";
+/// The operator station's commands (drivers/dds/command.hpp), reliable, volatile.
+inline constexpr const char* kCommandTopic = "rt/hesa/command";
 
 }  // namespace hesa::dds

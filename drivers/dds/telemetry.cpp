@@ -42,6 +42,8 @@ void fill_leg(const LegState& leg, msg::LegState& m) {
   m.torque_command_nm(leg.torque_command_nm);
   m.torque_measured_nm(leg.torque_measured_nm);
   m.drive_temperature_c(leg.drive_temperature_c);
+  m.heel_strike(leg.heel_strike);
+  m.assist_revision(leg.assist_revision);
 }
 
 }  // namespace
@@ -87,6 +89,24 @@ void to_message(const Event& e, msg::FaultEvent& m) {
   m.device(e.device);
   m.value(e.value);
   m.threshold(e.threshold);
+  m.sequence_number(0);
+  m.operator_id(std::string());
+  m.reason(std::string());
+}
+
+void to_message(const CommandAckValues& a, msg::FaultEvent& m) {
+  m.tick(a.tick);
+  m.stamp_ns(a.stamp_ns);
+  m.kind("command");
+  m.code(a.sequence);
+  m.name(a.command + (a.accepted ? " accepted" : " refused"));
+  m.side(-1);
+  m.device(-1);
+  m.value(a.value);
+  m.threshold(a.threshold);
+  m.sequence_number(a.sequence);
+  m.operator_id(a.operator_id);
+  m.reason(a.reason);
 }
 
 namespace {
@@ -244,6 +264,11 @@ bool TelemetryPublisher::publish(const TickOutput& tick, const LoopStatsValues& 
 
 bool TelemetryPublisher::publish(const Event& event) {
   to_message(event, impl_->event_msg);
+  return impl_->event_writer->write(&impl_->event_msg);
+}
+
+bool TelemetryPublisher::publish(const CommandAckValues& ack) {
+  to_message(ack, impl_->event_msg);
   return impl_->event_writer->write(&impl_->event_msg);
 }
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "common/tick.hpp"
 #include "drivers/dds/participant.hpp"
@@ -43,6 +44,20 @@ struct DeviceHealthValues {
   bool stale = true;
 };
 
+/// A command's acknowledgement on rt/hesa/events: a FaultEvent of kind "command" named
+/// "<command> accepted" or "<command> refused", code = the command's sequence.
+struct CommandAckValues {
+  std::uint64_t tick = 0;     ///< the control tick that took (applied or refused) the command
+  std::int64_t stamp_ns = 0;  ///< that tick's time (CLOCK_MONOTONIC of the controller)
+  std::string command;        ///< start, stop, estop, reset, set
+  bool accepted = false;
+  std::uint64_t sequence = 0;
+  std::string operator_id;
+  std::string reason;      ///< why refused, or what it did
+  double value = 0.0;      ///< the refused value (set), else 0
+  double threshold = 0.0;  ///< the limit it broke (set), else 0
+};
+
 /// How the state topic is delivered. Best-effort (default): a slow or stopped reader loses
 /// samples and never holds the writer back. Reliable: keep-all with `reliable_history_samples`
 /// unacknowledged samples at most; a write on a full history waits up to `max_blocking_s` for an
@@ -57,6 +72,7 @@ struct StateQos {
 void to_message(const TickOutput& tick, const LoopStatsValues& loop, msg::ExoState& out);
 void to_message(const Event& event, msg::FaultEvent& out);
 void to_message(const DeviceHealthValues& health, msg::DeviceHealth& out);
+void to_message(const CommandAckValues& ack, msg::FaultEvent& out);
 
 class TelemetryPublisher {
  public:
@@ -69,6 +85,7 @@ class TelemetryPublisher {
   bool publish(const TickOutput& tick, const LoopStatsValues& loop);
   bool publish(const Event& event);
   bool publish(const DeviceHealthValues& health);
+  bool publish(const CommandAckValues& ack);
   /// Number of state readers matched so far (discovery).
   int matched_state_readers() const;
 

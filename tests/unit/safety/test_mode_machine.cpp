@@ -308,5 +308,39 @@ TEST(Supervisor, state_split_and_restore_gives_the_same_outputs) {
   EXPECT_EQ(o1.faults, o2.faults);
 }
 
+// A disabled AK drive answers nothing: the feedback watchdog must not keep a stale condition
+// alive while the drives are off, else no reset could ever leave fault; once re-enabled, the
+// watchdog re-arms at the first reply and a drive that stays silent blocks assist and faults.
+TEST(Safety, S14_reset_after_a_fault_while_the_disabled_drives_are_silent) {
+  Harness h;
+  ASSERT_TRUE(h.to_full_assist());
+  h.raw.op.emergency_stop = true;
+  h.step();
+  ASSERT_EQ(h.out.mode, Mode::kFault);
+  h.drive_replies = {false, false};  // disabled: silent
+  h.steps(100);                      // far beyond stream_timeout_s
+  h.raw.op.emergency_stop = false;
+  h.raw.op.reset = true;
+  h.step();
+  EXPECT_EQ(h.out.mode, Mode::kCalibrating) << h.out.faults.bits();
+  h.raw.op.reset = false;
+  h.raw.op.assist = false;
+  ASSERT_TRUE(h.to_standby());
+  // Still silent after the enable: never seen again, so not fresh: assist is refused...
+  h.raw.op.assist = true;
+  h.step();
+  EXPECT_EQ(h.out.mode, Mode::kStandby);
+  EXPECT_TRUE(h.out.pre_assist_failures.test(PreAssistCheck::kDevicesFresh))
+      << h.out.pre_assist_failures.bits();
+  // ...and a drive that answers once and then falls silent latches the stale fault (S12).
+  h.raw.op.assist = false;
+  h.drive_replies = {true, true};
+  h.steps(5);
+  EXPECT_TRUE(h.out.faults.none());
+  h.drive_replies = {true, false};
+  h.steps(30);
+  EXPECT_TRUE(h.out.faults.test(Fault::kActuatorFeedbackStale));
+}
+
 }  // namespace
 }  // namespace hesa::safety::testing
