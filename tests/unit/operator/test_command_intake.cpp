@@ -74,7 +74,7 @@ TEST(CommandIntake, S37_parameter_changes_checked_like_the_device_file) {
   StationMessage m = t.take("set", "assist.hesa_phase.peak_torque=0.06");
   ASSERT_FALSE(m.refused) << Intake::reason(m);
   EXPECT_EQ(m.command, StationCommand::kSet);
-  EXPECT_DOUBLE_EQ(m.assist.hesa_phase.peak_torque, 0.06);
+  EXPECT_DOUBLE_EQ(m.assist.hesa_phase.peak_torque.in_unit, 0.06);
   EXPECT_EQ(m.assist.revision, m.sequence);
   // Everything else is the running set.
   EXPECT_DOUBLE_EQ(m.assist.hesa_phase.phase_shift, t.file.cycle.assist.hesa_phase.phase_shift);
@@ -110,7 +110,7 @@ TEST(CommandIntake, S37_parameter_changes_checked_like_the_device_file) {
   m = t.take("set", "assist.spline_profile.flexion_peak=0.65");
   ASSERT_FALSE(m.refused) << Intake::reason(m);
   EXPECT_EQ(m.assist.strategy, controller::StrategyKind::kSplineProfile);
-  EXPECT_DOUBLE_EQ(m.assist.hesa_phase.peak_torque, 0.06);
+  EXPECT_DOUBLE_EQ(m.assist.hesa_phase.peak_torque.in_unit, 0.06);
   EXPECT_TRUE(t.take("set", "").refused);
   EXPECT_TRUE(t.take("set", "assist.ramp_in_s").refused);
 }

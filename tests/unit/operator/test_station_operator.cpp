@@ -183,7 +183,7 @@ TEST(StationOperator, S5_parameter_set_goes_to_the_cycle_for_the_stride_boundary
   m.sequence = 77;
   std::strncpy(m.operator_id.data(), "clinician", 31);
   m.assist = f.file.cycle.assist;
-  m.assist.hesa_phase.peak_torque = 0.06;
+  m.assist.hesa_phase.peak_torque.in_unit = 0.06;
   m.assist.revision = 77;
   ASSERT_TRUE(f.commands->try_push(m));
   EXPECT_FALSE(f.cycle.assist().state().pending[0]);
