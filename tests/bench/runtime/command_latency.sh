@@ -14,7 +14,14 @@ ip link set lo up
 hesa=$build/apps/hesa
 tmp=$(mktemp -d)
 trap 'kill $run 2>/dev/null || true; rm -rf "$tmp"' EXIT
-"$hesa" run --config config/hesa.yaml --operator station --duration 120 --domain 176 \
+# This shared VM stalls a tick by up to ~100 ms now and then: S11 and S12's stream timeout are
+# loosened (engineering override, S37), or the latched faults would refuse the resets.
+sed -e 's|overrun_consecutive_limit: 2 |overrun_consecutive_limit: 10 |' \
+    -e 's|overrun_share_limit: 0.001 |overrun_share_limit: 0.1 |' \
+    -e 's|^  stream_timeout_s: 0.02 |  stream_timeout_s: 0.2 |' \
+    -e 's|^  rejected_frames_limit_per_s: 10 .*|&\n  engineering_override: "latency bench on a shared VM"|' \
+    config/hesa.yaml >"$tmp/hesa.yaml"
+"$hesa" run --config "$tmp/hesa.yaml" --operator station --duration 120 --domain 176 \
   >"$tmp/run.out" 2>"$tmp/run.err" &
 run=$!
 "$hesa" op --domain 176 --id bench --wait 20 bench --count "$pairs"
