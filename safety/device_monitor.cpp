@@ -121,11 +121,18 @@ void DeviceMonitor::update(const DeviceBatch& batch, const DeviceHealth& health,
   }
   v.saturated = window_.full(st.saturation) && v.saturation_share > saturation_share_limit_;
 
-  // S23: sustained disagreement; non-finite magnitudes count as disagreeing.
-  v.disagreement_accel_m_s2 = health.chip_disagreement_accel_m_s2;
-  v.disagreement_gyro_rad_s = health.chip_disagreement_gyro_rad_s;
-  v.disagreement_warning = !(health.chip_disagreement_accel_m_s2 <= disagreement_accel_m_s2_) ||
-                           !(health.chip_disagreement_gyro_rad_s <= disagreement_gyro_rad_s_);
+  // S23: sustained disagreement; non-finite magnitudes count as disagreeing. A tick that brings
+  // no sample of this device brings no new evidence: the verdict of its last samples holds and
+  // its time runs on. Otherwise a stream at the tick rate whose jitter leaves some ticks empty
+  // would restart the timer on every empty tick and never fault. A stream that stops is S12's.
+  if (count > 0) {
+    st.disagreement_accel_m_s2 = health.chip_disagreement_accel_m_s2;
+    st.disagreement_gyro_rad_s = health.chip_disagreement_gyro_rad_s;
+  }
+  v.disagreement_accel_m_s2 = st.disagreement_accel_m_s2;
+  v.disagreement_gyro_rad_s = st.disagreement_gyro_rad_s;
+  v.disagreement_warning = !(st.disagreement_accel_m_s2 <= disagreement_accel_m_s2_) ||
+                           !(st.disagreement_gyro_rad_s <= disagreement_gyro_rad_s_);
   if (v.disagreement_warning) {
     st.disagreement_time_s += period_s_;
   } else {

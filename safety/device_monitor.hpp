@@ -21,6 +21,9 @@ struct DeviceMonitorState {
   std::array<double, 12> previous_values{};
   std::int64_t stuck_run = 0;            ///< consecutive samples with every axis unchanged
   double disagreement_time_s = 0.0;      ///< S23 sustain timer
+  /// S23: the chips' disagreement over the last tick that brought samples of this device.
+  double disagreement_accel_m_s2 = 0.0;
+  double disagreement_gyro_rad_s = 0.0;
   WindowCounterState saturation;         ///< S22: saturated samples / samples
   std::uint64_t lost_samples_total = 0;  ///< S20 counter (gaps + batch drops)
   std::uint64_t invalid_stamps_total = 0;

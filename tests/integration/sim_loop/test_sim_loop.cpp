@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "apps/support/hesa_config.hpp"
@@ -40,8 +41,8 @@ TEST(SimLoop, DefaultScenarioAssistsWithoutFault) {
   };
   const SimResult r = run_sim(config, o);
   EXPECT_TRUE(r.faults_seen.none()) << r.first_refusal;
-  EXPECT_GT(r.assist_ticks, 5u * 500u) << "at least 5 s of assistance; refusal: "
-                                       << r.first_refusal;
+  EXPECT_GT(r.assist_ticks, 5u * 500u)
+      << "at least 5 s of assistance; refusal: " << r.first_refusal;
   EXPECT_GT(peak, 1.0) << "assistance must actually push";
   EXPECT_LE(peak, config.safety.torque_max_nm);
   EXPECT_EQ(ticks, r.ticks);
@@ -103,6 +104,31 @@ TEST(SimLoop, S13_InjectedFaultZeroesBothHipsAndLatches) {
   EXPECT_LE(detect_t - 18.0, config.safety.stream_timeout_s + 0.005);
   EXPECT_FALSE(nonzero_after);
   EXPECT_FALSE(left_fault) << "no automatic restart (S14)";
+}
+
+// S23 on every device, the torso included: its stream arrives at the tick rate, so jitter leaves
+// some ticks without a torso sample, and those must not restart the sustain timer.
+TEST(SimLoop, S23_ChipDisagreementOnEveryDeviceLatchesWithinItsTime) {
+  const HesaConfig config = load_hesa_config(kConfig);
+  for (const char* device : {"torso", "thigh_left", "thigh_right"}) {
+    SimOptions o;
+    o.scenario = "default_30s";
+    o.stop_at_s = 14.0;
+    o.faults.push_back(sim::parse_fault_spec(std::string("chip_disagreement@12:") + device));
+    double detect_t = -1.0;
+    bool nonzero_after = false;
+    o.on_tick = [&](const TickOutput& t, const sim::BodyTruth& truth) {
+      if (t.faults.test(Fault::kChipDisagreement) && detect_t < 0) detect_t = truth.time_s;
+      if (detect_t >= 0 &&
+          (t.legs[0].torque_command_nm != 0.0 || t.legs[1].torque_command_nm != 0.0)) {
+        nonzero_after = true;
+      }
+    };
+    (void)run_sim(config, o);
+    ASSERT_GT(detect_t, 12.0) << device << ": chip_disagreement never latched";
+    EXPECT_LE(detect_t - 12.0, config.safety.chip_disagreement_time_s + 0.01) << device;
+    EXPECT_FALSE(nonzero_after) << device;
+  }
 }
 
 TEST(Cycle, NoHeapAllocationOver100kTicks) {

@@ -137,6 +137,26 @@ TEST(Safety, S23_sustained_chip_disagreement_faults_transient_warns) {
   EXPECT_EQ(h.out.torque_command_nm[1], 0.0);
 }
 
+// A stream at the tick rate whose jitter leaves some ticks without a sample (the torso's, in the
+// simulator): the Cycle reports no disagreement on an empty tick, which must not restart the
+// 50 ms timer.
+TEST(Safety, S23_disagreement_of_a_stream_with_empty_ticks_still_faults) {
+  Harness h;
+  ASSERT_TRUE(h.to_full_assist());
+  int ticks = 0;
+  while (!h.out.faults.test(Fault::kChipDisagreement) && ticks < 200) {
+    const bool sample = ticks % 3 != 2;
+    h.stream[0] = sample;
+    h.in.devices[0].chip_disagreement_accel_m_s2 = sample ? 2.5 : 0.0;
+    h.step();
+    ++ticks;
+  }
+  EXPECT_TRUE(h.out.faults.test(Fault::kChipDisagreement));
+  EXPECT_EQ(ticks, 50);  // 50 ms at T = 1 ms, empty ticks included
+  EXPECT_EQ(h.out.torque_command_nm[0], 0.0);
+  EXPECT_EQ(h.out.torque_command_nm[1], 0.0);
+}
+
 TEST(Safety, S23_non_finite_disagreement_counts_as_disagreeing) {
   Harness h;
   ASSERT_TRUE(h.to_standby());
