@@ -19,8 +19,8 @@ struct DeviceMonitorState {
   std::uint16_t previous_seq = 0;
   std::int64_t last_valid_stamp_ns = 0;
   std::array<double, 12> previous_values{};
-  std::int64_t stuck_run = 0;            ///< consecutive samples with every axis unchanged
-  double disagreement_time_s = 0.0;      ///< S23 sustain timer
+  std::int64_t stuck_run = 0;        ///< consecutive samples with every axis unchanged
+  double disagreement_time_s = 0.0;  ///< S23 sustain timer
   /// S23: the chips' disagreement over the last tick that brought samples of this device.
   double disagreement_accel_m_s2 = 0.0;
   double disagreement_gyro_rad_s = 0.0;
