@@ -28,16 +28,22 @@ void StationOperator::ack(const StationAck& a) noexcept {
   if (!acks_.try_push(a)) ++acks_dropped_;
 }
 
-// rt-safe
-void StationOperator::ack(const StationMessage& m, AckCode code, const TickOutput& last) noexcept {
+// rt-safe. The acknowledgement's fields that name the command and when it was taken.
+StationAck StationOperator::acknowledgement(const StationMessage& m) const noexcept {
   StationAck a;
   a.command = m.command;
   a.sequence = m.sequence;
   a.operator_id = m.operator_id;
-  a.code = code;
+  a.sent_ns = m.sent_ns;
   a.tick = tick_;
   a.stamp_ns = now_ns_;
-  a.sent_ns = m.sent_ns;
+  return a;
+}
+
+// rt-safe
+void StationOperator::ack(const StationMessage& m, AckCode code, const TickOutput& last) noexcept {
+  StationAck a = acknowledgement(m);
+  a.code = code;
   a.mode = last.mode;
   a.faults = last.faults;
   a.revision = m.command == StationCommand::kSet ? m.assist.revision : 0;
@@ -83,13 +89,7 @@ void StationOperator::handle(const StationMessage& m, const TickOutput& last) no
       seen_ = true;
       last_seen_ns_ = std::max(last_seen_ns_, m.received_ns);
       start_pending_ = true;
-      pending_start_ = StationAck{};
-      pending_start_.command = m.command;
-      pending_start_.sequence = m.sequence;
-      pending_start_.operator_id = m.operator_id;
-      pending_start_.sent_ns = m.sent_ns;
-      pending_start_.tick = tick_;
-      pending_start_.stamp_ns = now_ns_;
+      pending_start_ = acknowledgement(m);
       return;
     }
     case StationCommand::kStop:
@@ -113,13 +113,7 @@ void StationOperator::handle(const StationMessage& m, const TickOutput& last) no
       emergency_stop_ = false;
       reset_edge_ = true;
       reset_pending_ = true;
-      pending_reset_ = StationAck{};
-      pending_reset_.command = m.command;
-      pending_reset_.sequence = m.sequence;
-      pending_reset_.operator_id = m.operator_id;
-      pending_reset_.sent_ns = m.sent_ns;
-      pending_reset_.tick = tick_;
-      pending_reset_.stamp_ns = now_ns_;
+      pending_reset_ = acknowledgement(m);
       return;
     case StationCommand::kSet:
       cycle_.request_assist_parameters(m.assist);

@@ -51,6 +51,7 @@ class StationOperator final : public runtime::OperatorSource {
   void handle(const StationMessage& m, const TickOutput& last) noexcept;
   void ack(const StationMessage& m, AckCode code, const TickOutput& last) noexcept;
   void ack(const StationAck& a) noexcept;
+  StationAck acknowledgement(const StationMessage& m) const noexcept;
   bool commanding(const OperatorId& id) const noexcept;
 
   controller::Cycle& cycle_;
